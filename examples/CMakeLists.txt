@@ -1,0 +1,1 @@
+# Example runners are added here, one subdirectory-free executable per runner.

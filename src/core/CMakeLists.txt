@@ -1,0 +1,1 @@
+target_sources(lpvimo PRIVATE so3.cpp se3.cpp pose_manifold.cpp nav_state.cpp)

@@ -1,0 +1,192 @@
+#include "lpvimo/io/config_reader.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "lpvimo/core/error.hpp"
+
+namespace lpvimo {
+
+// The YAML tree is shared by a reader and the sections taken from it, and so is the set of keys
+// that were read, so that unknown_keys() on the root sees reads made through any section.
+struct ConfigReader::Impl {
+  std::shared_ptr<std::set<std::string>> used;
+  std::string source;  // file name or caller-given name
+  std::string prefix;  // "a.b." for nested sections, "" at the root
+  YAML::Node node;
+};
+
+ConfigReader::ConfigReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ConfigReader::ConfigReader(const ConfigReader& o) : impl_(std::make_unique<Impl>(*o.impl_)) {}
+ConfigReader& ConfigReader::operator=(const ConfigReader& o) {
+  impl_ = std::make_unique<Impl>(*o.impl_);
+  return *this;
+}
+ConfigReader::~ConfigReader() = default;
+
+namespace {
+std::unique_ptr<ConfigReader::Impl> make_root(YAML::Node node, const std::string& source) {
+  auto impl = std::make_unique<ConfigReader::Impl>();
+  impl->used = std::make_shared<std::set<std::string>>();
+  impl->source = source;
+  if (node.IsNull()) node.reset(YAML::Node(YAML::NodeType::Map));  // empty file = empty map
+  if (!node.IsMap()) throw ConfigError(source + ": the top level must be a mapping of keys");
+  impl->node.reset(node);  // rebind; operator= on a YAML::Node would write into the tree
+  return impl;
+}
+}  // namespace
+
+ConfigReader ConfigReader::from_file(const std::string& path) {
+  YAML::Node node;
+  try {
+    node.reset(YAML::LoadFile(path));
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot open config file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": YAML syntax error: " + e.what());
+  }
+  return ConfigReader(make_root(node, path));
+}
+
+ConfigReader ConfigReader::from_string(const std::string& yaml, const std::string& source_name) {
+  YAML::Node node;
+  try {
+    node.reset(YAML::Load(yaml));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ": YAML syntax error: " + e.what());
+  }
+  return ConfigReader(make_root(node, source_name));
+}
+
+std::string ConfigReader::where(const std::string& key) const {
+  return impl_->source + ": key '" + impl_->prefix + key + "'";
+}
+
+void ConfigReader::throw_missing(const std::string& key) const {
+  throw ConfigError(where(key) + " is required but missing");
+}
+
+bool ConfigReader::has(const std::string& key) const {
+  impl_->used->insert(impl_->prefix + key);
+  return static_cast<bool>(impl_->node[key]);
+}
+
+ConfigReader ConfigReader::section(const std::string& key) const {
+  if (!has(key)) throw_missing(key);
+  const YAML::Node child = impl_->node[key];
+  if (!child.IsMap()) throw ConfigError(where(key) + " must be a mapping of keys");
+  auto impl = std::make_unique<Impl>(*impl_);
+  impl->prefix = impl_->prefix + key + ".";
+  impl->node.reset(child);
+  return ConfigReader(std::move(impl));
+}
+
+namespace {
+template <typename T>
+T convert(const YAML::Node& n, const std::string& where, const char* type_name) {
+  if (!n.IsScalar()) throw ConfigError(where + " must be " + type_name);
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError(where + " must be " + type_name + ", got '" + n.Scalar() + "'");
+  }
+}
+
+std::vector<double> flatten_numbers(const YAML::Node& n, const std::string& where) {
+  std::vector<double> out;
+  if (!n.IsSequence()) throw ConfigError(where + " must be a list of numbers");
+  for (const auto& item : n) {
+    if (item.IsSequence()) {
+      for (const auto& x : item) out.push_back(convert<double>(x, where, "a list of numbers"));
+    } else {
+      out.push_back(convert<double>(item, where, "a list of numbers"));
+    }
+  }
+  for (double x : out) {
+    if (!std::isfinite(x)) throw ConfigError(where + " contains a non-finite number");
+  }
+  return out;
+}
+}  // namespace
+
+void ConfigReader::get(const std::string& key, double& out) const {
+  if (!has(key)) return;
+  const double v = convert<double>(impl_->node[key], where(key), "a number");
+  if (!std::isfinite(v)) throw ConfigError(where(key) + " must be finite");
+  out = v;
+}
+
+void ConfigReader::get(const std::string& key, int& out) const {
+  if (!has(key)) return;
+  out = convert<int>(impl_->node[key], where(key), "an integer");
+}
+
+void ConfigReader::get(const std::string& key, bool& out) const {
+  if (!has(key)) return;
+  out = convert<bool>(impl_->node[key], where(key), "true or false");
+}
+
+void ConfigReader::get(const std::string& key, std::string& out) const {
+  if (!has(key)) return;
+  out = convert<std::string>(impl_->node[key], where(key), "a string");
+}
+
+void ConfigReader::get(const std::string& key, std::vector<double>& out) const {
+  if (!has(key)) return;
+  out = flatten_numbers(impl_->node[key], where(key));
+}
+
+void ConfigReader::get(const std::string& key, Eigen::Vector3d& out) const {
+  if (!has(key)) return;
+  const std::vector<double> v = flatten_numbers(impl_->node[key], where(key));
+  if (v.size() != 3) {
+    throw ConfigError(where(key) + " must have 3 numbers, got " + std::to_string(v.size()));
+  }
+  out = Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+void ConfigReader::get(const std::string& key, Eigen::Matrix4d& out) const {
+  if (!has(key)) return;
+  const std::vector<double> v = flatten_numbers(impl_->node[key], where(key));
+  if (v.size() != 16) {
+    throw ConfigError(where(key) + " must have 16 numbers (4×4 row-major), got " +
+                      std::to_string(v.size()));
+  }
+  out = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(v.data());
+}
+
+std::vector<std::string> ConfigReader::unknown_keys() const {
+  std::vector<std::string> unknown;
+  // Depth-first walk over mappings; a key counts as known if it, or any key below it, was read.
+  struct Walker {
+    const std::set<std::string>& used;
+    std::vector<std::string>& unknown;
+    void walk(const YAML::Node& node, const std::string& prefix) {
+      for (const auto& kv : node) {
+        const std::string key = prefix + kv.first.as<std::string>();
+        if (!used.count(key)) {
+          unknown.push_back(key);
+        } else if (kv.second.IsMap()) {
+          walk(kv.second, key + ".");
+        }
+      }
+    }
+  };
+  Walker{*impl_->used, unknown}.walk(impl_->node, impl_->prefix);
+  return unknown;
+}
+
+void ConfigReader::check_no_unknown_keys() const {
+  const std::vector<std::string> unknown = unknown_keys();
+  if (unknown.empty()) return;
+  std::ostringstream msg;
+  msg << impl_->source << ": unknown key" << (unknown.size() > 1 ? "s" : "") << ":";
+  for (const auto& k : unknown) msg << " '" << k << "'";
+  throw ConfigError(msg.str());
+}
+
+}  // namespace lpvimo

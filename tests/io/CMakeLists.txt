@@ -1,0 +1,1 @@
+lpvimo_add_test(lpvimo_io_test SOURCES config_reader_test.cpp)

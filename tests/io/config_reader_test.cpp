@@ -1,0 +1,101 @@
+#include "lpvimo/io/config_reader.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "lpvimo/core/error.hpp"
+
+namespace lpvimo {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+const char* kYaml = R"(
+gravity_mps2: 9.80665
+imu:
+  rate_hz: 200
+  acc_noise: 2.0e-3
+  use_mag: true
+  lever_arm_m: [0.1, -0.2, 0.3]
+  T_b_s: [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+name: test
+)";
+
+TEST(ConfigReader, ReadsTypedValuesAndKeepsDefaults) {
+  const auto root = ConfigReader::from_string(kYaml, "test.yaml");
+  double g = 0.0, missing = 42.0;
+  root.get("gravity_mps2", g);
+  root.get("not_there", missing);
+  EXPECT_DOUBLE_EQ(g, 9.80665);
+  EXPECT_DOUBLE_EQ(missing, 42.0);
+  const auto imu = root.section("imu");
+  int rate = 0;
+  bool use_mag = false;
+  Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  Eigen::Matrix4d T = Eigen::Matrix4d::Zero();
+  imu.require("rate_hz", rate);
+  imu.get("use_mag", use_mag);
+  imu.get("lever_arm_m", lever);
+  imu.get("T_b_s", T);
+  EXPECT_EQ(rate, 200);
+  EXPECT_TRUE(use_mag);
+  EXPECT_TRUE(lever.isApprox(Eigen::Vector3d(0.1, -0.2, 0.3)));
+  EXPECT_DOUBLE_EQ(T(0, 3), 0.5);
+  EXPECT_DOUBLE_EQ(T(3, 3), 1.0);
+  // acc_noise and name were never read: both are reported with their full path.
+  EXPECT_THAT(root.unknown_keys(), ElementsAre("imu.acc_noise", "name"));
+  try {
+    root.check_no_unknown_keys();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("test.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("'imu.acc_noise'"));
+  }
+}
+
+TEST(ConfigReader, IllTypedValueNamesFileAndKey) {
+  const auto root = ConfigReader::from_string("imu:\n  rate_hz: fast\n", "bad.yaml");
+  int rate = 0;
+  try {
+    root.section("imu").get("rate_hz", rate);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad.yaml: key 'imu.rate_hz' must be an integer, got 'fast'"));
+  }
+  Eigen::Vector3d v;
+  const auto vec = ConfigReader::from_string("v: [1, 2]\n", "v.yaml");
+  EXPECT_THROW(vec.get("v", v), ConfigError);
+}
+
+TEST(ConfigReader, MissingRequiredKeyAndMissingFile) {
+  const auto root = ConfigReader::from_string("a: 1\n", "r.yaml");
+  double x = 0;
+  try {
+    root.require("b", x);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("r.yaml: key 'b' is required but missing"));
+  }
+  EXPECT_THROW(ConfigReader::from_file("/nonexistent/lpvimo.yaml"), ConfigError);
+  EXPECT_THROW(ConfigReader::from_string("a: [1, 2\n", "syntax.yaml"), ConfigError);
+  EXPECT_THROW(ConfigReader::from_string("- 1\n- 2\n", "list.yaml"), ConfigError);
+}
+
+TEST(ConfigReader, ReadsFromFile) {
+  const std::string path = ::testing::TempDir() + "/lpvimo_config_reader_test.yaml";
+  {
+    std::ofstream f(path);
+    f << "x: 2.5\n";
+  }
+  const auto root = ConfigReader::from_file(path);
+  double x = 0.0;
+  root.require("x", x);
+  EXPECT_DOUBLE_EQ(x, 2.5);
+  EXPECT_TRUE(root.unknown_keys().empty());
+}
+
+}  // namespace
+}  // namespace lpvimo
