@@ -1,0 +1,1 @@
+target_sources(lpvimo PRIVATE factor.cpp marginalization.cpp)

@@ -1,0 +1,1 @@
+lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp)
