@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Helpers shared by every test executable: numeric differentiation, data paths.
-add_library(lpvimo_test_support STATIC support/numeric_diff.cpp support/test_data.cpp)
+add_library(lpvimo_test_support STATIC support/numeric_diff.cpp support/test_data.cpp
+                                       support/cost_check.cpp)
 target_include_directories(lpvimo_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lpvimo_test_support PUBLIC lpvimo::lpvimo GTest::gtest)
 lpvimo_target_warnings(lpvimo_test_support)
