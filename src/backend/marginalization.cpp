@@ -135,16 +135,66 @@ Factor MarginalizationPrior::make_factor() const {
   return f;
 }
 
-MarginalizationPrior marginalize(const std::vector<Factor>& factors,
-                                 const std::vector<ParameterBlock>& blocks,
-                                 const std::vector<double*>& drop, double rank_threshold) {
+LinearSystem build_linear_system(const std::vector<const Factor*>& factors,
+                                 const std::vector<ParameterBlock>& order) {
   std::map<double*, ParameterBlock> info;
-  for (const auto& b : blocks) {
+  std::map<double*, int> offset;
+  LinearSystem sys;
+  int n = 0;
+  for (const auto& b : order) {
     if (b.manifold && !dynamic_cast<const PoseManifold*>(b.manifold)) {
       throw Error("marginalize: only Euclidean blocks and PoseManifold are supported");
     }
     info[b.data] = b;
+    offset[b.data] = n;
+    sys.offsets.push_back(n);
+    n += b.tangent_size();
   }
+  sys.H = Eigen::MatrixXd::Zero(n, n);
+  sys.g = Eigen::VectorXd::Zero(n);
+  for (const Factor* f : factors) {
+    for (double* p : f->blocks) {
+      if (!info.count(p)) throw Error("marginalize: a factor reads an undescribed block");
+    }
+    const Linearization lin = linearize(*f, info);
+    for (size_t a = 0; a < f->blocks.size(); ++a) {
+      const int oa = offset[f->blocks[a]];
+      sys.g.segment(oa, lin.J[a].cols()) += lin.J[a].transpose() * lin.r;
+      for (size_t b = 0; b < f->blocks.size(); ++b) {
+        const int ob = offset[f->blocks[b]];
+        sys.H.block(oa, ob, lin.J[a].cols(), lin.J[b].cols()) += lin.J[a].transpose() * lin.J[b];
+      }
+    }
+  }
+  return sys;
+}
+
+void schur_complement(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n_drop,
+                      double rank_threshold, Eigen::MatrixXd* H_star, Eigen::VectorXd* g_star) {
+  // H_mm is inverted through its eigen-decomposition so that a rank-deficient block (e.g. an
+  // unobservable yaw) is pseudo-inverted instead of producing infinities.
+  const int n_keep = static_cast<int>(H.rows()) - n_drop;
+  const Eigen::MatrixXd Hmm =
+      0.5 * (H.topLeftCorner(n_drop, n_drop) + H.topLeftCorner(n_drop, n_drop).transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es_m(Hmm);
+  const double max_m = n_drop > 0 ? std::max(es_m.eigenvalues().maxCoeff(), 0.0) : 0.0;
+  Eigen::VectorXd inv_s = es_m.eigenvalues();
+  for (int i = 0; i < inv_s.size(); ++i) {
+    inv_s[i] = inv_s[i] > rank_threshold * max_m && inv_s[i] > 0 ? 1.0 / inv_s[i] : 0.0;
+  }
+  const Eigen::MatrixXd Hmm_inv =
+      es_m.eigenvectors() * inv_s.asDiagonal() * es_m.eigenvectors().transpose();
+  const Eigen::MatrixXd Hkm = H.bottomLeftCorner(n_keep, n_drop);
+  *H_star = H.bottomRightCorner(n_keep, n_keep) - Hkm * Hmm_inv * Hkm.transpose();
+  *H_star = 0.5 * (*H_star + H_star->transpose());
+  *g_star = g.tail(n_keep) - Hkm * Hmm_inv * g.head(n_drop);
+}
+
+MarginalizationPrior marginalize(const std::vector<Factor>& factors,
+                                 const std::vector<ParameterBlock>& blocks,
+                                 const std::vector<double*>& drop, double rank_threshold) {
+  std::map<double*, ParameterBlock> info;
+  for (const auto& b : blocks) info[b.data] = b;
   const auto is_dropped = [&](double* p) {
     return std::find(drop.begin(), drop.end(), p) != drop.end();
   };
@@ -160,49 +210,20 @@ MarginalizationPrior marginalize(const std::vector<Factor>& factors,
       if (std::find(order.begin(), order.end(), p) == order.end()) order.push_back(p);
     }
   }
-  std::map<double*, int> offset;
-  int n_total = 0, n_drop = 0;
-  for (size_t i = 0; i < order.size(); ++i) {
-    offset[order[i]] = n_total;
-    n_total += info.at(order[i]).tangent_size();
-    if (i + 1 == drop.size()) n_drop = n_total;
+  std::vector<ParameterBlock> ordered;
+  int n_drop = 0;
+  for (double* p : order) {
+    if (!info.count(p)) throw Error("marginalize: a block to drop is undescribed");
+    ordered.push_back(info.at(p));
+    if (ordered.size() <= drop.size()) n_drop += ordered.back().tangent_size();
   }
+  const LinearSystem sys = build_linear_system(involved, ordered);
 
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n_total, n_total);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n_total);
-  for (const Factor* f : involved) {
-    const Linearization lin = linearize(*f, info);
-    for (size_t a = 0; a < f->blocks.size(); ++a) {
-      const int oa = offset[f->blocks[a]];
-      g.segment(oa, lin.J[a].cols()) += lin.J[a].transpose() * lin.r;
-      for (size_t b = 0; b < f->blocks.size(); ++b) {
-        const int ob = offset[f->blocks[b]];
-        H.block(oa, ob, lin.J[a].cols(), lin.J[b].cols()) += lin.J[a].transpose() * lin.J[b];
-      }
-    }
-  }
-
-  // Schur complement. H_mm is inverted through its eigen-decomposition so that a rank-deficient
-  // block (e.g. an unobservable yaw) is pseudo-inverted instead of producing infinities.
-  const int n_keep = n_total - n_drop;
-  const Eigen::MatrixXd Hmm =
-      0.5 * (H.topLeftCorner(n_drop, n_drop) + H.topLeftCorner(n_drop, n_drop).transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es_m(Hmm);
-  const double max_m = std::max(es_m.eigenvalues().maxCoeff(), 0.0);
-  Eigen::VectorXd inv_s = es_m.eigenvalues();
-  for (int i = 0; i < inv_s.size(); ++i) {
-    inv_s[i] = inv_s[i] > rank_threshold * max_m && inv_s[i] > 0 ? 1.0 / inv_s[i] : 0.0;
-  }
-  const Eigen::MatrixXd Hmm_inv =
-      es_m.eigenvectors() * inv_s.asDiagonal() * es_m.eigenvectors().transpose();
-  const Eigen::MatrixXd Hkm = H.bottomLeftCorner(n_keep, n_drop);
   MarginalizationPrior prior;
-  prior.H = H.bottomRightCorner(n_keep, n_keep) - Hkm * Hmm_inv * Hkm.transpose();
-  prior.H = 0.5 * (prior.H + prior.H.transpose());
-  prior.g = g.tail(n_keep) - Hkm * Hmm_inv * g.head(n_drop);
-
+  schur_complement(sys.H, sys.g, n_drop, rank_threshold, &prior.H, &prior.g);
+  const int n_keep = static_cast<int>(prior.H.rows());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(prior.H);
-  const double max_k = std::max(es.eigenvalues().maxCoeff(), 0.0);
+  const double max_k = n_keep > 0 ? std::max(es.eigenvalues().maxCoeff(), 0.0) : 0.0;
   std::vector<int> kept_modes;
   for (int i = 0; i < n_keep; ++i) {
     if (es.eigenvalues()[i] > rank_threshold * max_k && es.eigenvalues()[i] > 0) {
@@ -218,8 +239,8 @@ MarginalizationPrior marginalize(const std::vector<Factor>& factors,
     prior.J.row(k) = std::sqrt(s) * v.transpose();
     prior.r0[k] = v.dot(prior.g) / std::sqrt(s);
   }
-  for (size_t i = drop.size(); i < order.size(); ++i) {
-    const ParameterBlock& b = info.at(order[i]);
+  for (size_t i = drop.size(); i < ordered.size(); ++i) {
+    const ParameterBlock& b = ordered[i];
     prior.blocks.push_back(b);
     prior.linearization.push_back(Eigen::Map<const Eigen::VectorXd>(b.data, b.ambient_size));
   }

@@ -1,1 +1,1 @@
-lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_factor_test.cpp)
+lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_factor_test.cpp sliding_window_test.cpp)

@@ -42,6 +42,22 @@ struct MarginalizationPrior {
   Factor make_factor() const;
 };
 
+/// The Gauss-Newton system ½δᵀHδ + gᵀδ of a set of factors over blocks in a given column order.
+struct LinearSystem {
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  std::vector<int> offsets;  ///< first column of each block of `order`
+};
+
+/// Linearizes `factors` (every block they read must be in `order`) at the current values.
+LinearSystem build_linear_system(const std::vector<const Factor*>& factors,
+                                 const std::vector<ParameterBlock>& order);
+
+/// Schur complement of the first `n_drop` columns: (H*, g*) on the rest. H_mm is
+/// pseudo-inverted through its eigen-decomposition (eigenvalues ≤ rank_threshold·max dropped).
+void schur_complement(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n_drop,
+                      double rank_threshold, Eigen::MatrixXd* H_star, Eigen::VectorXd* g_star);
+
 /// Marginalizes `drop` out of `factors`. `blocks` must describe every block that any factor
 /// reads. Factors that touch no dropped block are ignored (they stay in the problem). Blocks
 /// only connected to dropped ones through these factors become the kept blocks of the prior.

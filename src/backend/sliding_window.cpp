@@ -1,0 +1,163 @@
+#include "lpvimo/backend/sliding_window.hpp"
+
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
+#include "lpvimo/core/error.hpp"
+
+namespace lpvimo {
+
+NavState WindowState::nav_state() const {
+  NavState s;
+  s.t_ns = t_ns;
+  s.p_w_b = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+  s.q_w_b = Eigen::Quaterniond(pose[6], pose[3], pose[4], pose[5]).normalized();
+  s.v_w = Eigen::Vector3d(v_w.data());
+  s.b_a = Eigen::Vector3d(b_a.data());
+  s.b_g = Eigen::Vector3d(b_g.data());
+  return s;
+}
+
+void WindowState::set(const NavState& s) {
+  t_ns = s.t_ns;
+  const Eigen::Quaterniond q = s.q_w_b.normalized();
+  pose = {s.p_w_b.x(), s.p_w_b.y(), s.p_w_b.z(), q.x(), q.y(), q.z(), q.w()};
+  v_w = {s.v_w.x(), s.v_w.y(), s.v_w.z()};
+  b_a = {s.b_a.x(), s.b_a.y(), s.b_a.z()};
+  b_g = {s.b_g.x(), s.b_g.y(), s.b_g.z()};
+}
+
+SlidingWindow::SlidingWindow(Options options) : options_(options) {}
+
+WindowState& SlidingWindow::push(const NavState& initial) {
+  if (!initial.is_valid()) throw InputError("SlidingWindow::push: non-finite initial state");
+  if (!states_.empty() && initial.t_ns <= states_.back()->t_ns) {
+    throw InputError("SlidingWindow::push: state stamps must increase");
+  }
+  states_.push_back(std::make_unique<WindowState>());
+  states_.back()->set(initial);
+  return *states_.back();
+}
+
+std::vector<ParameterBlock> SlidingWindow::blocks_of(const WindowState& s) const {
+  auto& m = const_cast<WindowState&>(s);  // blocks are handed to Ceres as mutable pointers
+  return {{m.pose.data(), 7, &pose_manifold_},
+          {m.v_w.data(), 3, nullptr},
+          {m.b_a.data(), 3, nullptr},
+          {m.b_g.data(), 3, nullptr}};
+}
+
+std::vector<ParameterBlock> SlidingWindow::all_blocks() const {
+  std::vector<ParameterBlock> out;
+  for (const auto& s : states_) {
+    const auto b = blocks_of(*s);
+    out.insert(out.end(), b.begin(), b.end());
+  }
+  return out;
+}
+
+void SlidingWindow::add_factor(Factor factor) {
+  const auto blocks = all_blocks();
+  for (double* p : factor.blocks) {
+    const bool known = std::any_of(blocks.begin(), blocks.end(),
+                                   [p](const ParameterBlock& b) { return b.data == p; });
+    if (!known) throw Error("SlidingWindow::add_factor: block is not part of the window");
+  }
+  factors_.push_back(std::move(factor));
+}
+
+std::vector<Factor> SlidingWindow::factors_with_prior() const {
+  std::vector<Factor> all = factors_;
+  if (prior_ && prior_->J.rows() > 0) all.push_back(prior_->make_factor());
+  return all;
+}
+
+SolveReport SlidingWindow::optimize() {
+  SolveReport report;
+  if (states_.empty()) return report;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  for (const auto& b : all_blocks()) {
+    problem.AddParameterBlock(b.data, b.ambient_size);
+    if (b.manifold) problem.SetManifold(b.data, const_cast<ceres::Manifold*>(b.manifold));
+  }
+  // The prior's cost must outlive the solve: keep the factors alive here.
+  const std::vector<Factor> factors = factors_with_prior();
+  for (const auto& f : factors) problem.AddResidualBlock(f.cost.get(), f.loss.get(), f.blocks);
+
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = options_.max_iterations;
+  so.function_tolerance = options_.function_tolerance;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  report.usable = summary.IsSolutionUsable();
+  report.iterations = static_cast<int>(summary.iterations.size());
+  report.initial_cost = summary.initial_cost;
+  report.final_cost = summary.final_cost;
+  report.message = summary.message;
+  return report;
+}
+
+void SlidingWindow::marginalize_oldest() {
+  if (states_.empty()) return;
+  const WindowState& oldest = *states_.front();
+  std::vector<double*> drop;
+  for (const auto& b : blocks_of(oldest)) drop.push_back(b.data);
+  const auto touches_oldest = [&](const Factor& f) {
+    return std::any_of(f.blocks.begin(), f.blocks.end(), [&](double* p) {
+      return std::find(drop.begin(), drop.end(), p) != drop.end();
+    });
+  };
+  if (states_.size() > 1) {
+    prior_ = marginalize(factors_with_prior(), all_blocks(), drop, options_.rank_threshold);
+  } else {
+    prior_.reset();
+  }
+  factors_.erase(std::remove_if(factors_.begin(), factors_.end(), touches_oldest), factors_.end());
+  states_.pop_front();
+}
+
+Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
+  if (states_.empty()) throw Error("SlidingWindow::newest_covariance: empty window");
+  // Column order: every other state first, the newest last; Schur out the others.
+  std::vector<ParameterBlock> order;
+  for (std::size_t i = 0; i + 1 < states_.size(); ++i) {
+    const auto b = blocks_of(*states_[i]);
+    order.insert(order.end(), b.begin(), b.end());
+  }
+  const int n_drop = 15 * static_cast<int>(states_.size() - 1);
+  const auto newest_blocks = blocks_of(*states_.back());
+  order.insert(order.end(), newest_blocks.begin(), newest_blocks.end());
+  const std::vector<Factor> factors = factors_with_prior();
+  std::vector<const Factor*> ptrs;
+  for (const auto& f : factors) ptrs.push_back(&f);
+  const LinearSystem sys = build_linear_system(ptrs, order);
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+  schur_complement(sys.H, sys.g, n_drop, options_.rank_threshold, &H, &g);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
+  const double max_s = std::max(es.eigenvalues().maxCoeff(), 0.0);
+  // Directions without information (e.g. yaw without a heading source before any prior) get
+  // the variance of the weakest admissible eigenvalue instead of a misleading zero.
+  const double floor = std::max(options_.rank_threshold * max_s, 1e-300);
+  Eigen::VectorXd var = es.eigenvalues();
+  for (int i = 0; i < var.size(); ++i) var[i] = 1.0 / std::max(var[i], floor);
+  return es.eigenvectors() * var.asDiagonal() * es.eigenvectors().transpose();
+}
+
+void SlidingWindow::clear() {
+  states_.clear();
+  factors_.clear();
+  prior_.reset();
+}
+
+}  // namespace lpvimo
