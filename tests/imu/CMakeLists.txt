@@ -1,0 +1,1 @@
+lpvimo_add_test(lpvimo_imu_test SOURCES imu_simulator_test.cpp)
