@@ -1,1 +1,7 @@
-target_sources(lpvimo PRIVATE imu_sample.cpp imu_noise.cpp)
+target_sources(lpvimo PRIVATE imu_sample.cpp)
+target_sources(lpvimo PRIVATE imu_noise.cpp)
+target_sources(lpvimo PRIVATE preintegration.cpp)
+target_sources(lpvimo PRIVATE preintegration_reference.cpp)
+target_sources(lpvimo PRIVATE imu_factor.cpp)
+target_sources(lpvimo PRIVATE imu_propagation.cpp)
+target_sources(lpvimo PRIVATE static_init.cpp)

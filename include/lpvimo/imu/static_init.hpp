@@ -1,0 +1,54 @@
+// Static initialisation from a window of IMU samples at rest: gravity direction in b (whatever
+// the mounting), gyroscope bias, and a roll/pitch-only orientation (yaw 0, left to the heading
+// sources). Works with a 6-axis IMU. A non-static window is detected and reported, not used.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "lpvimo/core/nav_state.hpp"
+#include "lpvimo/imu/imu_sample.hpp"
+#include "lpvimo/io/config_reader.hpp"
+
+namespace lpvimo {
+
+/// Thresholds of the static test.
+struct StaticInitParams {
+  double gravity_mps2 = 9.81;            ///< expected |g| [m/s²]
+  double min_duration_s = 0.5;           ///< shortest usable window [s]
+  double max_acc_std_mps2 = 0.15;        ///< largest per-axis std of the specific force [m/s²]
+  double max_gyro_std_radps = 0.01;      ///< largest per-axis std of the angular rate [rad/s]
+  double max_gravity_error_mps2 = 0.3;   ///< largest | |mean acc| − g | [m/s²]
+
+  /// Keys: the member names above.
+  static StaticInitParams load(const ConfigReader& cfg);
+};
+
+/// Outcome of static_initialize(): the estimate and the statistics it rests on.
+struct StaticInitResult {
+  bool is_static = false;  ///< all checks passed
+  std::string report;      ///< one line per check: value, threshold, pass/fail
+  Eigen::Vector3d up_b = Eigen::Vector3d::UnitZ();      ///< unit "up" (−gravity) direction in b
+  Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  ///< mean angular rate [rad/s]
+  Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< R_w_b with R_w_b·up_b = z, yaw 0
+  Eigen::Vector3d acc_mean_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_std_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_std_radps = Eigen::Vector3d::Zero();
+  double duration_s = 0.0;
+  int n_samples = 0;
+
+  /// The initial state at `t_ns` (position, velocity, b_a zero; b_g = gyro_bias). Throws
+  /// InputError carrying the report when the window was not static.
+  NavState initial_state(TimeNs t_ns) const;
+};
+
+/// Estimates from `window` (sorted samples); never throws for motion (see is_static/report),
+/// InputError for fewer than 2 samples or non-finite values. The accelerometer bias is not
+/// separable from the tilt at rest and is left to the estimator (its effect on up_b is
+/// |b_a⊥|/g rad).
+StaticInitResult static_initialize(const std::vector<ImuSample>& window,
+                                   const StaticInitParams& params = {});
+
+}  // namespace lpvimo

@@ -1,0 +1,106 @@
+#include "lpvimo/imu/static_init.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
+
+namespace lpvimo {
+namespace {
+std::string check_line(const char* what, double value, const char* op, double limit, bool ok) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "%s = %.4g (%s %.4g): %s\n", what, value, op, limit,
+                ok ? "ok" : "FAIL");
+  return buf;
+}
+}  // namespace
+
+StaticInitParams StaticInitParams::load(const ConfigReader& cfg) {
+  StaticInitParams p;
+  cfg.get("gravity_mps2", p.gravity_mps2);
+  cfg.get("min_duration_s", p.min_duration_s);
+  cfg.get("max_acc_std_mps2", p.max_acc_std_mps2);
+  cfg.get("max_gyro_std_radps", p.max_gyro_std_radps);
+  cfg.get("max_gravity_error_mps2", p.max_gravity_error_mps2);
+  for (const char* key : {"gravity_mps2", "min_duration_s", "max_acc_std_mps2",
+                          "max_gyro_std_radps", "max_gravity_error_mps2"}) {
+    double v = 0.0;
+    cfg.get(key, v);
+    if (cfg.has(key) && !(std::isfinite(v) && v > 0.0)) {
+      throw ConfigError(cfg.where(key) + ": must be finite and > 0");
+    }
+  }
+  return p;
+}
+
+StaticInitResult static_initialize(const std::vector<ImuSample>& window,
+                                   const StaticInitParams& params) {
+  if (window.size() < 2) {
+    throw InputError("static_initialize: need at least 2 IMU samples, got " +
+                     std::to_string(window.size()));
+  }
+  StaticInitResult r;
+  r.n_samples = static_cast<int>(window.size());
+  r.duration_s = ns_to_s(window.back().t_ns - window.front().t_ns);
+  Eigen::Vector3d acc_sum = Eigen::Vector3d::Zero(), gyro_sum = Eigen::Vector3d::Zero();
+  for (const ImuSample& s : window) {
+    if (!s.acc_mps2.allFinite() || !s.gyro_radps.allFinite()) {
+      throw InputError("static_initialize: non-finite IMU sample at " + std::to_string(s.t_ns) +
+                       " ns");
+    }
+    acc_sum += s.acc_mps2;
+    gyro_sum += s.gyro_radps;
+  }
+  const double n = static_cast<double>(window.size());
+  r.acc_mean_mps2 = acc_sum / n;
+  r.gyro_bias = gyro_sum / n;
+  Eigen::Vector3d acc_var = Eigen::Vector3d::Zero(), gyro_var = Eigen::Vector3d::Zero();
+  for (const ImuSample& s : window) {
+    acc_var += (s.acc_mps2 - r.acc_mean_mps2).cwiseAbs2();
+    gyro_var += (s.gyro_radps - r.gyro_bias).cwiseAbs2();
+  }
+  r.acc_std_mps2 = (acc_var / (n - 1.0)).cwiseSqrt();
+  r.gyro_std_radps = (gyro_var / (n - 1.0)).cwiseSqrt();
+
+  const double g_err = std::abs(r.acc_mean_mps2.norm() - params.gravity_mps2);
+  const bool ok_dur = r.duration_s >= params.min_duration_s;
+  const bool ok_acc = r.acc_std_mps2.maxCoeff() <= params.max_acc_std_mps2;
+  const bool ok_gyro = r.gyro_std_radps.maxCoeff() <= params.max_gyro_std_radps;
+  const bool ok_g = g_err <= params.max_gravity_error_mps2;
+  r.is_static = ok_dur && ok_acc && ok_gyro && ok_g;
+  r.report = "static init over " + std::to_string(r.n_samples) + " samples [" +
+             std::to_string(window.front().t_ns) + ", " + std::to_string(window.back().t_ns) +
+             "] ns: " + (r.is_static ? "static" : "NOT static") + "\n";
+  r.report += check_line("  duration_s", r.duration_s, ">=", params.min_duration_s, ok_dur);
+  r.report += check_line("  max acc std [m/s^2]", r.acc_std_mps2.maxCoeff(), "<=",
+                         params.max_acc_std_mps2, ok_acc);
+  r.report += check_line("  max gyro std [rad/s]", r.gyro_std_radps.maxCoeff(), "<=",
+                         params.max_gyro_std_radps, ok_gyro);
+  r.report += check_line("  | |mean acc| - g | [m/s^2]", g_err, "<=",
+                         params.max_gravity_error_mps2, ok_g);
+
+  // At rest the specific force is −g expressed in b: up_b = mean acc / |mean acc|. The
+  // orientation is the smallest rotation taking up_b to z, with its yaw then removed.
+  if (r.acc_mean_mps2.norm() > 1e-9) {
+    r.up_b = r.acc_mean_mps2.normalized();
+    const Eigen::Matrix3d R =
+        Eigen::Quaterniond::FromTwoVectors(r.up_b, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R_yaw0 =
+        Eigen::AngleAxisd(-yaw_of(R), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+    r.q_w_b = Eigen::Quaterniond(R_yaw0).normalized();
+  }
+  return r;
+}
+
+NavState StaticInitResult::initial_state(TimeNs t_ns) const {
+  if (!is_static) throw InputError("static initialisation requested on a moving start:\n" + report);
+  NavState s;
+  s.t_ns = t_ns;
+  s.q_w_b = q_w_b;
+  s.b_g = gyro_bias;
+  return s;
+}
+
+}  // namespace lpvimo
