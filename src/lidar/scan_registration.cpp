@@ -1,0 +1,280 @@
+#include "lpvimo/lidar/scan_registration.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "config_check.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/lidar/registration_residuals.hpp"
+
+namespace lpvimo {
+
+RegistrationConfig RegistrationConfig::load(const ConfigReader& reader) {
+  RegistrationConfig c;
+  reader.get("max_iterations", c.max_iterations);
+  reader.get("knn", c.knn);
+  reader.get("coarse_neighbor_distance_m", c.coarse_neighbor_distance_m);
+  reader.get("neighbor_distance_m", c.neighbor_distance_m);
+  reader.get("gate_shrink", c.gate_shrink);
+  reader.get("plane_thickness_m", c.plane_thickness_m);
+  reader.get("line_eigen_ratio", c.line_eigen_ratio);
+  reader.get("robust_scale_m", c.robust_scale_m);
+  reader.get("point_noise_m", c.point_noise_m);
+  reader.get("inlier_threshold_m", c.inlier_threshold_m);
+  int min_correspondences = static_cast<int>(c.min_correspondences);
+  reader.get("min_correspondences", min_correspondences);
+  if (min_correspondences < 6) {
+    throw ConfigError(reader.where("min_correspondences") + " must be >= 6");
+  }
+  c.min_correspondences = static_cast<std::size_t>(min_correspondences);
+  reader.get("min_inlier_ratio", c.min_inlier_ratio);
+  reader.get("max_step_translation_m", c.max_step_translation_m);
+  reader.get("max_step_rotation_rad", c.max_step_rotation_rad);
+  reader.get("converged_translation_m", c.converged_translation_m);
+  reader.get("converged_rotation_rad", c.converged_rotation_rad);
+  if (reader.has("degeneracy")) c.degeneracy = DegeneracyConfig::load(reader.section("degeneracy"));
+  detail::validate_loaded(reader, c);
+  return c;
+}
+
+void RegistrationConfig::validate() const {
+  if (max_iterations < 1) throw ConfigError("max_iterations must be >= 1");
+  if (knn < 3) throw ConfigError("knn must be >= 3 (a plane needs three points)");
+  if (!(neighbor_distance_m > 0.0) || !(coarse_neighbor_distance_m >= neighbor_distance_m)) {
+    throw ConfigError("need 0 < neighbor_distance_m <= coarse_neighbor_distance_m");
+  }
+  if (!(gate_shrink > 0.0 && gate_shrink <= 1.0)) throw ConfigError("gate_shrink must be in (0, 1]");
+  if (!(plane_thickness_m > 0.0) || !(line_eigen_ratio > 1.0) || !(robust_scale_m > 0.0) ||
+      !(point_noise_m > 0.0) || !(inlier_threshold_m > 0.0)) {
+    throw ConfigError(
+        "plane_thickness_m, robust_scale_m, point_noise_m, inlier_threshold_m must be > 0 and "
+        "line_eigen_ratio > 1");
+  }
+  if (!(min_inlier_ratio >= 0.0 && min_inlier_ratio <= 1.0)) {
+    throw ConfigError("min_inlier_ratio must be in [0, 1]");
+  }
+  if (!(max_step_translation_m > 0.0) || !(max_step_rotation_rad > 0.0)) {
+    throw ConfigError("max_step_translation_m and max_step_rotation_rad must be > 0");
+  }
+  degeneracy.validate();
+}
+
+const char* to_string(RegistrationStatus status) {
+  switch (status) {
+    case RegistrationStatus::kOk:
+      return "ok";
+    case RegistrationStatus::kEmptyMap:
+      return "empty local map";
+    case RegistrationStatus::kTooFewCorrespondences:
+      return "too few correspondences";
+    case RegistrationStatus::kLowInlierRatio:
+      return "low inlier ratio";
+  }
+  return "unknown";
+}
+
+namespace {
+
+struct Correspondences {
+  std::vector<PointToPlaneResidual> planes;
+  std::vector<PointToLineResidual> lines;
+  std::size_t size() const { return planes.size() + lines.size(); }
+};
+
+// Centroid and covariance eigen-decomposition of the neighbours (eigenvalues ascending).
+struct NeighbourShape {
+  Eigen::Vector3d centroid;
+  Eigen::Vector3d eigenvalues;
+  Eigen::Matrix3d eigenvectors;
+};
+
+NeighbourShape shape_of(const PointCloud3f& map, const std::vector<int>& idx) {
+  NeighbourShape s;
+  s.centroid.setZero();
+  for (int i : idx) s.centroid += map[i].cast<double>();
+  s.centroid /= static_cast<double>(idx.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d d = map[i].cast<double>() - s.centroid;
+    C += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(C / static_cast<double>(idx.size()));
+  s.eigenvalues = eig.eigenvalues();
+  s.eigenvectors = eig.eigenvectors();
+  return s;
+}
+
+class Matcher {
+ public:
+  Matcher(const LocalMap& map, const RegistrationConfig& config) : map_(map), cfg_(config) {}
+
+  // Correspondences of every feature at pose T_m_l with neighbour gate `gate_m`.
+  void match(const ScanFeatures& features, const SE3& T_m_l, double gate_m, Correspondences& out) {
+    out.planes.clear();
+    out.lines.clear();
+    const Eigen::Matrix3f R = T_m_l.rotation().cast<float>();
+    const Eigen::Vector3f t = T_m_l.translation().cast<float>();
+    const float gate2 = static_cast<float>(gate_m * gate_m);
+    for (const Eigen::Vector3f& p : features.planes) {
+      if (!neighbours(map_.plane_tree(), R * p + t, gate2)) continue;
+      const NeighbourShape s = shape_of(map_.planes_m(), idx_);
+      const Eigen::Vector3d n = s.eigenvectors.col(0);
+      const double d = -n.dot(s.centroid);
+      bool flat = true;
+      for (int i : idx_) flat = flat && std::abs(n.dot(map_.planes_m()[i].cast<double>()) + d) <=
+                                            cfg_.plane_thickness_m;
+      if (flat) out.planes.push_back({p.cast<double>(), n, d});
+    }
+    for (const Eigen::Vector3f& p : features.edges) {
+      if (!neighbours(map_.edge_tree(), R * p + t, gate2)) continue;
+      const NeighbourShape s = shape_of(map_.edges_m(), idx_);
+      if (s.eigenvalues[2] > cfg_.line_eigen_ratio * s.eigenvalues[1]) {
+        out.lines.push_back({p.cast<double>(), s.centroid, s.eigenvectors.col(2)});
+      }
+    }
+  }
+
+ private:
+  bool neighbours(const PointKdTree& tree, const Eigen::Vector3f& q, float gate2) {
+    tree.knn(q, cfg_.knn, idx_, sq_dist_);
+    return static_cast<int>(idx_.size()) == cfg_.knn && sq_dist_.back() <= gate2;
+  }
+
+  const LocalMap& map_;
+  const RegistrationConfig& cfg_;
+  std::vector<int> idx_;
+  std::vector<float> sq_dist_;
+};
+
+// Normal equations of the robustified problem at one pose.
+struct NormalEquations {
+  Matrix6d H = Matrix6d::Zero();  // Σ wᵢ·Jᵢᵀ·Jᵢ (unit noise)
+  Vector6d g = Vector6d::Zero();  // Σ wᵢ·Jᵢᵀ·rᵢ
+  double weight_sum = 0.0;
+  double weighted_range2 = 0.0;   // Σ wᵢ·|pᵢ|², for the degeneracy length scale
+  std::size_t inliers = 0;
+  double plane_inlier_sq_sum = 0.0;
+  std::size_t plane_inliers = 0;
+};
+
+// Cauchy weight w = 1 / (1 + (r/c)²): IRLS form of ρ(s) = c²·log(1 + s/c²).
+double cauchy_weight(double r, double c) { return 1.0 / (1.0 + (r * r) / (c * c)); }
+
+NormalEquations linearize(const Correspondences& corr, const SE3& T_m_l, double robust_scale_m,
+                          double inlier_threshold_m) {
+  NormalEquations ne;
+  Eigen::Matrix<double, 1, 6> Jp;
+  for (const PointToPlaneResidual& res : corr.planes) {
+    const double r = res.evaluate(T_m_l, &Jp);
+    const double w = cauchy_weight(r, robust_scale_m);
+    ne.H.noalias() += w * Jp.transpose() * Jp;
+    ne.g.noalias() += w * Jp.transpose() * r;
+    ne.weight_sum += w;
+    ne.weighted_range2 += w * res.p_l.squaredNorm();
+    if (std::abs(r) < inlier_threshold_m) {
+      ++ne.inliers;
+      ++ne.plane_inliers;
+      ne.plane_inlier_sq_sum += r * r;
+    }
+  }
+  Eigen::Matrix<double, 3, 6> Jl;
+  for (const PointToLineResidual& res : corr.lines) {
+    const Eigen::Vector3d r = res.evaluate(T_m_l, &Jl);
+    const double w = cauchy_weight(r.norm(), robust_scale_m);
+    ne.H.noalias() += w * Jl.transpose() * Jl;
+    ne.g.noalias() += w * Jl.transpose() * r;
+    ne.weight_sum += w;
+    ne.weighted_range2 += w * res.p_l.squaredNorm();
+    if (r.norm() < inlier_threshold_m) ++ne.inliers;
+  }
+  return ne;
+}
+
+DegeneracyAnalysis analyze(const NormalEquations& ne, const DegeneracyConfig& config) {
+  const double length_scale_m = std::sqrt(ne.weighted_range2 / std::max(ne.weight_sum, 1e-12));
+  return analyze_degeneracy(ne.H, ne.weight_sum, length_scale_m, config);
+}
+
+// Gauss-Newton step with a tiny Levenberg damping (keeps H invertible in degenerate scenes; the
+// degenerate components are then removed by solution remapping) and a per-iteration clamp.
+Vector6d solve_step(const NormalEquations& ne, const DegeneracyAnalysis& deg,
+                    const RegistrationConfig& cfg) {
+  Matrix6d A = ne.H;
+  A.diagonal() += Vector6d::Constant(1e-9 * std::max(ne.H.trace(), 1e-9));
+  Vector6d delta = deg.projector * A.ldlt().solve(-ne.g);
+  const double dp = delta.head<3>().norm(), dth = delta.tail<3>().norm();
+  const double scale = std::min({1.0, cfg.max_step_translation_m / std::max(dp, 1e-12),
+                                 cfg.max_step_rotation_rad / std::max(dth, 1e-12)});
+  return delta * scale;
+}
+
+SE3 boxplus(const SE3& T, const Vector6d& delta) {
+  return SE3(T.quaternion() * quat_exp(delta.tail<3>()), T.translation() + delta.head<3>());
+}
+
+}  // namespace
+
+RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& map,
+                                 const SE3& T_m_l_guess, const RegistrationConfig& config) {
+  RegistrationResult result;
+  result.T_m_l = T_m_l_guess;
+  if (map.planes_m().empty() && map.edges_m().empty()) {
+    result.status = RegistrationStatus::kEmptyMap;
+    result.message = "the local map holds no points";
+    return result;
+  }
+  Matcher matcher(map, config);
+  Correspondences corr;
+  SE3 T = T_m_l_guess;
+  double gate_m = config.coarse_neighbor_distance_m;
+  for (int iter = 0; iter < config.max_iterations; ++iter) {
+    matcher.match(features, T, gate_m, corr);
+    if (corr.size() < config.min_correspondences) {
+      result.status = RegistrationStatus::kTooFewCorrespondences;
+      result.message = std::to_string(corr.size()) + " correspondences at iteration " +
+                       std::to_string(iter) + ", need " +
+                       std::to_string(config.min_correspondences);
+      result.iterations = iter;
+      return result;
+    }
+    // The robust scale follows the gate: wide while the matches are coarse, tight at the end.
+    const double robust_m = config.robust_scale_m * gate_m / config.neighbor_distance_m;
+    const NormalEquations ne = linearize(corr, T, robust_m, config.inlier_threshold_m);
+    const Vector6d delta = solve_step(ne, analyze(ne, config.degeneracy), config);
+    T = boxplus(T, delta);
+    result.iterations = iter + 1;
+    const bool fine = gate_m <= config.neighbor_distance_m;
+    gate_m = std::max(config.neighbor_distance_m, gate_m * config.gate_shrink);
+    if (fine && delta.head<3>().norm() < config.converged_translation_m &&
+        delta.tail<3>().norm() < config.converged_rotation_rad) {
+      result.converged = true;
+      break;
+    }
+  }
+  // The final Hessian from the last correspondences, evaluated at the final pose.
+  const NormalEquations ne = linearize(corr, T, config.robust_scale_m, config.inlier_threshold_m);
+  result.T_m_l = T;
+  result.plane_correspondences = corr.planes.size();
+  result.edge_correspondences = corr.lines.size();
+  result.inliers = ne.inliers;
+  result.fitness_rms_m =
+      ne.plane_inliers > 0 ? std::sqrt(ne.plane_inlier_sq_sum / ne.plane_inliers) : 0.0;
+  result.degeneracy = analyze(ne, config.degeneracy);
+  const double inv_var = 1.0 / (config.point_noise_m * config.point_noise_m);
+  result.information_unreduced = ne.H * inv_var;
+  result.information = reduce_information(result.information_unreduced, result.degeneracy);
+  const std::size_t num_features = features.planes.size() + features.edges.size();
+  if (static_cast<double>(ne.inliers) < config.min_inlier_ratio * num_features) {
+    result.status = RegistrationStatus::kLowInlierRatio;
+    result.message = std::to_string(ne.inliers) + " inliers of " + std::to_string(num_features) +
+                     " features";
+    return result;
+  }
+  result.status = RegistrationStatus::kOk;
+  return result;
+}
+
+}  // namespace lpvimo

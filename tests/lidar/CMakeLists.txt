@@ -1,0 +1,1 @@
+lpvimo_add_test(lpvimo_lidar_test SOURCES real_scan_test.cpp)
