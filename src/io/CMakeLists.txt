@@ -1,1 +1,8 @@
 target_sources(lpvimo PRIVATE config_reader.cpp)
+target_sources(lpvimo PRIVATE csv_table.cpp)
+target_sources(lpvimo PRIVATE pcd_io.cpp)
+target_sources(lpvimo PRIVATE image_io.cpp)
+target_sources(lpvimo PRIVATE dataset_calib.cpp)
+target_sources(lpvimo PRIVATE dataset_reader.cpp)
+target_sources(lpvimo PRIVATE dataset_writer.cpp)
+target_link_libraries(lpvimo PRIVATE ${OpenCV_LIBS})

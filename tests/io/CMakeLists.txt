@@ -1,1 +1,2 @@
 lpvimo_add_test(lpvimo_io_test SOURCES config_reader_test.cpp)
+lpvimo_add_test(lpvimo_dataset_test SOURCES dataset_test.cpp)

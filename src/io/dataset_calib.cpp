@@ -1,0 +1,237 @@
+#include "lpvimo/io/dataset_calib.hpp"
+
+#include <iomanip>
+#include <sstream>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/config_reader.hpp"
+
+namespace lpvimo {
+
+namespace {
+// A 4×4 extrinsic as 16 numbers (flat or 4 rows) or as EuRoC's {cols, rows, data} mapping.
+SE3 read_transform(const ConfigReader& s, const std::string& key) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  try {
+    s.get(key, m);
+  } catch (const ConfigError&) {
+    const ConfigReader sec = s.section(key);
+    std::vector<double> data;
+    int rows = 4, cols = 4;
+    sec.get("rows", rows);
+    sec.get("cols", cols);
+    sec.require("data", data);
+    if (rows != 4 || cols != 4 || data.size() != 16) {
+      throw ConfigError(s.where(key) + ": expected a 4×4 matrix (16 numbers)");
+    }
+    for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
+  }
+  return SE3::from_matrix(m);
+}
+
+SensorCalib read_base(const ConfigReader& s) {
+  SensorCalib c;
+  for (const char* key : {"T_B_S", "T_BS"}) {
+    if (s.has(key)) c.T_b_s = read_transform(s, key);
+  }
+  s.get("time_offset_s", c.time_offset_s);
+  s.get("rate_hz", c.rate_hz);
+  return c;
+}
+
+void write_base(std::ostream& o, const std::string& name, const std::string& type,
+                const SensorCalib& c) {
+  const Eigen::Matrix4d m = c.T_b_s.matrix();
+  o << "  " << name << ":\n    type: " << type << "\n    T_B_S:\n";
+  for (int r = 0; r < 4; ++r) {
+    o << "      - [" << m(r, 0) << ", " << m(r, 1) << ", " << m(r, 2) << ", " << m(r, 3) << "]\n";
+  }
+  o << "    time_offset_s: " << c.time_offset_s << "\n    rate_hz: " << c.rate_hz << "\n";
+}
+
+void write_vec(std::ostream& o, const std::string& key, const double* v, int n) {
+  o << "    " << key << ": [";
+  for (int i = 0; i < n; ++i) o << (i ? ", " : "") << v[i];
+  o << "]\n";
+}
+}  // namespace
+
+DatasetCalib DatasetCalib::load(const ConfigReader& root) {
+  DatasetCalib c;
+  c.format.clear();
+  root.get("format", c.format);
+  root.get("gravity", c.gravity_mps2);
+  root.get("notes", c.notes);
+  const bool strict = c.format == "lpvimo-dataset-1";
+  if (!c.format.empty() && !strict) {
+    throw ConfigError(root.where("format") + ": unknown format '" + c.format + "'");
+  }
+  if (!root.has("sensors")) {
+    if (strict) throw ConfigError(root.where("sensors") + ": missing");
+    return c;
+  }
+  const ConfigReader sensors = root.section("sensors");
+  std::string type;
+  if (sensors.has("imu0")) {
+    const ConfigReader s = sensors.section("imu0");
+    s.get("type", type);
+    ImuCalib i;
+    i.base = read_base(s);
+    s.get("gyroscope_noise_density", i.gyroscope_noise_density);
+    s.get("gyroscope_random_walk", i.gyroscope_random_walk);
+    s.get("accelerometer_noise_density", i.accelerometer_noise_density);
+    s.get("accelerometer_random_walk", i.accelerometer_random_walk);
+    c.imu = i;
+  }
+  if (sensors.has("cam0")) {
+    const ConfigReader s = sensors.section("cam0");
+    s.get("type", type);
+    CameraCalib k;
+    k.base = read_base(s);
+    std::vector<double> v;
+    s.get("resolution", v);
+    if (v.size() == 2) {
+      k.width = static_cast<int>(v[0]);
+      k.height = static_cast<int>(v[1]);
+    }
+    v.clear();
+    s.get("intrinsics", v);
+    if (v.size() == 4) std::copy(v.begin(), v.end(), k.intrinsics.begin());
+    s.get("distortion_model", k.distortion_model);
+    s.get("distortion_coefficients", k.distortion);
+    s.get("polarization_mosaic", k.polarization_mosaic);
+    v.clear();
+    s.get("polarizer_pattern_deg", v);
+    if (!v.empty() && v.size() != 4)
+      throw ConfigError(s.where("polarizer_pattern_deg") + ": 4 angles expected");
+    if (v.size() == 4) std::copy(v.begin(), v.end(), k.polarizer_pattern_deg.begin());
+    s.get("exposure_s", k.exposure_s);
+    c.cam = k;
+  }
+  if (sensors.has("lidar0")) {
+    const ConfigReader s = sensors.section("lidar0");
+    s.get("type", type);
+    LidarCalib l;
+    l.base = read_base(s);
+    s.get("rings", l.rings);
+    s.get("min_elevation_deg", l.min_elevation_deg);
+    s.get("max_elevation_deg", l.max_elevation_deg);
+    s.get("azimuth_step_deg", l.azimuth_step_deg);
+    s.get("range_noise_m", l.range_noise_m);
+    s.get("max_range_m", l.max_range_m);
+    c.lidar = l;
+  }
+  if (sensors.has("mag0")) {
+    const ConfigReader s = sensors.section("mag0");
+    s.get("type", type);
+    MagCalib m;
+    m.base = read_base(s);
+    s.get("hard_iron_uT", m.hard_iron_uT);
+    std::vector<double> v;
+    s.get("soft_iron", v);
+    if (!v.empty() && v.size() != 9)
+      throw ConfigError(s.where("soft_iron") + ": 9 numbers expected");
+    for (std::size_t i = 0; i < v.size(); ++i)
+      m.soft_iron(static_cast<int>(i / 3), static_cast<int>(i % 3)) = v[i];
+    s.get("noise_uT", m.noise_uT);
+    s.get("field_uT", m.field_uT);
+    s.get("declination_deg", m.declination_deg);
+    s.get("inclination_deg", m.inclination_deg);
+    c.mag = m;
+  }
+  if (sensors.has("flow0")) {
+    const ConfigReader s = sensors.section("flow0");
+    s.get("type", type);
+    FlowCalib f;
+    f.base = read_base(s);
+    std::string meas;
+    s.get("measurement", meas);
+    if (!meas.empty() && meas != "angular" && meas != "velocity_height") {
+      throw ConfigError(s.where("measurement") + ": 'angular' or 'velocity_height' expected");
+    }
+    f.angular = meas == "angular";
+    s.get("velocity_noise_mps", f.velocity_noise_mps);
+    s.get("height_noise_m", f.height_noise_m);
+    s.get("min_quality", f.min_quality);
+    c.flow = f;
+  }
+  if (sensors.has("range0")) {
+    const ConfigReader s = sensors.section("range0");
+    s.get("type", type);
+    RangeCalib r;
+    r.base = read_base(s);
+    for (const char* key : {"direction_S", "direction_s"}) s.get(key, r.direction_s);
+    s.get("noise_m", r.noise_m);
+    c.range = r;
+  }
+  if (sensors.has("state_groundtruth_estimate0")) {
+    const ConfigReader s = sensors.section("state_groundtruth_estimate0");
+    s.get("type", type);
+    c.ground_truth = read_base(s);
+  }
+  if (strict) root.check_no_unknown_keys();
+  return c;
+}
+
+std::string DatasetCalib::to_yaml() const {
+  std::ostringstream o;
+  o << std::setprecision(12);
+  o << "# lpvimo dataset calibration (docs/dataset-format.md). T_B_S maps sensor points into the\n"
+       "# body (IMU) frame, row-major 4x4; t_imu = t_sensor + time_offset_s.\n";
+  o << "format: lpvimo-dataset-1\ngravity: " << gravity_mps2 << "\n";
+  if (!notes.empty()) o << "notes: \"" << notes << "\"\n";
+  o << "sensors:\n";
+  if (imu) {
+    write_base(o, "imu0", "imu", imu->base);
+    o << "    gyroscope_noise_density: " << imu->gyroscope_noise_density
+      << "  # rad/s/sqrt(Hz)\n    gyroscope_random_walk: " << imu->gyroscope_random_walk
+      << "  # rad/s^2/sqrt(Hz)\n    accelerometer_noise_density: "
+      << imu->accelerometer_noise_density
+      << "  # m/s^2/sqrt(Hz)\n    accelerometer_random_walk: " << imu->accelerometer_random_walk
+      << "  # m/s^3/sqrt(Hz)\n";
+  }
+  if (cam) {
+    write_base(o, "cam0", "camera", cam->base);
+    o << "    resolution: [" << cam->width << ", " << cam->height << "]\n";
+    write_vec(o, "intrinsics", cam->intrinsics.data(), 4);
+    o << "    distortion_model: " << cam->distortion_model << "\n";
+    write_vec(o, "distortion_coefficients", cam->distortion.data(),
+              static_cast<int>(cam->distortion.size()));
+    o << "    polarization_mosaic: " << (cam->polarization_mosaic ? "true" : "false") << "\n";
+    write_vec(o, "polarizer_pattern_deg", cam->polarizer_pattern_deg.data(), 4);
+    o << "    exposure_s: " << cam->exposure_s << "\n";
+  }
+  if (lidar) {
+    write_base(o, "lidar0", "lidar", lidar->base);
+    o << "    rings: " << lidar->rings << "\n    min_elevation_deg: " << lidar->min_elevation_deg
+      << "\n    max_elevation_deg: " << lidar->max_elevation_deg
+      << "\n    azimuth_step_deg: " << lidar->azimuth_step_deg
+      << "\n    range_noise_m: " << lidar->range_noise_m
+      << "\n    max_range_m: " << lidar->max_range_m << "\n";
+  }
+  if (mag) {
+    write_base(o, "mag0", "magnetometer", mag->base);
+    write_vec(o, "hard_iron_uT", mag->hard_iron_uT.data(), 3);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> S = mag->soft_iron;
+    write_vec(o, "soft_iron", S.data(), 9);
+    o << "    noise_uT: " << mag->noise_uT << "\n    field_uT: " << mag->field_uT
+      << "\n    declination_deg: " << mag->declination_deg
+      << "\n    inclination_deg: " << mag->inclination_deg << "\n";
+  }
+  if (flow) {
+    write_base(o, "flow0", "optical_flow", flow->base);
+    o << "    measurement: " << (flow->angular ? "angular" : "velocity_height")
+      << "\n    velocity_noise_mps: " << flow->velocity_noise_mps
+      << "\n    height_noise_m: " << flow->height_noise_m
+      << "\n    min_quality: " << flow->min_quality << "\n";
+  }
+  if (range) {
+    write_base(o, "range0", "range", range->base);
+    write_vec(o, "direction_S", range->direction_s.data(), 3);
+    o << "    noise_m: " << range->noise_m << "\n";
+  }
+  if (ground_truth) write_base(o, "state_groundtruth_estimate0", "ground_truth", *ground_truth);
+  return o.str();
+}
+
+}  // namespace lpvimo

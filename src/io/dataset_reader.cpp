@@ -1,0 +1,230 @@
+#include "lpvimo/io/dataset_reader.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/config_reader.hpp"
+#include "lpvimo/io/csv_table.hpp"
+#include "lpvimo/io/image_io.hpp"
+#include "lpvimo/io/pcd_io.hpp"
+
+namespace lpvimo {
+
+namespace fs = std::filesystem;
+
+namespace {
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Fills `calib` from EuRoC per-sensor sensor.yaml files (only those present).
+void load_euroc_calib(const fs::path& root, DatasetCalib& calib) {
+  std::ostringstream yaml;
+  yaml << "sensors:\n";
+  for (const char* sensor : {"imu0", "cam0", "state_groundtruth_estimate0"}) {
+    const fs::path p = root / sensor / "sensor.yaml";
+    if (!fs::exists(p)) continue;
+    std::ifstream in(p);
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::string body = text.str();
+    // EuRoC's sensor.yaml starts with OpenCV's "%YAML:1.0", which is not a YAML 1.2 directive.
+    if (starts_with(body, "%YAML:")) body = body.substr(std::min(body.find('\n'), body.size()));
+    // Indent the sensor file under "sensors: <name>:".
+    yaml << "  " << sensor << ":\n";
+    std::istringstream lines(body);
+    std::string line;
+    while (std::getline(lines, line)) yaml << "    " << line << "\n";
+  }
+  calib =
+      DatasetCalib::load(ConfigReader::from_string(yaml.str(), (root / "*/sensor.yaml").string()));
+}
+
+std::vector<ImuSample> read_imu(const fs::path& file) {
+  const CsvTable t = CsvTable::read(file.string());
+  t.require_cols({7});
+  t.require_increasing_stamps();
+  std::vector<ImuSample> out(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    out[r].t_ns = t.stamp(r);
+    for (int i = 0; i < 3; ++i) {
+      out[r].gyro_radps[i] = t.number(r, 1 + i);
+      out[r].acc_mps2[i] = t.number(r, 4 + i);
+    }
+  }
+  return out;
+}
+
+std::vector<GroundTruthSample> read_ground_truth(const fs::path& file) {
+  const CsvTable t = CsvTable::read(file.string());
+  t.require_cols({8, 17});
+  t.require_increasing_stamps();
+  std::vector<GroundTruthSample> out(t.rows());
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    NavState& s = out[r].state;
+    s.t_ns = t.stamp(r);
+    s.p_w_b = Eigen::Vector3d(t.number(r, 1), t.number(r, 2), t.number(r, 3));
+    Eigen::Quaterniond q(t.number(r, 4), t.number(r, 5), t.number(r, 6), t.number(r, 7));
+    if (std::abs(q.norm() - 1.0) > 1e-2) {
+      throw InputError(t.where(r) + ": quaternion norm " + std::to_string(q.norm()) + " is not 1");
+    }
+    s.q_w_b = q.normalized();
+    out[r].has_velocity_biases = t.cols() == 17;
+    if (t.cols() == 17) {
+      for (int i = 0; i < 3; ++i) {
+        s.v_w[i] = t.number(r, 8 + i);
+        s.b_g[i] = t.number(r, 11 + i);  // EuRoC order: gyro bias, then accelerometer bias
+        s.b_a[i] = t.number(r, 14 + i);
+      }
+    }
+  }
+  return out;
+}
+
+// A file list folder (lidar0/, cam0/): data.csv with "timestamp, filename", files in data/.
+void read_file_list(const fs::path& dir, std::vector<TimeNs>& stamps,
+                    std::vector<std::string>& files) {
+  const CsvTable t = CsvTable::read((dir / "data.csv").string());
+  t.require_cols({2});
+  t.require_increasing_stamps();
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    stamps.push_back(t.stamp(r));
+    files.push_back((dir / "data" / t.text(r, 1)).string());
+  }
+}
+}  // namespace
+
+DatasetReader::DatasetReader(const std::string& root) {
+  fs::path base(root);
+  if (!fs::is_directory(base)) throw InputError(root + ": dataset folder does not exist");
+  fs::path sensors = fs::is_directory(base / "mav0") ? base / "mav0" : base;
+  sensor_root_ = sensors.string();
+
+  if (fs::exists(sensors / "calib.yaml")) {
+    calib_ = DatasetCalib::load(ConfigReader::from_file((sensors / "calib.yaml").string()));
+  } else if (fs::exists(base / "calib.yaml")) {
+    calib_ = DatasetCalib::load(ConfigReader::from_file((base / "calib.yaml").string()));
+  } else {
+    load_euroc_calib(sensors, calib_);
+  }
+
+  if (fs::exists(sensors / "imu0/data.csv")) imu_ = read_imu(sensors / "imu0/data.csv");
+  const fs::path gt = sensors / "state_groundtruth_estimate0/data.csv";
+  if (fs::exists(gt)) ground_truth_ = read_ground_truth(gt);
+
+  if (fs::exists(sensors / "mag0/data.csv")) {
+    const CsvTable t = CsvTable::read((sensors / "mag0/data.csv").string());
+    t.require_cols({4});
+    t.require_increasing_stamps();
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      mag_.push_back({t.stamp(r), Eigen::Vector3d(t.number(r, 1), t.number(r, 2), t.number(r, 3))});
+    }
+  }
+  if (fs::exists(sensors / "flow0/data.csv")) {
+    const CsvTable t = CsvTable::read((sensors / "flow0/data.csv").string());
+    t.require_cols({4, 5});
+    t.require_increasing_stamps();
+    const bool angular = t.cols() == 4;
+    if (angular != starts_with(t.header()[1], "flow_x")) {
+      throw InputError(t.source() + ": header '" + t.header()[1] +
+                       "' does not match the column count (flow_x… has 4, v_x… has 5)");
+    }
+    for (std::size_t r = 0; r < t.rows(); ++r) {
+      FlowSample f;
+      f.t_ns = t.stamp(r);
+      f.angular = angular;
+      if (angular) {
+        f.flow_x_radps = t.number(r, 1);
+        f.flow_y_radps = t.number(r, 2);
+      } else {
+        f.v_x_mps = t.number(r, 1);
+        f.v_y_mps = t.number(r, 2);
+        f.height_m = t.number(r, 3);
+      }
+      f.quality = static_cast<int>(t.number(r, t.cols() - 1));
+      if (f.quality < 0 || f.quality > 255) {
+        throw InputError(t.where(r) + ": quality " + std::to_string(f.quality) + " outside 0..255");
+      }
+      flow_.push_back(f);
+    }
+  }
+  if (fs::exists(sensors / "range0/data.csv")) {
+    const CsvTable t = CsvTable::read((sensors / "range0/data.csv").string());
+    t.require_cols({2});
+    t.require_increasing_stamps();
+    for (std::size_t r = 0; r < t.rows(); ++r) range_.push_back({t.stamp(r), t.number(r, 1)});
+  }
+  if (fs::exists(sensors / "lidar0/data.csv"))
+    read_file_list(sensors / "lidar0", lidar_stamps_, lidar_files_);
+  if (fs::exists(sensors / "cam0/data.csv"))
+    read_file_list(sensors / "cam0", camera_stamps_, camera_files_);
+}
+
+LidarScan DatasetReader::lidar(std::size_t i) const {
+  return read_pcd(lidar_files_.at(i), lidar_stamps_.at(i));
+}
+
+CameraFrame DatasetReader::camera(std::size_t i) const {
+  CameraFrame f;
+  f.t_ns = camera_stamps_.at(i);
+  f.image = read_png(camera_files_.at(i));
+  if (f.image.channels != 1)
+    throw InputError(camera_files_[i] + ": camera frames must be 1-channel");
+  return f;
+}
+
+void DatasetReader::replay(DatasetConsumer& consumer) const {
+  // (IMU-clock key, kind, index); kind order breaks ties.
+  std::vector<std::tuple<TimeNs, int, std::size_t>> events;
+  auto offset = [](const auto& c) { return c ? s_to_ns(c->base.time_offset_s) : TimeNs{0}; };
+  for (std::size_t i = 0; i < imu_.size(); ++i) events.emplace_back(imu_[i].t_ns, 0, i);
+  for (std::size_t i = 0; i < ground_truth_.size(); ++i)
+    events.emplace_back(ground_truth_[i].state.t_ns, 1, i);
+  for (std::size_t i = 0; i < mag_.size(); ++i)
+    events.emplace_back(mag_[i].t_ns + offset(calib_.mag), 2, i);
+  for (std::size_t i = 0; i < flow_.size(); ++i)
+    events.emplace_back(flow_[i].t_ns + offset(calib_.flow), 3, i);
+  for (std::size_t i = 0; i < range_.size(); ++i)
+    events.emplace_back(range_[i].t_ns + offset(calib_.range), 4, i);
+  const TimeNs sweep_ns = calib_.lidar && calib_.lidar->base.rate_hz > 0
+                              ? s_to_ns(1.0 / calib_.lidar->base.rate_hz)
+                              : 0;
+  for (std::size_t i = 0; i < lidar_stamps_.size(); ++i) {
+    events.emplace_back(lidar_stamps_[i] + offset(calib_.lidar) + sweep_ns, 5, i);
+  }
+  for (std::size_t i = 0; i < camera_stamps_.size(); ++i)
+    events.emplace_back(camera_stamps_[i] + offset(calib_.cam), 6, i);
+  std::stable_sort(events.begin(), events.end());
+  for (const auto& [t, kind, i] : events) {
+    (void)t;
+    switch (kind) {
+      case 0:
+        consumer.on_imu(imu_[i]);
+        break;
+      case 1:
+        consumer.on_ground_truth(ground_truth_[i]);
+        break;
+      case 2:
+        consumer.on_mag(mag_[i]);
+        break;
+      case 3:
+        consumer.on_flow(flow_[i]);
+        break;
+      case 4:
+        consumer.on_range(range_[i]);
+        break;
+      case 5:
+        consumer.on_lidar(lidar(i));
+        break;
+      default:
+        consumer.on_camera(camera(i));
+        break;
+    }
+  }
+}
+
+}  // namespace lpvimo

@@ -1,0 +1,222 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/config_reader.hpp"
+#include "lpvimo/io/csv_table.hpp"
+#include "lpvimo/io/dataset_reader.hpp"
+#include "lpvimo/io/dataset_writer.hpp"
+#include "lpvimo/io/pcd_io.hpp"
+#include "test_data.hpp"
+
+namespace lpvimo {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("lpvimo_dataset_test_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(CsvTable, ErrorsNameFileAndLine) {
+  EXPECT_THROW(CsvTable::parse("1,2\n", "a.csv"), InputError);  // no header
+  try {
+    CsvTable::parse("#t,x\n1,2\n2,3,4\n", "b.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.csv:3"), std::string::npos) << e.what();
+  }
+  const CsvTable t = CsvTable::parse("#timestamp [ns],x [m]\n10,1.5\n20,nan\n", "c.csv");
+  EXPECT_EQ(t.stamp(0), 10);
+  EXPECT_DOUBLE_EQ(t.number(0, 1), 1.5);
+  try {
+    t.number(1, 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("c.csv:3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(CsvTable::parse("#t\n5\n5\n", "d.csv").require_increasing_stamps(), InputError);
+  EXPECT_THROW(CsvTable::parse("#t\n1.5\n", "e.csv").stamp(0), InputError);
+}
+
+TEST(Pcd, RoundTripKeepsEveryField) {
+  const fs::path dir = temp_dir("pcd");
+  fs::create_directories(dir);
+  LidarScan scan;
+  scan.t_ns = 42;
+  for (int i = 0; i < 100; ++i) {
+    scan.points.push_back({0.1f * i, -0.2f * i, 0.3f, static_cast<float>(i),
+                           static_cast<std::uint16_t>(i % 16), 0.001f * i});
+  }
+  write_pcd((dir / "s.pcd").string(), scan);
+  const LidarScan back = read_pcd((dir / "s.pcd").string(), 42);
+  ASSERT_EQ(back.points.size(), scan.points.size());
+  EXPECT_TRUE(back.has_ring && back.has_time);
+  for (std::size_t i = 0; i < scan.points.size(); ++i) {
+    EXPECT_EQ(back.points[i].x, scan.points[i].x);
+    EXPECT_EQ(back.points[i].ring, scan.points[i].ring);
+    EXPECT_EQ(back.points[i].time, scan.points[i].time);
+  }
+  // Truncated data is an error, not a short scan.
+  fs::resize_file(dir / "s.pcd", fs::file_size(dir / "s.pcd") - 10);
+  EXPECT_THROW(read_pcd((dir / "s.pcd").string(), 42), InputError);
+}
+
+// Records the order of callbacks.
+struct Recorder : DatasetConsumer {
+  std::string order;
+  std::vector<TimeNs> stamps;
+  void on_imu(const ImuSample& s) override {
+    order += 'i';
+    stamps.push_back(s.t_ns);
+  }
+  void on_mag(const MagSample& s) override {
+    order += 'm';
+    stamps.push_back(s.t_ns);
+  }
+  void on_flow(const FlowSample& s) override {
+    order += 'f';
+    stamps.push_back(s.t_ns);
+  }
+  void on_lidar(const LidarScan& s) override {
+    order += 'l';
+    stamps.push_back(s.t_ns);
+  }
+  void on_camera(const CameraFrame& s) override {
+    order += 'c';
+    stamps.push_back(s.t_ns);
+  }
+  void on_ground_truth(const GroundTruthSample& s) override {
+    order += 'g';
+    stamps.push_back(s.state.t_ns);
+  }
+};
+
+TEST(Dataset, WriterAndReaderRoundTrip) {
+  const fs::path dir = temp_dir("roundtrip");
+  DatasetCalib calib;
+  calib.imu = ImuCalib{};
+  calib.imu->base.rate_hz = 200;
+  calib.imu->gyroscope_noise_density = 1e-4;
+  calib.lidar = LidarCalib{};
+  calib.lidar->base.rate_hz = 10;
+  calib.lidar->base.time_offset_s = 0.002;
+  calib.lidar->base.T_b_s =
+      SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+          Eigen::Vector3d(0.1, 0.0, 0.2));
+  calib.cam = CameraCalib{};
+  calib.cam->width = 8;
+  calib.cam->height = 4;
+  calib.cam->polarization_mosaic = true;
+  calib.mag = MagCalib{};
+  calib.mag->soft_iron(0, 1) = 0.05;
+  calib.flow = FlowCalib{};
+  {
+    DatasetWriter w(dir.string(), calib);
+    for (int k = 0; k < 40; ++k) {
+      ImuSample s;
+      s.t_ns = k * 5'000'000;
+      s.acc_mps2 = Eigen::Vector3d(0.1 * k, 0, 9.81);
+      w.on_imu(s);
+      if (k % 4 == 0) {
+        GroundTruthSample g;
+        g.state.t_ns = s.t_ns;
+        g.state.p_w_b = Eigen::Vector3d(k, 2, 3);
+        g.state.b_a = Eigen::Vector3d(0.01, 0.02, 0.03);
+        w.on_ground_truth(g);
+        w.on_mag({s.t_ns + 1, Eigen::Vector3d(20, 1, -40)});
+        FlowSample f;
+        f.t_ns = s.t_ns + 2;
+        f.v_x_mps = 0.5;
+        f.height_m = 0.3;
+        f.quality = 200;
+        w.on_flow(f);
+      }
+    }
+    LidarScan scan;
+    scan.t_ns = 50'000'000;
+    scan.points.push_back({1, 2, 3, 4, 5, 0.05f});
+    w.on_lidar(scan);
+    CameraFrame frame;
+    frame.t_ns = 60'000'000;
+    frame.image = ImageU8(8, 4, 1, 77);
+    w.on_camera(frame);
+    w.finish();
+  }
+  const DatasetReader r(dir.string());
+  ASSERT_EQ(r.imu().size(), 40u);
+  EXPECT_DOUBLE_EQ(r.imu()[3].acc_mps2.x(), 0.3);
+  ASSERT_EQ(r.ground_truth().size(), 10u);
+  EXPECT_TRUE(r.ground_truth()[1].has_velocity_biases);
+  EXPECT_DOUBLE_EQ(r.ground_truth()[1].state.p_w_b.x(), 4.0);
+  EXPECT_DOUBLE_EQ(r.ground_truth()[1].state.b_a.z(), 0.03);
+  ASSERT_EQ(r.flow().size(), 10u);
+  EXPECT_FALSE(r.flow()[0].angular);
+  EXPECT_EQ(r.flow()[0].quality, 200);
+  EXPECT_EQ(r.mag().size(), 10u);
+  ASSERT_TRUE(r.calib().lidar && r.calib().cam && r.calib().mag && r.calib().imu);
+  EXPECT_DOUBLE_EQ(r.calib().lidar->base.time_offset_s, 0.002);
+  EXPECT_TRUE(
+      r.calib().lidar->base.T_b_s.matrix().isApprox(calib.lidar->base.T_b_s.matrix(), 1e-9));
+  EXPECT_DOUBLE_EQ(r.calib().mag->soft_iron(0, 1), 0.05);
+  EXPECT_DOUBLE_EQ(r.calib().imu->gyroscope_noise_density, 1e-4);
+  EXPECT_TRUE(r.calib().cam->polarization_mosaic);
+  EXPECT_EQ(r.camera(0).image.at(3, 2), 77);
+  EXPECT_EQ(r.lidar(0).points.at(0).ring, 5);
+
+  Recorder rec;
+  r.replay(rec);
+  EXPECT_EQ(rec.order.size(), 40u + 10 + 10 + 10 + 1 + 1);
+  // The scan (stamp 50 ms, offset 2 ms) arrives at its sweep end, 152 ms, after the IMU at 150 ms.
+  const auto l = rec.order.find('l');
+  ASSERT_NE(l, std::string::npos);
+  EXPECT_EQ(rec.order[l - 1], 'i');
+  EXPECT_EQ(rec.stamps[l - 1], 150'000'000);
+}
+
+TEST(Dataset, StrictCalibRejectsUnknownKeys) {
+  EXPECT_THROW(
+      DatasetCalib::load(ConfigReader::from_string(
+          "format: lpvimo-dataset-1\nsensors:\n  imu0:\n    rate_hz: 200\n    typo: 1\n", "x")),
+      ConfigError);
+}
+
+TEST(Dataset, ReadsRealEuRoC) {
+  LPVIMO_REQUIRE_DATA(root, "euroc_v101");
+  const DatasetReader r(root);
+  EXPECT_GT(r.imu().size(), 29000u);
+  EXPECT_EQ(r.camera_stamps().size(), 95u);
+  ASSERT_FALSE(r.ground_truth().empty());
+  EXPECT_TRUE(r.ground_truth()[0].has_velocity_biases);
+  EXPECT_NEAR(r.ground_truth()[0].state.b_g.z(), 0.0770299, 1e-9);
+  EXPECT_NEAR(r.ground_truth()[0].state.b_a.x(), -0.0180115, 1e-9);
+  ASSERT_TRUE(r.calib().cam && r.calib().imu);
+  EXPECT_EQ(r.calib().cam->width, 752);
+  EXPECT_DOUBLE_EQ(r.calib().cam->intrinsics[0], 458.654);
+  EXPECT_NEAR(r.calib().cam->base.T_b_s.translation().x(), -0.0216401454975, 1e-12);
+  EXPECT_DOUBLE_EQ(r.calib().imu->accelerometer_random_walk, 3.0e-3);
+  const CameraFrame f = r.camera(0);
+  EXPECT_EQ(f.image.width, 752);
+  EXPECT_EQ(f.image.height, 480);
+}
+
+TEST(Dataset, ReadsRealCrazyflie) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
+  const DatasetReader r(root);
+  EXPECT_EQ(r.imu().size(), 43380u);
+  EXPECT_EQ(r.flow().size(), 3474u);
+  EXPECT_EQ(r.range().size(), 1059u);
+  EXPECT_EQ(r.ground_truth().size(), 12552u);
+  EXPECT_TRUE(r.flow()[0].angular);
+  EXPECT_FALSE(r.ground_truth()[0].has_velocity_biases);
+  ASSERT_TRUE(r.calib().range && r.calib().flow);
+  EXPECT_DOUBLE_EQ(r.calib().range->direction_s.z(), -1.0);
+  EXPECT_NEAR(r.calib().imu->base.rate_hz, 954.7, 1e-9);
+}
+
+}  // namespace
+}  // namespace lpvimo
