@@ -1,2 +1,5 @@
 target_sources(lpvimo PRIVATE imu_simulator.cpp)
 target_sources(lpvimo PRIVATE smooth_random_trajectory.cpp)
+target_sources(lpvimo PRIVATE world.cpp)
+target_sources(lpvimo PRIVATE scene_path.cpp)
+target_sources(lpvimo PRIVATE scenes.cpp)

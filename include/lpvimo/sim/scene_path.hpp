@@ -1,0 +1,54 @@
+// A scene's ground-truth path as a Trajectory: a uniform quintic B-spline in time over
+// (x, y, z, yaw, pitch) whose control points follow waypoints at a speed that drops at corners,
+// on the terrain height of the world, plus (hand-held rig) a walking gait: vertical bob, lateral
+// sway, roll and pitch oscillations. Quintic ⇒ position C⁴, rotation C³ (the interface asks C²/C¹).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "lpvimo/sim/trajectory.hpp"
+#include "lpvimo/sim/world.hpp"
+
+namespace lpvimo {
+
+/// How the sensors are carried.
+struct RigConfig {
+  enum class Kind { kCart, kHandHeld };
+  Kind kind = Kind::kCart;
+  double speed_mps = 1.0;          ///< cruise speed [m/s]
+  double corner_speed_mps = 0.4;   ///< speed at sharp corners [m/s]
+  double corner_zone_m = 2.0;      ///< distance over which the speed ramps near a corner [m]
+  double body_height_m = 0.9;      ///< IMU height above the terrain [m]
+  double static_s = 3.0;           ///< standing still at start and end [s]
+  double knot_dt_s = 0.2;          ///< B-spline knot spacing [s]
+  // Hand-held gait (ignored for the cart). Amplitudes [m] / [rad], step frequency [Hz].
+  double step_hz = 1.8;
+  double bob_m = 0.015, sway_m = 0.02, roll_rad = 0.03, pitch_rad = 0.02;
+  double gait_ramp_s = 1.5;        ///< the gait fades in/out over this time [s]
+};
+
+class ScenePath : public Trajectory {
+ public:
+  /// Throws ConfigError for fewer than two waypoints or non-positive speeds.
+  ScenePath(const std::vector<Eigen::Vector2d>& waypoints, const World& world, const RigConfig& rig,
+            TimeNs t_begin_ns = 0);
+
+  TimeNs t_begin_ns() const override { return t_begin_ns_; }
+  TimeNs t_end_ns() const override { return t_end_ns_; }
+  Kinematics at(TimeNs t_ns) const override;
+
+  /// Path length of the body origin [m] (sampled at 100 Hz).
+  double length_m() const;
+  const RigConfig& rig() const { return rig_; }
+
+ private:
+  // Channel c's m-th time derivative at spline parameter u.
+  double eval(int c, double u, int m) const;
+  RigConfig rig_;
+  std::vector<std::array<double, 5>> ctrl_;  ///< x, y, z, yaw, pitch per control point
+  TimeNs t_begin_ns_ = 0, t_end_ns_ = 0;
+};
+
+}  // namespace lpvimo
