@@ -1,0 +1,1 @@
+lpvimo_add_test(lpvimo_eval_test SOURCES evo_agreement_test.cpp)
