@@ -3,6 +3,7 @@
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
@@ -128,26 +129,31 @@ void SlidingWindow::marginalize_oldest() {
 
 Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
   if (states_.empty()) throw Error("SlidingWindow::newest_covariance: empty window");
-  // Column order: every other state first, the newest last; Schur out the others.
-  std::vector<ParameterBlock> order;
-  for (std::size_t i = 0; i + 1 < states_.size(); ++i) {
-    const auto b = blocks_of(*states_[i]);
-    order.insert(order.end(), b.begin(), b.end());
-  }
-  const int n_drop = 15 * static_cast<int>(states_.size() - 1);
-  const auto newest_blocks = blocks_of(*states_.back());
-  order.insert(order.end(), newest_blocks.begin(), newest_blocks.end());
+  // The newest state's marginal covariance is the bottom-right 15×15 block of H⁻¹ over the
+  // whole window (prior included): solve H·X = [0; I] with a Cholesky-type factorization.
+  const std::vector<ParameterBlock> order = all_blocks();
   const std::vector<Factor> factors = factors_with_prior();
   std::vector<const Factor*> ptrs;
   for (const auto& f : factors) ptrs.push_back(&f);
   const LinearSystem sys = build_linear_system(ptrs, order);
+  const int n = static_cast<int>(sys.H.rows());
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 15);
+  rhs.bottomRows(15).setIdentity();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(sys.H);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+    const Eigen::MatrixXd X = ldlt.solve(rhs);
+    if (X.allFinite() && X.bottomRows(15).diagonal().minCoeff() > 0.0) {
+      Eigen::Matrix<double, 15, 15> P = X.bottomRows(15);
+      return 0.5 * (P + P.transpose());
+    }
+  }
+  // Rank-deficient window (no gauge yet): Schur complement and a floored eigen-inverse, so
+  // directions without information get a huge, finite variance instead of a misleading zero.
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
-  schur_complement(sys.H, sys.g, n_drop, options_.rank_threshold, &H, &g);
+  schur_complement(sys.H, sys.g, n - 15, options_.rank_threshold, &H, &g);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
   const double max_s = std::max(es.eigenvalues().maxCoeff(), 0.0);
-  // Directions without information (e.g. yaw without a heading source before any prior) get
-  // the variance of the weakest admissible eigenvalue instead of a misleading zero.
   const double floor = std::max(options_.rank_threshold * max_s, 1e-300);
   Eigen::VectorXd var = es.eigenvalues();
   for (int i = 0; i < var.size(); ++i) var[i] = 1.0 / std::max(var[i], floor);

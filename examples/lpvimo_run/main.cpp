@@ -1,0 +1,153 @@
+// lpvimo_run: feeds a dataset folder through the Estimator in time order and writes the
+// trajectory, keyframes, map, per-scan timing and health, and a summary.
+//
+//   lpvimo_run --dataset DIR --config configs/lio.yaml --out OUT
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/estimator.hpp"
+#include "lpvimo/eval/pose_trajectory.hpp"
+#include "lpvimo/io/dataset_reader.hpp"
+#include "lpvimo/io/pcd_io.hpp"
+#include "lpvimo/io/trajectory_io.hpp"
+#include "run_outputs.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;  // for the timing report only
+
+// Forwards every message to the estimator; counts what this configuration does not fuse so
+// that no sensor disappears unreported.
+class Feeder final : public lpvimo::DatasetConsumer {
+ public:
+  Feeder(lpvimo::Estimator& est, std::size_t total_imu, bool progress)
+      : est_(est), total_imu_(total_imu), progress_(progress), t0_(Clock::now()) {}
+
+  void on_imu(const lpvimo::ImuSample& s) override {
+    if (first_ns_ < 0) first_ns_ = s.t_ns;
+    last_ns_ = s.t_ns;
+    est_.add_imu(s);
+    ++imu_;
+    if (progress_ && (imu_ % 2000 == 0 || imu_ == total_imu_)) print_progress();
+  }
+  void on_lidar(const lpvimo::LidarScan& scan) override { est_.add_lidar_scan(scan); }
+  void on_mag(const lpvimo::MagSample&) override { ++unused_mag_; }
+  void on_flow(const lpvimo::FlowSample&) override { ++unused_flow_; }
+  void on_range(const lpvimo::RangeSample&) override { ++unused_range_; }
+  void on_camera(const lpvimo::CameraFrame&) override { ++unused_camera_; }
+
+  double data_duration_s() const { return lpvimo::ns_to_s(last_ns_ - first_ns_); }
+  void report_unused(std::ostream& os) const {
+    const auto line = [&os](const char* name, std::size_t n) {
+      if (n) os << "  " << name << ": " << n << " messages not fused (not in this configuration)\n";
+    };
+    line("mag0", unused_mag_);
+    line("flow0", unused_flow_);
+    line("range0", unused_range_);
+    line("cam0", unused_camera_);
+  }
+
+ private:
+  void print_progress() {
+    const double frac = total_imu_ ? static_cast<double>(imu_) / total_imu_ : 1.0;
+    const double wall = std::chrono::duration<double>(Clock::now() - t0_).count();
+    const double sim = lpvimo::ns_to_s(last_ns_ - first_ns_);
+    const int width = 40;
+    const int filled = static_cast<int>(frac * width);
+    std::fprintf(stderr, "\r[%-*s] %5.1f%%  %7.1f s of data  %6.1fx real time", width,
+                 std::string(filled, '#').c_str(), 100.0 * frac, sim, wall > 0 ? sim / wall : 0.0);
+    if (imu_ == total_imu_) std::fprintf(stderr, "\n");
+  }
+
+  lpvimo::Estimator& est_;
+  std::size_t total_imu_;
+  bool progress_;
+  Clock::time_point t0_;
+  std::size_t imu_ = 0;
+  lpvimo::TimeNs first_ns_ = -1, last_ns_ = 0;
+  std::size_t unused_mag_ = 0, unused_flow_ = 0, unused_range_ = 0, unused_camera_ = 0;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"lpvimo_run: run the estimator over a dataset folder"};
+  std::string dataset, config_path, out_dir;
+  bool quiet = false;
+  app.add_option("--dataset", dataset, "dataset folder (docs/dataset-format.md)")->required();
+  app.add_option("--config", config_path, "estimator config (configs/*.yaml)")->required();
+  app.add_option("--out", out_dir, "output folder (created)")->required();
+  app.add_flag("--quiet", quiet, "no progress bar");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const lpvimo::EstimatorConfig config = lpvimo::EstimatorConfig::load_file(config_path);
+    const lpvimo::DatasetReader reader(dataset);
+    std::filesystem::create_directories(out_dir);
+    lpvimo::Estimator est(config, reader.calib());
+
+    lpvimo::PoseTrajectory trajectory;
+    trajectory.name = "lpvimo";
+    std::vector<double> scan_ms;
+    lpvimo::run::TimingCsv timing(out_dir + "/timing.csv");
+    lpvimo::run::HealthCsv health_csv(out_dir + "/health.csv");
+    est.set_scan_callback([&](const lpvimo::ScanResult& r) {
+      trajectory.push_back(r.t_ns, r.T_w_b);
+      scan_ms.push_back(r.timing.total_ms);
+      timing.write(r);
+      health_csv.write(r, est.health());
+    });
+
+    Feeder feeder(est, reader.imu().size(), !quiet);
+    const auto t0 = Clock::now();
+    reader.replay(feeder);
+    est.flush();
+    const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    lpvimo::write_trajectory(out_dir + "/trajectory.tum", trajectory,
+                             lpvimo::TrajectoryFormat::kTum);
+    lpvimo::PoseTrajectory keyframes;
+    keyframes.name = "keyframes";
+    for (const auto& k : est.keyframes()) keyframes.push_back(k.t_ns, k.T_w_b);
+    lpvimo::write_trajectory(out_dir + "/keyframes.tum", keyframes, lpvimo::TrajectoryFormat::kTum);
+    lpvimo::LidarScan map;
+    for (const auto& p : est.map_points())
+      map.points.push_back({p.x(), p.y(), p.z(), 0.0f, 0, 0.0f});
+    lpvimo::write_pcd(out_dir + "/map.pcd", map);
+
+    std::ostringstream summary;
+    summary << "dataset: " << dataset << "\nconfig: " << config_path << '\n'
+            << "scans processed: " << scan_ms.size() << ", keyframes: " << keyframes.size()
+            << ", map points: " << map.points.size() << '\n'
+            << "data duration: " << feeder.data_duration_s() << " s, wall time: " << wall_s
+            << " s, real-time factor: " << (wall_s > 0 ? feeder.data_duration_s() / wall_s : 0.0)
+            << '\n'
+            << "per-scan pipeline: median " << median(scan_ms) << " ms\n"
+            << lpvimo::run::health_summary(est.health());
+    feeder.report_unused(summary);
+    std::cout << summary.str();
+    std::ofstream(out_dir + "/summary.txt") << summary.str();
+    if (!est.health().initialized) {
+      std::cerr << "lpvimo_run: the estimator never initialized: " << est.health().init_report
+                << '\n';
+      return 2;
+    }
+  } catch (const lpvimo::Error& e) {
+    std::cerr << "lpvimo_run: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

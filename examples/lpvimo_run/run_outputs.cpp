@@ -1,0 +1,69 @@
+#include "run_outputs.hpp"
+
+#include <iomanip>
+#include <sstream>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/trajectory_io.hpp"
+
+namespace lpvimo::run {
+namespace {
+std::ofstream open_or_throw(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot open for writing");
+  out << std::setprecision(6) << std::fixed;
+  return out;
+}
+}  // namespace
+
+TimingCsv::TimingCsv(const std::string& path) : out_(open_or_throw(path)) {
+  out_ << "#timestamp [ns],preprocess [ms],deskew [ms],features [ms],registration [ms],"
+          "optimization [ms],marginalization [ms],map_update [ms],total [ms],solver_iterations\n";
+}
+
+void TimingCsv::write(const ScanResult& r) {
+  const ScanTiming& t = r.timing;
+  out_ << r.t_ns << ',' << t.preprocess_ms << ',' << t.deskew_ms << ',' << t.features_ms << ','
+       << t.registration_ms << ',' << t.optimization_ms << ',' << t.marginalization_ms << ','
+       << t.map_update_ms << ',' << t.total_ms << ',' << r.solver_iterations << '\n';
+}
+
+HealthCsv::HealthCsv(const std::string& path) : out_(open_or_throw(path)) {
+  out_ << "#timestamp [ns],estimator,imu,lidar,registered,degenerate,keyframe,"
+          "num_degenerate_directions,min_normalized_eigenvalue,reinitializations,"
+          "registrations_failed,imu_gaps\n";
+}
+
+void HealthCsv::write(const ScanResult& r, const Health& h) {
+  out_ << r.t_ns << ',' << to_string(h.estimator) << ',' << to_string(h.imu.status) << ','
+       << to_string(h.lidar.status) << ',' << r.registered << ',' << r.degenerate << ','
+       << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','
+       << h.lidar_frontend.last_min_normalized_eigenvalue << ',' << h.reinitializations << ','
+       << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << '\n';
+}
+
+std::string health_summary(const Health& h) {
+  std::ostringstream s;
+  const auto sensor = [&s](const char* name, const SensorHealth& x) {
+    s << "  " << name << ": status " << to_string(x.status) << ", received " << x.received
+      << ", used " << x.used << ", invalid " << x.rejected_invalid << ", out of order "
+      << x.rejected_order << ", late " << x.rejected_late << ", before init " << x.skipped
+      << ", unprocessed " << x.unprocessed;
+    if (!x.last_error.empty()) s << " (last: " << x.last_error << ")";
+    s << '\n';
+  };
+  s << "estimator: " << to_string(h.estimator)
+    << (h.initialized ? ", initialized" : ", NOT initialized") << ", reinitializations "
+    << h.reinitializations << ", init attempts " << h.init_attempts << '\n';
+  if (!h.last_event.empty()) s << "  last event: " << h.last_event << '\n';
+  sensor("imu", h.imu);
+  s << "  imu gaps: " << h.imu_gaps << '\n';
+  sensor("lidar", h.lidar);
+  const LidarHealth& l = h.lidar_frontend;
+  s << "  lidar registrations: ok " << l.registrations_ok << ", failed " << l.registrations_failed
+    << ", degenerate " << l.degenerate_scans << ", points dropped " << l.points_dropped
+    << ", scans without time " << l.scans_without_time << '\n';
+  return s.str();
+}
+
+}  // namespace lpvimo::run

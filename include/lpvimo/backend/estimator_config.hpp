@@ -1,0 +1,81 @@
+// Settings of the Estimator: plain structs with defaults and units, loaded from YAML
+// (configs/*.yaml; every key documented in docs/configuration.md).
+#pragma once
+
+#include <string>
+
+#include "lpvimo/backend/sliding_window.hpp"
+#include "lpvimo/imu/preintegration.hpp"
+#include "lpvimo/imu/static_init.hpp"
+#include "lpvimo/lidar/feature_extractor.hpp"
+#include "lpvimo/lidar/local_map.hpp"
+#include "lpvimo/lidar/scan_preprocess.hpp"
+#include "lpvimo/lidar/scan_registration.hpp"
+
+namespace lpvimo {
+
+class ConfigReader;
+
+/// Standard deviations of the prior on the first state (the gauge) and after a reinit.
+struct InitialPriorConfig {
+  double position_sigma_m = 1e-3;       ///< origin of the world frame
+  double yaw_sigma_rad = 1e-3;          ///< world yaw = first body yaw (no heading source)
+  double tilt_sigma_rad = 0.02;         ///< roll/pitch from static initialisation
+  double velocity_sigma_mps = 0.05;     ///< static start: v ≈ 0
+  double acc_bias_sigma_mps2 = 0.1;     ///< accelerometer bias is not observable at rest
+  double gyro_bias_sigma_radps = 5e-3;  ///< around the static mean rate
+  /// Inflation of the sigmas above when restarting from the last good state after divergence.
+  double reinit_inflation = 10.0;
+  static InitialPriorConfig load(const ConfigReader& reader);
+};
+
+/// When the solution counts as diverged (then the estimator reinitialises).
+struct DivergenceConfig {
+  double max_speed_mps = 30.0;       ///< |v_w| above this is divergence
+  double max_acc_bias_mps2 = 2.0;    ///< |b_a| above this
+  double max_gyro_bias_radps = 0.2;  ///< |b_g| above this
+  static DivergenceConfig load(const ConfigReader& reader);
+};
+
+/// The smoother.
+struct WindowConfig {
+  int size = 10;                   ///< states kept (older ones are marginalized)
+  int max_iterations = 10;         ///< Ceres iterations per scan (effort bound)
+  double keyframe_time_s = 5.0;    ///< a keyframe at least this often even when still [s]
+  double lidar_huber_scale = 3.5;  ///< Huber scale of the whitened LiDAR pose factor
+  static WindowConfig load(const ConfigReader& reader);
+};
+
+/// Everything of the LiDAR front end the estimator runs per scan.
+struct LidarFrontendConfig {
+  ScanPreprocessConfig preprocess;
+  FeatureConfig features;
+  LocalMapConfig map;
+  RegistrationConfig registration;
+  int deskew_knots = 10;            ///< IMU-propagated poses per sweep for deskew interpolation
+  double sweep_duration_s = 0.1;    ///< used when a scan has no per-point time [s]
+  double global_map_voxel_m = 0.4;  ///< leaf of the map returned by Estimator::map_points() [m]
+  static LidarFrontendConfig load(const ConfigReader& reader);
+};
+
+struct EstimatorConfig {
+  PreintegrationParams imu;
+  StaticInitParams static_init;
+  double static_window_s = 1.0;  ///< IMU history used for static initialisation [s]
+  InitialPriorConfig initial_prior;
+  DivergenceConfig divergence;
+  WindowConfig window;
+  bool use_lidar = true;
+  LidarFrontendConfig lidar;
+  /// Messages of different sensors may arrive out of order by up to this much [s].
+  double reorder_tolerance_s = 0.05;
+  /// IMU history kept behind the oldest window state [s].
+  double imu_buffer_s = 5.0;
+
+  /// Reads a whole config file (sections imu, static_init, initial_prior, divergence, window,
+  /// lidar) and rejects unknown keys.
+  static EstimatorConfig load(const ConfigReader& root);
+  static EstimatorConfig load_file(const std::string& path);
+};
+
+}  // namespace lpvimo

@@ -1,0 +1,63 @@
+// Per-subsystem health of the Estimator: what each sensor delivered, what was rejected and why,
+// and the state of the estimate (OK / DEGRADED / FAILED / REINIT).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "lpvimo/core/time.hpp"
+
+namespace lpvimo {
+
+enum class SubsystemStatus {
+  kUnused,  ///< not configured or no data yet
+  kOk,
+  kDegraded,  ///< working with reduced information (e.g. degenerate LiDAR geometry)
+  kFailed,    ///< its last measurement could not be used
+  kReinit,    ///< the estimator restarted from the last good state
+};
+
+/// Human-readable status name ("ok", "degraded", ...).
+const char* to_string(SubsystemStatus status);
+
+/// Counters of one sensor's input stream. Every message ends in exactly one counter.
+struct SensorHealth {
+  SubsystemStatus status = SubsystemStatus::kUnused;
+  std::uint64_t received = 0;
+  std::uint64_t used = 0;              ///< processed into the estimate
+  std::uint64_t rejected_invalid = 0;  ///< non-finite values, empty scans, bad sizes
+  std::uint64_t rejected_order = 0;    ///< stamp going back or duplicate within this sensor
+  std::uint64_t rejected_late = 0;     ///< older than the estimator's processed horizon
+  std::uint64_t pending = 0;           ///< buffered, waiting for data to cover it
+  std::uint64_t skipped = 0;           ///< before initialisation (waiting for a static start)
+  std::uint64_t unprocessed = 0;       ///< left over at flush() (no IMU data covered it)
+  std::string last_error;              ///< why the last message was rejected
+};
+
+/// LiDAR front-end statistics.
+struct LidarHealth {
+  std::uint64_t registrations_ok = 0;
+  std::uint64_t registrations_failed = 0;
+  std::uint64_t degenerate_scans = 0;    ///< registrations with ≥ 1 degenerate direction
+  std::uint64_t points_dropped = 0;      ///< non-finite, at the origin, out of range, bad ring
+  std::uint64_t scans_without_time = 0;  ///< not deskewed (no per-point time)
+  int last_num_degenerate = 0;           ///< degenerate directions of the last registration
+  double last_min_normalized_eigenvalue = 0.0;
+  std::string last_message;
+};
+
+struct Health {
+  SubsystemStatus estimator = SubsystemStatus::kUnused;
+  bool initialized = false;
+  std::string init_report;  ///< the static-initialisation checks (last attempt)
+  std::uint64_t init_attempts = 0;
+  std::uint64_t reinitializations = 0;
+  std::string last_event;     ///< the last notable event (reinit reason, solver message)
+  TimeNs last_update_ns = 0;  ///< stamp of the newest optimized state
+  SensorHealth imu;
+  SensorHealth lidar;
+  std::uint64_t imu_gaps = 0;  ///< gaps longer than imu.max_sample_gap_s
+  LidarHealth lidar_frontend;
+};
+
+}  // namespace lpvimo

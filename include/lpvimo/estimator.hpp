@@ -1,0 +1,104 @@
+// lpvimo::Estimator — the single entry point: time-stamped sensor messages in, state (with
+// covariance) at IMU rate, keyframe trajectory, map and per-subsystem health out.
+//
+//   lpvimo::Estimator est(lpvimo::EstimatorConfig::load_file("configs/lio.yaml"), calib);
+//   est.add_imu(sample);          // every IMU sample, in order
+//   est.add_lidar_scan(scan);     // every sweep (stamp = sweep start, sensor clock)
+//   est.flush();                  // at the end of the data
+//
+// Synchronous: no threads of its own; every call processes what has become processable. Results
+// never depend on the wall clock (it is read for the timing report only). Further sensors plug
+// in through add_magnetometer, add_optical_flow, add_range and add_polarization_image
+// (docs/architecture.md).
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "lpvimo/backend/estimator_config.hpp"
+#include "lpvimo/backend/health.hpp"
+#include "lpvimo/core/nav_state.hpp"
+#include "lpvimo/core/se3.hpp"
+#include "lpvimo/imu/imu_sample.hpp"
+#include "lpvimo/io/dataset_calib.hpp"
+#include "lpvimo/lidar/lidar_point.hpp"
+
+namespace lpvimo {
+
+/// What became of a message handed to an add_* call.
+enum class MessageStatus {
+  kAccepted,         ///< buffered or processed
+  kRejectedInvalid,  ///< non-finite values or empty content
+  kRejectedOrder,    ///< stamp not after the previous one of the same sensor
+  kRejectedLate,     ///< older than what the estimator has already processed
+};
+
+/// A state with its 15×15 covariance in [δp, δθ, δv, δb_a, δb_g].
+struct StateEstimate {
+  NavState state;
+  Eigen::Matrix<double, 15, 15> covariance = Eigen::Matrix<double, 15, 15>::Identity();
+};
+
+/// Wall-clock stage times of one scan [ms] (reporting only).
+struct ScanTiming {
+  double preprocess_ms = 0, deskew_ms = 0, features_ms = 0, registration_ms = 0;
+  double optimization_ms = 0, marginalization_ms = 0, map_update_ms = 0, total_ms = 0;
+};
+
+/// The outcome of one processed LiDAR scan.
+struct ScanResult {
+  TimeNs t_ns = 0;          ///< the scan stamp on the IMU clock
+  SE3 T_w_b;                ///< optimized body pose at the stamp
+  bool registered = false;  ///< the scan-to-map registration succeeded
+  bool degenerate = false;  ///< ... with at least one degenerate direction
+  bool keyframe = false;    ///< inserted into the local map
+  int solver_iterations = 0;
+  ScanTiming timing;
+};
+
+/// A keyframe's pose (updated while it is inside the window, fixed afterwards).
+struct KeyframePose {
+  TimeNs t_ns = 0;
+  SE3 T_w_b;
+};
+
+class Estimator {
+ public:
+  /// Throws ConfigError when the config or calibration cannot work (e.g. LiDAR enabled but no
+  /// LiDAR calibration).
+  Estimator(EstimatorConfig config, DatasetCalib calib);
+  ~Estimator();
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  /// One IMU sample (body frame, IMU clock).
+  MessageStatus add_imu(const ImuSample& sample);
+  /// One LiDAR sweep on the LiDAR clock (the calibrated time offset is applied here).
+  MessageStatus add_lidar_scan(const LidarScan& scan);
+  /// Processes everything still buffered (end of data); what no IMU data covers is counted as
+  /// unprocessed in health().
+  void flush();
+
+  bool initialized() const;
+  /// The newest state propagated to the newest IMU sample, with covariance.
+  std::optional<StateEstimate> latest_state() const;
+  /// Every keyframe so far.
+  std::vector<KeyframePose> keyframes() const;
+  /// The global map: all keyframes' features in the world frame, voxel-downsampled [m].
+  std::vector<Eigen::Vector3f> map_points() const;
+  const Health& health() const;
+
+  /// Called after each processed scan.
+  void set_scan_callback(std::function<void(const ScanResult&)> callback);
+  /// Called at every IMU sample once initialized (IMU-rate output).
+  void set_imu_state_callback(std::function<void(const StateEstimate&)> callback);
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lpvimo

@@ -1,0 +1,541 @@
+#include "lpvimo/estimator.hpp"
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+#include <ceres/normal_prior.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <utility>
+
+#include "imu_scan_motion.hpp"
+#include "lpvimo/backend/lidar_measurement.hpp"
+#include "lpvimo/backend/pose_prior_factor.hpp"
+#include "lpvimo/backend/sliding_window.hpp"
+#include "lpvimo/backend/state_propagation_covariance.hpp"
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/imu/imu_factor.hpp"
+#include "lpvimo/imu/imu_propagation.hpp"
+#include "lpvimo/imu/preintegration.hpp"
+#include "lpvimo/imu/static_init.hpp"
+#include "lpvimo/lidar/deskew.hpp"
+#include "lpvimo/lidar/feature_extractor.hpp"
+#include "lpvimo/lidar/local_map.hpp"
+#include "lpvimo/lidar/scan_preprocess.hpp"
+#include "lpvimo/lidar/scan_registration.hpp"
+#include "lpvimo/lidar/voxel_filter.hpp"
+
+namespace lpvimo {
+namespace {
+
+using Clock = std::chrono::steady_clock;  // timing reports only, never control flow
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+bool finite(const ImuSample& s) { return s.acc_mps2.allFinite() && s.gyro_radps.allFinite(); }
+
+// A 3-D Gaussian prior r = W·(x − x̄) on a Euclidean block.
+Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
+  Factor f;
+  f.cost = std::make_shared<ceres::NormalPrior>(Eigen::Matrix3d::Identity() / sigma, mean);
+  f.blocks = {block};
+  return f;
+}
+
+}  // namespace
+
+class Estimator::Impl {
+ public:
+  Impl(EstimatorConfig config, DatasetCalib calib)
+      : cfg_(std::move(config)),
+        calib_(std::move(calib)),
+        window_(window_options(cfg_)),
+        map_(cfg_.lidar.map) {
+    if (cfg_.use_lidar) {
+      if (!calib_.lidar) {
+        throw ConfigError("Estimator: use_lidar is true but the calibration has no lidar0");
+      }
+      T_b_l_ = calib_.lidar->base.T_b_s;
+      lidar_offset_ns_ = s_to_ns(calib_.lidar->base.time_offset_s);
+      health_.lidar.status = SubsystemStatus::kOk;
+    }
+    propagation_.gravity_mps2 = cfg_.imu.gravity_mps2;
+    propagation_.max_sample_gap_s = cfg_.imu.max_sample_gap_s;
+  }
+
+  MessageStatus add_imu(const ImuSample& sample) {
+    SensorHealth& h = health_.imu;
+    ++h.received;
+    if (!finite(sample))
+      return reject(h, MessageStatus::kRejectedInvalid, "non-finite IMU sample", sample.t_ns);
+    if (!imu_.empty() && sample.t_ns <= imu_.back().t_ns) {
+      return reject(
+          h, MessageStatus::kRejectedOrder,
+          sample.t_ns == imu_.back().t_ns ? "duplicate IMU stamp" : "IMU stamp going back",
+          sample.t_ns);
+    }
+    if (!imu_.empty() && ns_to_s(sample.t_ns - imu_.back().t_ns) > cfg_.imu.max_sample_gap_s) {
+      ++health_.imu_gaps;
+      h.status = SubsystemStatus::kDegraded;
+      h.last_error = "IMU gap of " + std::to_string(ns_to_s(sample.t_ns - imu_.back().t_ns)) +
+                     " s before t = " + std::to_string(sample.t_ns) + " ns";
+    } else {
+      h.status = SubsystemStatus::kOk;
+    }
+    imu_.push_back(sample);
+    ++h.used;
+    process(false);
+    if (initialized_ && imu_state_callback_) {
+      if (auto s = latest_state()) imu_state_callback_(*s);
+    }
+    return MessageStatus::kAccepted;
+  }
+
+  MessageStatus add_lidar_scan(const LidarScan& scan_in) {
+    SensorHealth& h = health_.lidar;
+    ++h.received;
+    if (!cfg_.use_lidar) {
+      return reject(h, MessageStatus::kRejectedInvalid, "LiDAR is disabled in the config",
+                    scan_in.t_ns);
+    }
+    LidarScan scan = scan_in;
+    scan.t_ns += lidar_offset_ns_;
+    if (scan.points.empty())
+      return reject(h, MessageStatus::kRejectedInvalid, "empty scan", scan.t_ns);
+    if (scan.has_time) {
+      for (const auto& p : scan.points) {
+        if (!std::isfinite(p.time) || p.time < 0.0f || p.time > 1.0f) {
+          return reject(h, MessageStatus::kRejectedInvalid,
+                        "point time outside [0, 1] s after the stamp", scan.t_ns);
+        }
+      }
+    }
+    const TimeNs newest = scans_.empty() ? last_scan_ns_ : scans_.back().t_ns;
+    if (scan.t_ns <= newest) {
+      if (scan.t_ns <= last_scan_ns_) {
+        return reject(h, MessageStatus::kRejectedLate, "scan older than the last processed one",
+                      scan.t_ns);
+      }
+      return reject(h, MessageStatus::kRejectedOrder,
+                    scan.t_ns == newest ? "duplicate scan stamp" : "scan stamp going back",
+                    scan.t_ns);
+    }
+    scans_.push_back(std::move(scan));
+    ++h.pending;
+    process(false);
+    return MessageStatus::kAccepted;
+  }
+
+  void flush() {
+    process(true);
+    health_.lidar.unprocessed += scans_.size();
+    health_.lidar.pending -= scans_.size();
+    scans_.clear();
+  }
+
+  bool initialized() const { return initialized_; }
+
+  std::optional<StateEstimate> latest_state() const {
+    if (!initialized_ || window_.empty()) return std::nullopt;
+    const NavState s0 = window_.newest().nav_state();
+    StateEstimate out;
+    out.state = s0;
+    out.covariance = newest_covariance_;
+    if (imu_.empty() || imu_.back().t_ns <= s0.t_ns) return out;
+    try {
+      const std::vector<ImuSample> samples = imu_between(s0.t_ns, imu_.back().t_ns);
+      ImuPreintegration pim(cfg_.imu, s0.b_a, s0.b_g);
+      pim.add_range(samples, s0.t_ns, imu_.back().t_ns);
+      out.state = pim.predict(s0);
+      out.state.t_ns = imu_.back().t_ns;
+      out.covariance = propagate_covariance(s0, newest_covariance_, pim);
+    } catch (const InputError&) {
+      // A gap after the newest state: report the state itself (health carries the gap).
+    }
+    return out;
+  }
+
+  std::vector<KeyframePose> keyframes() const {
+    std::vector<KeyframePose> out;
+    for (const auto& k : keyframes_) out.push_back({k.t_ns, k.T_w_b});
+    return out;
+  }
+
+  std::vector<Eigen::Vector3f> map_points() const {
+    PointCloud3f all;
+    for (const auto& k : keyframes_) {
+      const SE3 T_w_l = k.T_w_b * T_b_l_;
+      const Eigen::Matrix3f R = T_w_l.rotation().cast<float>();
+      const Eigen::Vector3f t = T_w_l.translation().cast<float>();
+      for (const auto& p : k.points_l) all.push_back(R * p + t);
+    }
+    return voxel_downsample(all, cfg_.lidar.global_map_voxel_m);
+  }
+
+  const Health& health() const { return health_; }
+
+  std::function<void(const ScanResult&)> scan_callback_;
+  std::function<void(const StateEstimate&)> imu_state_callback_;
+
+ private:
+  struct KeyframeRecord {
+    TimeNs t_ns;
+    SE3 T_w_b;
+    PointCloud3f points_l;  // edge + plane features in the LiDAR frame (for the global map)
+  };
+
+  static SlidingWindow::Options window_options(const EstimatorConfig& c) {
+    SlidingWindow::Options o;
+    o.max_iterations = c.window.max_iterations;
+    return o;
+  }
+
+  MessageStatus reject(SensorHealth& h, MessageStatus status, const std::string& why, TimeNs t_ns) {
+    if (status == MessageStatus::kRejectedInvalid) ++h.rejected_invalid;
+    if (status == MessageStatus::kRejectedOrder) ++h.rejected_order;
+    if (status == MessageStatus::kRejectedLate) ++h.rejected_late;
+    h.last_error = why + " (t = " + std::to_string(t_ns) + " ns)";
+    return status;
+  }
+
+  // Samples covering [t0, t1]: everything inside plus the neighbours just outside, so that the
+  // ends can be interpolated.
+  std::vector<ImuSample> imu_between(TimeNs t0, TimeNs t1) const {
+    auto first = std::upper_bound(imu_.begin(), imu_.end(), t0,
+                                  [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
+    if (first != imu_.begin()) --first;
+    auto last = std::lower_bound(imu_.begin(), imu_.end(), t1,
+                                 [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
+    if (last != imu_.end()) ++last;
+    return std::vector<ImuSample>(first, last);
+  }
+
+  double sweep_duration(const LidarScan& scan) const {
+    if (!scan.has_time) return cfg_.lidar.sweep_duration_s;
+    float t_max = 0.0f;
+    for (const auto& p : scan.points) t_max = std::max(t_max, p.time);
+    return std::max(static_cast<double>(t_max), 1e-3);
+  }
+
+  // Processes scans in stamp order as soon as the IMU covers their sweep (or, when flushing,
+  // whatever it covers). Every message is handled in time order; nothing depends on arrival
+  // timing beyond the reorder tolerance.
+  void process(bool flushing) {
+    while (!scans_.empty() && !imu_.empty()) {
+      const LidarScan& scan = scans_.front();
+      const TimeNs t_end = scan.t_ns + s_to_ns(sweep_duration(scan));
+      const TimeNs tolerance = s_to_ns(cfg_.reorder_tolerance_s);
+      const bool covered = imu_.back().t_ns >= t_end + (flushing ? 0 : tolerance);
+      if (!covered) break;
+      if (imu_.front().t_ns > scan.t_ns) {
+        // No IMU before this scan (it arrived before the IMU stream started): unusable.
+        reject(health_.lidar, MessageStatus::kRejectedLate, "scan before the first IMU sample",
+               scan.t_ns);
+        --health_.lidar.pending;
+        scans_.pop_front();
+        continue;
+      }
+      LidarScan current = std::move(scans_.front());
+      scans_.pop_front();
+      --health_.lidar.pending;
+      last_scan_ns_ = current.t_ns;
+      handle_scan(current);
+      trim_imu();
+    }
+  }
+
+  void trim_imu() {
+    TimeNs keep_from = imu_.empty() ? 0 : imu_.back().t_ns - s_to_ns(cfg_.imu_buffer_s);
+    if (!window_.empty()) keep_from = std::min(keep_from, window_.newest().t_ns - s_to_ns(0.5));
+    while (imu_.size() > 2 && imu_[1].t_ns < keep_from) imu_.pop_front();
+  }
+
+  void handle_scan(const LidarScan& scan) {
+    const auto t0 = Clock::now();
+    ScanResult result;
+    result.t_ns = scan.t_ns;
+    if (!initialized_) {
+      if (!try_initialize(scan.t_ns)) return;
+    }
+    try {
+      process_scan(scan, &result);
+    } catch (const InputError& e) {
+      // Typically an IMU gap inside the interval: restart from the last good state.
+      health_.lidar.last_error = e.what();
+      reinitialize(std::string("input error while processing a scan: ") + e.what());
+      return;
+    }
+    result.timing.total_ms = ms_since(t0);
+    ++health_.lidar.used;
+    if (scan_callback_) scan_callback_(result);
+  }
+
+  bool try_initialize(TimeNs t_ns) {
+    ++health_.init_attempts;
+    const TimeNs window_start = t_ns - s_to_ns(cfg_.static_window_s);
+    std::vector<ImuSample> window;
+    for (const auto& s : imu_) {
+      if (s.t_ns >= window_start && s.t_ns <= t_ns) window.push_back(s);
+    }
+    if (window.size() < 2) {
+      health_.init_report = "waiting for IMU data before the first scan";
+      ++health_.lidar.skipped;
+      return false;
+    }
+    const StaticInitResult init = static_initialize(window, cfg_.static_init);
+    health_.init_report = init.report;
+    if (!init.is_static) {
+      // Not a static start: keep waiting for a still moment (reported in health).
+      health_.estimator = SubsystemStatus::kFailed;
+      health_.last_event = "non-static start: static initialisation refused";
+      ++health_.lidar.skipped;
+      return false;
+    }
+    NavState s0 = init.initial_state(t_ns);
+    WindowState& w = window_.push(s0);
+    add_state_priors(w, s0, 1.0);
+    last_good_ = s0;
+    initialized_ = true;
+    health_.initialized = true;
+    health_.estimator = SubsystemStatus::kOk;
+    health_.last_event = "initialized from a static window";
+    newest_covariance_ = window_.newest_covariance();
+    return true;
+  }
+
+  // Gauge and initial uncertainty: position and yaw tight (they define the world frame), tilt,
+  // velocity and biases as configured. The rotation prior is expressed in the body tangent:
+  // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
+  void add_state_priors(WindowState& w, const NavState& s, double inflation) {
+    const InitialPriorConfig& p = cfg_.initial_prior;
+    Matrix6d info = Matrix6d::Zero();
+    info.topLeftCorner<3, 3>() =
+        Eigen::Matrix3d::Identity() / std::pow(inflation * p.position_sigma_m, 2);
+    const Eigen::Vector3d rot_var(std::pow(inflation * p.tilt_sigma_rad, 2),
+                                  std::pow(inflation * p.tilt_sigma_rad, 2),
+                                  std::pow(inflation * p.yaw_sigma_rad, 2));
+    const Eigen::Matrix3d R = s.R_w_b();
+    info.bottomRightCorner<3, 3>() = R.transpose() * rot_var.cwiseInverse().asDiagonal() * R;
+    window_.add_factor(
+        {make_pose_prior_factor(s.T_w_b(), sqrt_information_from(info)), nullptr, {w.pose.data()}});
+    window_.add_factor(normal_prior(w.v_w.data(), s.v_w, inflation * p.velocity_sigma_mps));
+    window_.add_factor(normal_prior(w.b_a.data(), s.b_a, inflation * p.acc_bias_sigma_mps2));
+    window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * p.gyro_bias_sigma_radps));
+  }
+
+  void process_scan(const LidarScan& scan, ScanResult* result) {
+    ScanTiming& timing = result->timing;
+    const NavState prev = window_.newest().nav_state();
+    const double sweep_s = sweep_duration(scan);
+    const bool first_scan = scan.t_ns == prev.t_ns;  // the initialisation scan
+
+    // IMU prediction to the scan stamp, and the preintegration for the IMU factor.
+    NavState predicted = prev;
+    std::optional<ImuPreintegration> pim;
+    if (!first_scan) {
+      pim.emplace(cfg_.imu, prev.b_a, prev.b_g);
+      pim->add_range(imu_between(prev.t_ns, scan.t_ns), prev.t_ns, scan.t_ns);
+      predicted = pim->predict(prev);
+      predicted.t_ns = scan.t_ns;
+    }
+
+    auto t = Clock::now();
+    ScanHealth scan_health;
+    LidarScan clean = preprocess_scan(scan, cfg_.lidar.preprocess, &scan_health);
+    LidarHealth& lh = health_.lidar_frontend;
+    lh.points_dropped += scan_health.input_points - scan_health.kept_points;
+    timing.preprocess_ms = ms_since(t);
+
+    t = Clock::now();
+    if (clean.has_time) {
+      const ImuScanMotion motion(predicted, imu_between(scan.t_ns, scan.t_ns + s_to_ns(sweep_s)),
+                                 sweep_s, cfg_.lidar.deskew_knots, propagation_);
+      deskew_scan(clean, motion, T_b_l_);
+    } else {
+      ++lh.scans_without_time;
+    }
+    timing.deskew_ms = ms_since(t);
+
+    t = Clock::now();
+    const ScanFeatures features =
+        extract_features(clean, cfg_.lidar.preprocess.num_rings, cfg_.lidar.features);
+    timing.features_ms = ms_since(t);
+
+    // Scan-to-map registration from the IMU prediction (the map frame is the world frame).
+    t = Clock::now();
+    std::optional<RegistrationResult> reg;
+    if (!first_scan) {
+      reg = register_scan(features, map_, predicted.T_w_b() * T_b_l_, cfg_.lidar.registration);
+    }
+    timing.registration_ms = ms_since(t);
+
+    WindowState* state = &window_.newest();
+    if (!first_scan) {
+      NavState initial = predicted;
+      if (reg && reg->ok()) {
+        const SE3 T_w_b = reg->T_m_l * T_b_l_.inverse();
+        initial.q_w_b = T_w_b.quaternion();
+        initial.p_w_b = T_w_b.translation();
+      }
+      WindowState& prev_state = window_.newest();
+      state = &window_.push(initial);
+      window_.add_factor({std::shared_ptr<ceres::CostFunction>(create_imu_factor(*pim)),
+                          nullptr,
+                          {prev_state.pose.data(), prev_state.v_w.data(), prev_state.b_a.data(),
+                           prev_state.b_g.data(), state->pose.data(), state->v_w.data(),
+                           state->b_a.data(), state->b_g.data()}});
+      record_registration(*reg, result);
+      if (reg->ok()) {
+        const BodyPoseMeasurement m = body_pose_from_lidar(reg->T_m_l, reg->information, T_b_l_);
+        window_.add_factor({make_pose_prior_factor(m.T_w_b, sqrt_information_from(m.information)),
+                            std::make_shared<ceres::HuberLoss>(cfg_.window.lidar_huber_scale),
+                            {state->pose.data()}});
+      }
+    }
+
+    t = Clock::now();
+    const SolveReport solve = window_.optimize();
+    result->solver_iterations = solve.iterations;
+    timing.optimization_ms = ms_since(t);
+    const NavState estimate = state->nav_state();
+    if (const std::string why = divergence_reason(solve, estimate); !why.empty()) {
+      reinitialize(why);
+      return;
+    }
+    health_.last_update_ns = estimate.t_ns;
+    if (health_.estimator == SubsystemStatus::kReinit) health_.estimator = SubsystemStatus::kOk;
+    result->T_w_b = estimate.T_w_b();
+    update_keyframe_poses();
+
+    // Keyframe: insert the features into the local map at the optimized pose.
+    t = Clock::now();
+    const SE3 T_w_l = estimate.T_w_b() * T_b_l_;
+    const bool time_due = keyframes_.empty() || ns_to_s(scan.t_ns - keyframes_.back().t_ns) >=
+                                                    cfg_.window.keyframe_time_s;
+    if (first_scan || map_.is_new_keyframe(T_w_l) || time_due) {
+      map_.add_keyframe(T_w_l, features);
+      state->keyframe = true;
+      result->keyframe = true;
+      KeyframeRecord k{scan.t_ns, estimate.T_w_b(), features.edges};
+      k.points_l.insert(k.points_l.end(), features.planes.begin(), features.planes.end());
+      keyframes_.push_back(std::move(k));
+    }
+    timing.map_update_ms = ms_since(t);
+
+    t = Clock::now();
+    while (static_cast<int>(window_.size()) > cfg_.window.size) window_.marginalize_oldest();
+    newest_covariance_ = window_.newest_covariance();
+    timing.marginalization_ms = ms_since(t);
+  }
+
+  void record_registration(const RegistrationResult& reg, ScanResult* result) {
+    LidarHealth& lh = health_.lidar_frontend;
+    SensorHealth& h = health_.lidar;
+    result->registered = reg.ok();
+    if (!reg.ok()) {
+      ++lh.registrations_failed;
+      lh.last_message = reg.message;
+      h.status = SubsystemStatus::kFailed;
+      return;
+    }
+    ++lh.registrations_ok;
+    lh.last_num_degenerate = reg.degeneracy.num_degenerate;
+    lh.last_min_normalized_eigenvalue = reg.degeneracy.normalized_eigenvalues.minCoeff();
+    result->degenerate = reg.degenerate();
+    if (reg.degenerate()) {
+      ++lh.degenerate_scans;
+      h.status = SubsystemStatus::kDegraded;
+    } else {
+      h.status = SubsystemStatus::kOk;
+    }
+  }
+
+  std::string divergence_reason(const SolveReport& solve, const NavState& s) const {
+    const DivergenceConfig& d = cfg_.divergence;
+    if (!solve.usable) return "solver failure: " + solve.message;
+    if (!s.is_valid()) return "non-finite state";
+    if (s.v_w.norm() > d.max_speed_mps) return "speed beyond divergence.max_speed_mps";
+    if (s.b_a.norm() > d.max_acc_bias_mps2) return "accelerometer bias beyond bound";
+    if (s.b_g.norm() > d.max_gyro_bias_radps) return "gyro bias beyond bound";
+    return {};
+  }
+
+  // Restart the window from the last good state (the newest state that passed the checks),
+  // with inflated priors, keeping the local map.
+  void reinitialize(const std::string& why) {
+    ++health_.reinitializations;
+    health_.estimator = SubsystemStatus::kReinit;
+    health_.last_event = "reinitialized: " + why;
+    NavState good = last_good_;
+    window_.clear();
+    if (!good.is_valid() || good.t_ns == 0) {
+      initialized_ = false;
+      health_.initialized = false;
+      return;
+    }
+    good.b_a =
+        good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2 ? Eigen::Vector3d::Zero() : good.b_a;
+    WindowState& w = window_.push(good);
+    add_state_priors(w, good, cfg_.initial_prior.reinit_inflation);
+    newest_covariance_ = window_.newest_covariance();
+  }
+
+  void update_keyframe_poses() {
+    last_good_ = window_.newest().nav_state();
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      const WindowState& s = window_.state(i);
+      if (!s.keyframe) continue;
+      for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it) {
+        if (it->t_ns == s.t_ns) {
+          it->T_w_b = s.nav_state().T_w_b();
+          break;
+        }
+        if (it->t_ns < s.t_ns) break;
+      }
+    }
+  }
+
+  EstimatorConfig cfg_;
+  DatasetCalib calib_;
+  SE3 T_b_l_;
+  TimeNs lidar_offset_ns_ = 0;
+  PropagationParams propagation_;
+  SlidingWindow window_;
+  LocalMap map_;
+  std::deque<ImuSample> imu_;
+  std::deque<LidarScan> scans_;
+  TimeNs last_scan_ns_ = std::numeric_limits<TimeNs>::min();
+  bool initialized_ = false;
+  NavState last_good_;
+  Matrix15d newest_covariance_ = Matrix15d::Identity();
+  std::vector<KeyframeRecord> keyframes_;
+  Health health_;
+};
+
+Estimator::Estimator(EstimatorConfig config, DatasetCalib calib)
+    : impl_(std::make_unique<Impl>(std::move(config), std::move(calib))) {}
+Estimator::~Estimator() = default;
+MessageStatus Estimator::add_imu(const ImuSample& sample) { return impl_->add_imu(sample); }
+MessageStatus Estimator::add_lidar_scan(const LidarScan& scan) {
+  return impl_->add_lidar_scan(scan);
+}
+void Estimator::flush() { impl_->flush(); }
+bool Estimator::initialized() const { return impl_->initialized(); }
+std::optional<StateEstimate> Estimator::latest_state() const { return impl_->latest_state(); }
+std::vector<KeyframePose> Estimator::keyframes() const { return impl_->keyframes(); }
+std::vector<Eigen::Vector3f> Estimator::map_points() const { return impl_->map_points(); }
+const Health& Estimator::health() const { return impl_->health(); }
+void Estimator::set_scan_callback(std::function<void(const ScanResult&)> callback) {
+  impl_->scan_callback_ = std::move(callback);
+}
+void Estimator::set_imu_state_callback(std::function<void(const StateEstimate&)> callback) {
+  impl_->imu_state_callback_ = std::move(callback);
+}
+
+}  // namespace lpvimo

@@ -1,0 +1,102 @@
+#include "lpvimo/backend/estimator_config.hpp"
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/config_reader.hpp"
+
+namespace lpvimo {
+namespace {
+void require_positive(const ConfigReader& r, const std::string& key, double v) {
+  if (!(v > 0.0)) throw ConfigError(r.where(key) + " must be > 0");
+}
+}  // namespace
+
+InitialPriorConfig InitialPriorConfig::load(const ConfigReader& r) {
+  InitialPriorConfig c;
+  r.get("position_sigma_m", c.position_sigma_m);
+  r.get("yaw_sigma_rad", c.yaw_sigma_rad);
+  r.get("tilt_sigma_rad", c.tilt_sigma_rad);
+  r.get("velocity_sigma_mps", c.velocity_sigma_mps);
+  r.get("acc_bias_sigma_mps2", c.acc_bias_sigma_mps2);
+  r.get("gyro_bias_sigma_radps", c.gyro_bias_sigma_radps);
+  r.get("reinit_inflation", c.reinit_inflation);
+  for (const auto& [k, v] : {std::pair{"position_sigma_m", c.position_sigma_m},
+                             {"yaw_sigma_rad", c.yaw_sigma_rad},
+                             {"tilt_sigma_rad", c.tilt_sigma_rad},
+                             {"velocity_sigma_mps", c.velocity_sigma_mps},
+                             {"acc_bias_sigma_mps2", c.acc_bias_sigma_mps2},
+                             {"gyro_bias_sigma_radps", c.gyro_bias_sigma_radps},
+                             {"reinit_inflation", c.reinit_inflation}}) {
+    require_positive(r, k, v);
+  }
+  return c;
+}
+
+DivergenceConfig DivergenceConfig::load(const ConfigReader& r) {
+  DivergenceConfig c;
+  r.get("max_speed_mps", c.max_speed_mps);
+  r.get("max_acc_bias_mps2", c.max_acc_bias_mps2);
+  r.get("max_gyro_bias_radps", c.max_gyro_bias_radps);
+  require_positive(r, "max_speed_mps", c.max_speed_mps);
+  require_positive(r, "max_acc_bias_mps2", c.max_acc_bias_mps2);
+  require_positive(r, "max_gyro_bias_radps", c.max_gyro_bias_radps);
+  return c;
+}
+
+WindowConfig WindowConfig::load(const ConfigReader& r) {
+  WindowConfig c;
+  r.get("size", c.size);
+  r.get("max_iterations", c.max_iterations);
+  r.get("keyframe_time_s", c.keyframe_time_s);
+  r.get("lidar_huber_scale", c.lidar_huber_scale);
+  if (c.size < 2) throw ConfigError(r.where("size") + " must be ≥ 2");
+  if (c.max_iterations < 1) throw ConfigError(r.where("max_iterations") + " must be ≥ 1");
+  require_positive(r, "keyframe_time_s", c.keyframe_time_s);
+  require_positive(r, "lidar_huber_scale", c.lidar_huber_scale);
+  return c;
+}
+
+LidarFrontendConfig LidarFrontendConfig::load(const ConfigReader& r) {
+  LidarFrontendConfig c;
+  if (r.has("preprocess")) c.preprocess = ScanPreprocessConfig::load(r.section("preprocess"));
+  if (r.has("features")) c.features = FeatureConfig::load(r.section("features"));
+  if (r.has("map")) c.map = LocalMapConfig::load(r.section("map"));
+  if (r.has("registration")) c.registration = RegistrationConfig::load(r.section("registration"));
+  r.get("deskew_knots", c.deskew_knots);
+  r.get("sweep_duration_s", c.sweep_duration_s);
+  r.get("global_map_voxel_m", c.global_map_voxel_m);
+  if (c.deskew_knots < 2) throw ConfigError(r.where("deskew_knots") + " must be ≥ 2");
+  require_positive(r, "sweep_duration_s", c.sweep_duration_s);
+  require_positive(r, "global_map_voxel_m", c.global_map_voxel_m);
+  return c;
+}
+
+EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
+  EstimatorConfig c;
+  if (root.has("imu")) c.imu = PreintegrationParams::load(root.section("imu"));
+  if (root.has("static_init")) c.static_init = StaticInitParams::load(root.section("static_init"));
+  // Gravity is configured once, in imu.gravity_mps2.
+  c.static_init.gravity_mps2 = c.imu.gravity_mps2;
+  root.get("static_window_s", c.static_window_s);
+  if (root.has("initial_prior")) {
+    c.initial_prior = InitialPriorConfig::load(root.section("initial_prior"));
+  }
+  if (root.has("divergence")) c.divergence = DivergenceConfig::load(root.section("divergence"));
+  if (root.has("window")) c.window = WindowConfig::load(root.section("window"));
+  root.get("use_lidar", c.use_lidar);
+  if (root.has("lidar")) c.lidar = LidarFrontendConfig::load(root.section("lidar"));
+  root.get("reorder_tolerance_s", c.reorder_tolerance_s);
+  root.get("imu_buffer_s", c.imu_buffer_s);
+  require_positive(root, "static_window_s", c.static_window_s);
+  require_positive(root, "imu_buffer_s", c.imu_buffer_s);
+  if (c.reorder_tolerance_s < 0.0) {
+    throw ConfigError(root.where("reorder_tolerance_s") + " must be ≥ 0");
+  }
+  root.check_no_unknown_keys();
+  return c;
+}
+
+EstimatorConfig EstimatorConfig::load_file(const std::string& path) {
+  return load(ConfigReader::from_file(path));
+}
+
+}  // namespace lpvimo
