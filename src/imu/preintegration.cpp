@@ -109,8 +109,8 @@ void ImuPreintegration::add_range(const std::vector<ImuSample>& samples, TimeNs 
 //   B_vg = ½δt²·R_k+1·[â]×·J_r(ω̂δt),  B_θg = −J_r(ω̂δt)·δt.
 // The white noise (density σ, discrete variance σ²/δt) enters through the B columns, the bias
 // walk adds σ_b²·δt to the bias block. The p row of F is the v row scaled by ½δt plus δt on v,
-// so (F·P)_p = P_p + ½δt·(P_v + (F·P)_v) costs no matrix product: 10 3×3·3×15 products per
-// step instead of the 2·15³ of a dense F·P·Fᵀ.
+// so (F·P)_p = P_p + ½δt·(P_v + (F·P)_v) costs no matrix product; with symmetry this leaves
+// five 3×3·3×15 and five 9×3·3×3 products per step instead of the 2·15³ of a dense F·P·Fᵀ.
 void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1) {
   const imu_detail::MidpointStep st =
       imu_detail::midpoint_step(s0, s1, acc_bias_lin_, gyro_bias_lin_, Eigen::Vector3d::Zero(),
@@ -133,13 +133,15 @@ void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1)
                        B_va * P.middleRows<3>(9) + B_vg * P.middleRows<3>(12);
   X.middleRows<3>(0) = P.middleRows<3>(0) + 0.5 * dt * (P.middleRows<3>(6) + X.middleRows<3>(6));
   X.middleRows<6>(9) = P.middleRows<6>(9);
-  // P = X·Fᵀ, column blocks likewise.
-  P.middleCols<3>(3) = X.middleCols<3>(3) * st.dR + X.middleCols<3>(12) * B_tg.transpose();
-  P.middleCols<3>(6) = X.middleCols<3>(3) * A_vt.transpose() + X.middleCols<3>(6) +
-                       X.middleCols<3>(9) * B_va.transpose() +
-                       X.middleCols<3>(12) * B_vg.transpose();
-  P.middleCols<3>(0) = X.middleCols<3>(0) + 0.5 * dt * (X.middleCols<3>(6) + P.middleCols<3>(6));
-  P.middleCols<6>(9) = X.middleCols<6>(9);
+  // P = X·Fᵀ, column blocks likewise, for rows 0..8 only: the bias columns of X·Fᵀ are those
+  // of X, and the bias rows follow by symmetry.
+  P.block<9, 3>(0, 3) = X.block<9, 3>(0, 3) * st.dR + X.block<9, 3>(0, 12) * B_tg.transpose();
+  P.block<9, 3>(0, 6) = X.block<9, 3>(0, 3) * A_vt.transpose() + X.block<9, 3>(0, 6) +
+                        X.block<9, 3>(0, 9) * B_va.transpose() +
+                        X.block<9, 3>(0, 12) * B_vg.transpose();
+  P.block<9, 3>(0, 0) = X.block<9, 3>(0, 0) + 0.5 * dt * (X.block<9, 3>(0, 6) + P.block<9, 3>(0, 6));
+  P.block<9, 6>(0, 9) = X.block<9, 6>(0, 9);
+  P.block<6, 9>(9, 0) = X.block<9, 6>(0, 9).transpose();
 
   // + G·Q·Gᵀ: white noise through the B columns (G_p = ½δt·G_v again), bias walk on the diagonal.
   const double q_a = params_.noise.acc_noise_density * params_.noise.acc_noise_density / dt;
