@@ -1,5 +1,6 @@
 #include "lpvimo/imu/static_init.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -21,11 +22,12 @@ StaticInitParams StaticInitParams::load(const ConfigReader& cfg) {
   StaticInitParams p;
   cfg.get("gravity_mps2", p.gravity_mps2);
   cfg.get("min_duration_s", p.min_duration_s);
-  cfg.get("max_acc_std_mps2", p.max_acc_std_mps2);
-  cfg.get("max_gyro_std_radps", p.max_gyro_std_radps);
+  cfg.get("block_s", p.block_s);
+  cfg.get("max_acc_deviation_mps2", p.max_acc_deviation_mps2);
+  cfg.get("max_gyro_deviation_radps", p.max_gyro_deviation_radps);
   cfg.get("max_gravity_error_mps2", p.max_gravity_error_mps2);
-  for (const char* key : {"gravity_mps2", "min_duration_s", "max_acc_std_mps2",
-                          "max_gyro_std_radps", "max_gravity_error_mps2"}) {
+  for (const char* key : {"gravity_mps2", "min_duration_s", "block_s", "max_acc_deviation_mps2",
+                          "max_gyro_deviation_radps", "max_gravity_error_mps2"}) {
     double v = 0.0;
     cfg.get(key, v);
     if (cfg.has(key) && !(std::isfinite(v) && v > 0.0)) {
@@ -64,22 +66,49 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& window,
   r.acc_std_mps2 = (acc_var / (n - 1.0)).cwiseSqrt();
   r.gyro_std_radps = (gyro_var / (n - 1.0)).cwiseSqrt();
 
+  // Block means: consecutive blocks of block_s (the last partial block joins the previous one).
+  size_t begin = 0;
+  while (begin < window.size()) {
+    size_t end = begin;
+    while (end < window.size() &&
+           ns_to_s(window[end].t_ns - window[begin].t_ns) < params.block_s) {
+      ++end;
+    }
+    if (window.size() - end > 0 &&
+        ns_to_s(window.back().t_ns - window[end].t_ns) < params.block_s) {
+      end = window.size();
+    }
+    Eigen::Vector3d a = Eigen::Vector3d::Zero(), g = Eigen::Vector3d::Zero();
+    for (size_t k = begin; k < end; ++k) {
+      a += window[k].acc_mps2;
+      g += window[k].gyro_radps;
+    }
+    const double m = static_cast<double>(end - begin);
+    r.acc_deviation_mps2 = std::max(r.acc_deviation_mps2, (a / m - r.acc_mean_mps2).norm());
+    r.gyro_deviation_radps = std::max(r.gyro_deviation_radps, (g / m - r.gyro_bias).norm());
+    begin = end;
+  }
+
   const double g_err = std::abs(r.acc_mean_mps2.norm() - params.gravity_mps2);
   const bool ok_dur = r.duration_s >= params.min_duration_s;
-  const bool ok_acc = r.acc_std_mps2.maxCoeff() <= params.max_acc_std_mps2;
-  const bool ok_gyro = r.gyro_std_radps.maxCoeff() <= params.max_gyro_std_radps;
+  const bool ok_acc = r.acc_deviation_mps2 <= params.max_acc_deviation_mps2;
+  const bool ok_gyro = r.gyro_deviation_radps <= params.max_gyro_deviation_radps;
   const bool ok_g = g_err <= params.max_gravity_error_mps2;
   r.is_static = ok_dur && ok_acc && ok_gyro && ok_g;
   r.report = "static init over " + std::to_string(r.n_samples) + " samples [" +
              std::to_string(window.front().t_ns) + ", " + std::to_string(window.back().t_ns) +
              "] ns: " + (r.is_static ? "static" : "NOT static") + "\n";
   r.report += check_line("  duration_s", r.duration_s, ">=", params.min_duration_s, ok_dur);
-  r.report += check_line("  max acc std [m/s^2]", r.acc_std_mps2.maxCoeff(), "<=",
-                         params.max_acc_std_mps2, ok_acc);
-  r.report += check_line("  max gyro std [rad/s]", r.gyro_std_radps.maxCoeff(), "<=",
-                         params.max_gyro_std_radps, ok_gyro);
+  r.report += check_line("  acc block-mean deviation [m/s^2]", r.acc_deviation_mps2, "<=",
+                         params.max_acc_deviation_mps2, ok_acc);
+  r.report += check_line("  gyro block-mean deviation [rad/s]", r.gyro_deviation_radps, "<=",
+                         params.max_gyro_deviation_radps, ok_gyro);
   r.report += check_line("  | |mean acc| - g | [m/s^2]", g_err, "<=",
                          params.max_gravity_error_mps2, ok_g);
+  char vib[128];
+  std::snprintf(vib, sizeof(vib), "  (raw std, vibration: acc %.3g m/s^2, gyro %.3g rad/s)\n",
+                r.acc_std_mps2.maxCoeff(), r.gyro_std_radps.maxCoeff());
+  r.report += vib;
 
   // At rest the specific force is −g expressed in b: up_b = mean acc / |mean acc|. The
   // orientation is the smallest rotation taking up_b to z, with its yaw then removed.

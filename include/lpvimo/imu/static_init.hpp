@@ -14,13 +14,17 @@
 
 namespace lpvimo {
 
-/// Thresholds of the static test.
+/// Thresholds of the static test. Motion is judged on the means of consecutive blocks of
+/// `block_s`, not on raw sample spread: propellers or engines at idle make the raw specific
+/// force vibrate by ~1 m/s² (EuRoC's start) while the body is at rest, and vibration averages
+/// out over a block whereas motion does not.
 struct StaticInitParams {
-  double gravity_mps2 = 9.81;            ///< expected |g| [m/s²]
-  double min_duration_s = 0.5;           ///< shortest usable window [s]
-  double max_acc_std_mps2 = 0.15;        ///< largest per-axis std of the specific force [m/s²]
-  double max_gyro_std_radps = 0.01;      ///< largest per-axis std of the angular rate [rad/s]
-  double max_gravity_error_mps2 = 0.3;   ///< largest | |mean acc| − g | [m/s²]
+  double gravity_mps2 = 9.81;              ///< expected |g| [m/s²]
+  double min_duration_s = 0.5;             ///< shortest usable window [s]
+  double block_s = 0.25;                   ///< block length for the motion test [s]
+  double max_acc_deviation_mps2 = 0.25;    ///< largest |block mean − mean| of acc [m/s²]
+  double max_gyro_deviation_radps = 0.03;  ///< largest |block mean − mean| of gyro [rad/s]
+  double max_gravity_error_mps2 = 0.3;     ///< largest | |mean acc| − g | [m/s²]
 
   /// Keys: the member names above.
   static StaticInitParams load(const ConfigReader& cfg);
@@ -34,8 +38,10 @@ struct StaticInitResult {
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();  ///< mean angular rate [rad/s]
   Eigen::Quaterniond q_w_b = Eigen::Quaterniond::Identity();  ///< R_w_b with R_w_b·up_b = z, yaw 0
   Eigen::Vector3d acc_mean_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acc_std_mps2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d gyro_std_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_std_mps2 = Eigen::Vector3d::Zero();    ///< raw per-axis std (vibration)
+  Eigen::Vector3d gyro_std_radps = Eigen::Vector3d::Zero();  ///< raw per-axis std
+  double acc_deviation_mps2 = 0.0;    ///< largest |block mean − mean| of acc
+  double gyro_deviation_radps = 0.0;  ///< largest |block mean − mean| of gyro
   double duration_s = 0.0;
   int n_samples = 0;
 

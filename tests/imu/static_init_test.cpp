@@ -1,0 +1,86 @@
+#include "lpvimo/imu/static_init.hpp"
+
+#include <gtest/gtest.h>
+
+#include "asl_csv.hpp"
+#include "imu_test_util.hpp"
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "test_data.hpp"
+
+namespace lpvimo {
+namespace {
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+// A body at rest with x up (EuRoC-like mounting), noisy IMU with a gyro bias.
+TEST(StaticInit, FindsGravityAndGyroBiasForAnyMounting) {
+  for (const Eigen::Matrix3d& R0 :
+       {rotation_from_rpy(0.0, -M_PI / 2, 0.7), rotation_from_rpy(2.5, 0.3, -1.0),
+        Eigen::Matrix3d(Eigen::Matrix3d::Identity())}) {
+    SmoothRandomTrajectoryConfig c = test::lively_trajectory(2.0, 1);
+    c.harmonics = 0;
+    c.R0_w_b = R0;
+    const SmoothRandomTrajectory traj(c);
+    ImuSimulatorConfig sc;
+    sc.initial_gyro_bias = Eigen::Vector3d(0.003, -0.02, 0.077);
+    const SimulatedImu imu = ImuSimulator(sc).simulate(traj);
+    const StaticInitResult r = static_initialize(imu.noisy);
+    EXPECT_TRUE(r.is_static) << r.report;
+    const Eigen::Vector3d up_true = R0.transpose() * Eigen::Vector3d::UnitZ();
+    EXPECT_LT(angle_deg(r.up_b, up_true), 0.1);  // noise + 2 s of acc bias walk
+    EXPECT_LT((r.gyro_bias - sc.initial_gyro_bias).norm(), 5e-4);
+    const NavState s = r.initial_state(traj.t_begin_ns());
+    EXPECT_LT((s.R_w_b() * r.up_b - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+    EXPECT_NEAR(yaw_of(s.R_w_b()), 0.0, 1e-9);
+    EXPECT_EQ(s.b_g, r.gyro_bias);
+  }
+}
+
+TEST(StaticInit, ReportsAMovingStart) {
+  const SmoothRandomTrajectory traj(test::lively_trajectory(2.0, 4));
+  const SimulatedImu imu = ImuSimulator(ImuSimulatorConfig{}).simulate(traj);
+  const StaticInitResult r = static_initialize(imu.noisy);
+  EXPECT_FALSE(r.is_static);
+  EXPECT_NE(r.report.find("FAIL"), std::string::npos) << r.report;
+  try {
+    r.initial_state(0);
+    ADD_FAILURE() << "initial_state on a moving start must throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("NOT static"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(static_initialize({}), InputError);
+}
+
+// EuRoC V1_01: the MAV rests for its first seconds (x axis roughly up). Compare with vicon2gt.
+TEST(StaticInit, EurocStartMatchesGroundTruth) {
+  LPVIMO_REQUIRE_DATA(dir, "euroc_v101/mav0");
+  const std::vector<ImuSample> imu = test::read_asl_imu(dir + "/imu0/data.csv");
+  const std::vector<NavState> gt =
+      test::read_asl_groundtruth(dir + "/state_groundtruth_estimate0/data.csv");
+  const std::vector<ImuSample> still(imu.begin(), imu.begin() + 400);  // 2 s
+  const StaticInitResult r = static_initialize(still);
+  std::printf("%s", r.report.c_str());
+  ASSERT_TRUE(r.is_static);
+  const Eigen::Vector3d up_gt = gt[0].R_w_b().transpose() * Eigen::Vector3d::UnitZ();
+  const double tilt_err = angle_deg(r.up_b, up_gt);
+  // With the ground-truth accelerometer bias removed the direction should agree better still.
+  Eigen::Vector3d acc_unbiased = r.acc_mean_mps2 - gt[0].b_a;
+  const double tilt_err_unbiased = angle_deg(acc_unbiased, up_gt);
+  std::printf("EuRoC static init: up_b error %.3f deg (%.3f deg with GT b_a removed), gyro bias "
+              "error %.2e rad/s, up_b = [%.3f %.3f %.3f]\n",
+              tilt_err, tilt_err_unbiased, (r.gyro_bias - gt[0].b_g).norm(), r.up_b.x(),
+              r.up_b.y(), r.up_b.z());
+  EXPECT_GT(r.up_b.x(), 0.9);  // x roughly up
+  EXPECT_LT(tilt_err, 1.0);
+  EXPECT_LT((r.gyro_bias - gt[0].b_g).norm(), 2e-3);
+  // In flight the same test reports motion.
+  const std::vector<ImuSample> flying(imu.begin() + 6000, imu.begin() + 6400);
+  const StaticInitResult f = static_initialize(flying);
+  EXPECT_FALSE(f.is_static) << f.report;
+}
+
+}  // namespace
+}  // namespace lpvimo
