@@ -1,1 +1,10 @@
-lpvimo_add_test(lpvimo_lidar_test SOURCES real_scan_test.cpp)
+lpvimo_add_test(lpvimo_lidar_test SOURCES
+  cloud_io_test.cpp
+  degeneracy_test.cpp
+  deskew_test.cpp
+  feature_extractor_test.cpp
+  local_map_test.cpp
+  real_scan_test.cpp
+  residuals_test.cpp
+  scan_preprocess_test.cpp
+  scan_registration_test.cpp)

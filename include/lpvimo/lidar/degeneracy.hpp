@@ -15,7 +15,7 @@ class ConfigReader;
 struct DegeneracyConfig {
   /// A direction is degenerate when its normalized eigenvalue (information per unit-weight
   /// correspondence, rotation scaled by the scene's length scale) is below this.
-  double min_normalized_eigenvalue = 0.02;
+  double min_normalized_eigenvalue = 0.01;
 
   /// Reads the keys above (all optional); throws ConfigError on bad values.
   static DegeneracyConfig load(const ConfigReader& reader);

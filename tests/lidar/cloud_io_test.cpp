@@ -1,0 +1,109 @@
+#include "lpvimo/lidar/cloud_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/lidar/voxel_filter.hpp"
+
+namespace lpvimo {
+namespace {
+
+std::string temp_file(const std::string& name, const std::string& contents) {
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream(path, std::ios::binary) << contents;
+  return path;
+}
+
+template <typename T>
+void append(std::string& s, T v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+TEST(CloudIo, ReadsBinaryPlyWithRingAndTime) {
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\nproperty float "
+      "y\nproperty float z\nproperty float scalar_intensity\nproperty ushort ring\nproperty double "
+      "time\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 2; ++i) {
+    append<float>(s, 1.0f + i);
+    append<float>(s, 2.0f);
+    append<float>(s, 3.0f);
+    append<float>(s, 50.0f);
+    append<std::uint16_t>(s, static_cast<std::uint16_t>(7 + i));
+    append<double>(s, 0.05 * i);
+  }
+  const LidarScan scan = load_point_cloud(temp_file("lpvimo_io_test.ply", s));
+  ASSERT_EQ(scan.points.size(), 2u);
+  EXPECT_TRUE(scan.has_ring);
+  EXPECT_TRUE(scan.has_time);
+  EXPECT_EQ(scan.points[1].x, 2.0f);
+  EXPECT_EQ(scan.points[1].intensity, 50.0f);
+  EXPECT_EQ(scan.points[1].ring, 8);
+  EXPECT_FLOAT_EQ(scan.points[1].time, 0.05f);
+}
+
+TEST(CloudIo, ReadsAsciiPlyAndPcd) {
+  const LidarScan ply = load_point_cloud(temp_file(
+      "lpvimo_io_test_ascii.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty "
+      "float z\nend_header\n1 2 3\n4 5 6\n"));
+  ASSERT_EQ(ply.points.size(), 2u);
+  EXPECT_FALSE(ply.has_ring);
+  EXPECT_FALSE(ply.has_time);
+  EXPECT_EQ(ply.points[1].z, 6.0f);
+  const LidarScan pcd = load_point_cloud(
+      temp_file("lpvimo_io_test.pcd",
+                "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 4 2 4\n"
+                "TYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n"
+                "1 2 3 10 4 0.01\n-1 -2 -3 20 5 0.02\n"));
+  ASSERT_EQ(pcd.points.size(), 2u);
+  EXPECT_TRUE(pcd.has_ring && pcd.has_time);
+  EXPECT_EQ(pcd.points[1].ring, 5);
+  EXPECT_EQ(pcd.points[1].y, -2.0f);
+}
+
+TEST(CloudIo, ReadsBinaryPcd) {
+  std::string s =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+      "binary\n";
+  append<float>(s, 0.5f);
+  append<float>(s, -0.5f);
+  append<float>(s, 2.0f);
+  const LidarScan scan = load_point_cloud(temp_file("lpvimo_io_test_bin.pcd", s));
+  ASSERT_EQ(scan.points.size(), 1u);
+  EXPECT_EQ(scan.points[0].y, -0.5f);
+}
+
+TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
+  EXPECT_THROW(load_point_cloud("/nonexistent/cloud.ply"), InputError);
+  const std::string truncated = temp_file(
+      "lpvimo_io_truncated.ply",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\nproperty float "
+      "y\nproperty float z\nend_header\nabc");
+  try {
+    load_point_cloud(truncated);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(truncated), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(load_point_cloud(temp_file("lpvimo_io_noxyz.pcd",
+                                          "FIELDS a\nSIZE 4\nTYPE F\nPOINTS 0\nDATA ascii\n")),
+               InputError);
+  EXPECT_THROW(load_point_cloud(temp_file("lpvimo_io.xyz", "1 2 3\n")), InputError);
+}
+
+TEST(VoxelFilter, AveragesPointsPerVoxel) {
+  const PointCloud3f pts{{0.1f, 0.1f, 0.1f}, {0.3f, 0.3f, 0.3f}, {1.5f, 0.1f, 0.1f}};
+  const PointCloud3f out = voxel_downsample(pts, 1.0);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR(out[0].x(), 0.2f, 1e-6);
+  EXPECT_NEAR(out[1].x(), 1.5f, 1e-6);
+  EXPECT_THROW(voxel_downsample(pts, 0.0), InputError);
+}
+
+}  // namespace
+}  // namespace lpvimo

@@ -1,0 +1,77 @@
+#include "lpvimo/lidar/local_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
+
+namespace lpvimo {
+namespace {
+
+ScanFeatures grid_features() {
+  ScanFeatures f;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) f.planes.emplace_back(0.1f * i, 0.1f * j, -1.5f);
+  }
+  for (int k = 0; k < 10; ++k) f.edges.emplace_back(2.0f, 1.0f, 0.2f * k);
+  return f;
+}
+
+SE3 at_x(double x) { return SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, 0, 0)); }
+
+TEST(LocalMap, KeepsAtMostMaxKeyframes) {
+  LocalMapConfig cfg;
+  cfg.max_keyframes = 3;
+  LocalMap map(cfg);
+  for (int k = 0; k < 10; ++k) map.add_keyframe(at_x(0.5 * k), grid_features());
+  EXPECT_EQ(map.num_keyframes(), 3u);
+  EXPECT_EQ(map.forgotten_keyframes(), 7u);
+  // The map holds only the last three keyframes' points (x from 3.5 m on).
+  for (const Eigen::Vector3f& p : map.planes_m()) EXPECT_GE(p.x(), 3.5f - 0.3f);
+  EXPECT_EQ(map.plane_tree().size(), map.planes_m().size());
+  EXPECT_EQ(map.edge_tree().size(), map.edges_m().size());
+}
+
+TEST(LocalMap, ForgetsKeyframesOutsideTheRadius) {
+  LocalMapConfig cfg;
+  cfg.radius_m = 10.0;
+  LocalMap map(cfg);
+  map.add_keyframe(at_x(0), grid_features());
+  map.add_keyframe(at_x(5), grid_features());
+  map.add_keyframe(at_x(12), grid_features());
+  EXPECT_EQ(map.num_keyframes(), 2u);
+  EXPECT_EQ(map.forgotten_keyframes(), 1u);
+}
+
+TEST(LocalMap, VoxelGridBoundsTheMapSize) {
+  LocalMapConfig cfg;
+  cfg.plane_voxel_m = 0.4;
+  LocalMap map(cfg);
+  for (int k = 0; k < 5; ++k) map.add_keyframe(at_x(0.01 * k), grid_features());  // same place
+  // 2 m × 2 m of plane points at a 0.4 m leaf: about 25-36 voxels whatever the keyframe count.
+  EXPECT_LE(map.planes_m().size(), 36u);
+  EXPECT_GE(map.planes_m().size(), 25u);
+  std::vector<int> idx;
+  std::vector<float> d2;
+  map.plane_tree().knn(Eigen::Vector3f(1, 1, -1.5), 5, idx, d2);
+  ASSERT_EQ(idx.size(), 5u);
+  EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
+}
+
+TEST(LocalMap, KeyframeSelection) {
+  LocalMap map;
+  EXPECT_TRUE(map.is_new_keyframe(at_x(0)));
+  map.add_keyframe(at_x(0), grid_features());
+  EXPECT_FALSE(map.is_new_keyframe(at_x(0.5)));
+  EXPECT_TRUE(map.is_new_keyframe(at_x(1.5)));
+  EXPECT_TRUE(map.is_new_keyframe(SE3(rotation_from_rpy(0, 0, 0.3), Eigen::Vector3d::Zero())));
+}
+
+TEST(LocalMap, RejectsBadConfig) {
+  LocalMapConfig cfg;
+  cfg.max_keyframes = 0;
+  EXPECT_THROW(LocalMap{cfg}, ConfigError);
+}
+
+}  // namespace
+}  // namespace lpvimo
