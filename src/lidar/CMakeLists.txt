@@ -1,5 +1,6 @@
-# LiDAR front end. PCL (kd-tree only) is private and included by point_kdtree.cpp alone; pcl_io is not
-# linked because it drags VTK (whose MPI target breaks configuration) into the link.
+# LiDAR front end: Eigen only. PCL is not used here: its io module drags VTK (whose MPI target
+# breaks configuration) into the link, and its FLANN kd-tree pays an OpenMP region per query
+# (see point_kdtree.cpp and docs/lidar.md).
 target_sources(lpvimo PRIVATE
   cloud_alignment.cpp
   cloud_io.cpp
@@ -12,5 +13,3 @@ target_sources(lpvimo PRIVATE
   scan_preprocess.cpp
   scan_registration.cpp
   voxel_filter.cpp)
-target_include_directories(lpvimo SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(lpvimo PRIVATE pcl_common pcl_kdtree)

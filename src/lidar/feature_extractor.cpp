@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "config_check.hpp"
 
@@ -40,23 +39,29 @@ void FeatureConfig::validate() const {
 
 namespace {
 
-// Point indices of each ring in scan order: by time, ties (and time-less scans) by azimuth.
+// Point indices of each ring in scan order: by time when the scan has it (usually already in
+// order, then nothing is sorted), by azimuth otherwise.
 std::vector<std::vector<int>> order_rings(const LidarScan& scan, int num_rings) {
   std::vector<std::vector<int>> rings(static_cast<std::size_t>(num_rings));
   for (std::size_t i = 0; i < scan.points.size(); ++i) {
     const std::uint16_t ring = scan.points[i].ring;
     if (ring < num_rings) rings[ring].push_back(static_cast<int>(i));
   }
-  std::vector<float> azimuth(scan.points.size());
-  for (std::size_t i = 0; i < scan.points.size(); ++i) {
-    azimuth[i] = std::atan2(scan.points[i].y, scan.points[i].x);
-  }
   for (auto& ring : rings) {
-    std::stable_sort(ring.begin(), ring.end(), [&](int a, int b) {
-      const float ta = scan.has_time ? scan.points[a].time : 0.0f;
-      const float tb = scan.has_time ? scan.points[b].time : 0.0f;
-      return ta != tb ? ta < tb : azimuth[a] < azimuth[b];
-    });
+    if (scan.has_time) {
+      auto by_time = [&](int a, int b) { return scan.points[a].time < scan.points[b].time; };
+      if (!std::is_sorted(ring.begin(), ring.end(), by_time)) {
+        std::stable_sort(ring.begin(), ring.end(), by_time);
+      }
+    } else {
+      std::vector<std::pair<float, int>> keyed(ring.size());
+      for (std::size_t k = 0; k < ring.size(); ++k) {
+        const LidarPoint& p = scan.points[ring[k]];
+        keyed[k] = {std::atan2(p.y, p.x), ring[k]};
+      }
+      std::sort(keyed.begin(), keyed.end());
+      for (std::size_t k = 0; k < ring.size(); ++k) ring[k] = keyed[k].second;
+    }
   }
   return rings;
 }
@@ -135,14 +140,16 @@ class RingFeatures {
 
   void pick_edges(int begin, int end, ScanFeatures& out) {
     if (end <= begin) return;
-    std::vector<int> order(static_cast<std::size_t>(end - begin));
-    std::iota(order.begin(), order.end(), begin);
+    std::vector<int> order;  // edge candidates only: most points are far below the threshold
+    for (int i = begin; i < end; ++i) {
+      if (smoothness_[i] > cfg_.edge_threshold && !unreliable_[i]) order.push_back(i);
+    }
     std::sort(order.begin(), order.end(),
               [&](int a, int b) { return smoothness_[a] > smoothness_[b]; });
     int taken = 0;
     for (int i : order) {
-      if (taken >= cfg_.max_edges_per_sector || smoothness_[i] <= cfg_.edge_threshold) break;
-      if (unreliable_[i] || picked_[i]) continue;
+      if (taken >= cfg_.max_edges_per_sector) break;
+      if (picked_[i]) continue;
       out.edges.push_back(point(i));
       picked_[i] = kEdge;
       ++taken;

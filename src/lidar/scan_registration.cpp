@@ -18,6 +18,8 @@ RegistrationConfig RegistrationConfig::load(const ConfigReader& reader) {
   reader.get("coarse_neighbor_distance_m", c.coarse_neighbor_distance_m);
   reader.get("neighbor_distance_m", c.neighbor_distance_m);
   reader.get("gate_shrink", c.gate_shrink);
+  reader.get("rematch_translation_m", c.rematch_translation_m);
+  reader.get("rematch_rotation_rad", c.rematch_rotation_rad);
   reader.get("plane_thickness_m", c.plane_thickness_m);
   reader.get("line_eigen_ratio", c.line_eigen_ratio);
   reader.get("robust_scale_m", c.robust_scale_m);
@@ -57,6 +59,9 @@ void RegistrationConfig::validate() const {
   }
   if (!(max_step_translation_m > 0.0) || !(max_step_rotation_rad > 0.0)) {
     throw ConfigError("max_step_translation_m and max_step_rotation_rad must be > 0");
+  }
+  if (!(rematch_translation_m >= 0.0) || !(rematch_rotation_rad >= 0.0)) {
+    throw ConfigError("rematch_translation_m and rematch_rotation_rad must be >= 0");
   }
   degeneracy.validate();
 }
@@ -139,8 +144,8 @@ class Matcher {
 
  private:
   bool neighbours(const PointKdTree& tree, const Eigen::Vector3f& q, float gate2) {
-    tree.knn(q, cfg_.knn, idx_, sq_dist_);
-    return static_cast<int>(idx_.size()) == cfg_.knn && sq_dist_.back() <= gate2;
+    tree.knn(q, cfg_.knn, idx_, sq_dist_, gate2);
+    return static_cast<int>(idx_.size()) == cfg_.knn;
   }
 
   const LocalMap& map_;
@@ -230,8 +235,16 @@ RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& m
   Correspondences corr;
   SE3 T = T_m_l_guess;
   double gate_m = config.coarse_neighbor_distance_m;
+  double matched_gate_m = -1.0;
+  double moved_m = 0.0, moved_rad = 0.0;  // since the last correspondence search
   for (int iter = 0; iter < config.max_iterations; ++iter) {
-    matcher.match(features, T, gate_m, corr);
+    if (gate_m != matched_gate_m || moved_m > config.rematch_translation_m ||
+        moved_rad > config.rematch_rotation_rad) {
+      matcher.match(features, T, gate_m, corr);
+      ++result.correspondence_searches;
+      matched_gate_m = gate_m;
+      moved_m = moved_rad = 0.0;
+    }
     if (corr.size() < config.min_correspondences) {
       result.status = RegistrationStatus::kTooFewCorrespondences;
       result.message = std::to_string(corr.size()) + " correspondences at iteration " +
@@ -245,6 +258,8 @@ RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& m
     const NormalEquations ne = linearize(corr, T, robust_m, config.inlier_threshold_m);
     const Vector6d delta = solve_step(ne, analyze(ne, config.degeneracy), config);
     T = boxplus(T, delta);
+    moved_m += delta.head<3>().norm();
+    moved_rad += delta.tail<3>().norm();
     result.iterations = iter + 1;
     const bool fine = gate_m <= config.neighbor_distance_m;
     gate_m = std::max(config.neighbor_distance_m, gate_m * config.gate_shrink);

@@ -22,9 +22,13 @@ struct RegistrationConfig {
   /// Neighbour gate [m]: the k-th neighbour must be closer than this. Starts at
   /// `coarse_neighbor_distance_m` and shrinks to `neighbor_distance_m` (coarse to fine), which
   /// widens the basin of convergence for poor initial guesses.
-  double coarse_neighbor_distance_m = 3.0;
+  double coarse_neighbor_distance_m = 1.0;
   double neighbor_distance_m = 1.0;     ///< final neighbour gate [m]
   double gate_shrink = 0.7;             ///< gate ← max(final, gate·shrink) after each iteration
+  /// Correspondences are searched again only when the gate changed or the pose moved more than
+  /// this since the last search [m] / [rad]; otherwise Gauss-Newton iterates on the same matches.
+  double rematch_translation_m = 0.01;
+  double rematch_rotation_rad = 0.001;
   double plane_thickness_m = 0.1;       ///< neighbours farther from their plane: no plane [m]
   double line_eigen_ratio = 3.0;        ///< largest / second covariance eigenvalue for a line
   double robust_scale_m = 0.1;          ///< Cauchy loss scale [m]
@@ -59,7 +63,7 @@ const char* to_string(RegistrationStatus status);
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::kEmptyMap;
   std::string message;             ///< why it failed (empty on success)
-  SE3 T_m_l;                       ///< LiDAR pose in the local-map frame (the guess on failure)
+  SE3 T_m_l;                       ///< LiDAR pose in the local-map frame (the guess if matching failed)
   /// Information of T_m_l in [δp, δθ] order, H/σ², reduced along degenerate directions.
   Matrix6d information = Matrix6d::Zero();
   Matrix6d information_unreduced = Matrix6d::Zero();  ///< H/σ² before the reduction
@@ -69,6 +73,7 @@ struct RegistrationResult {
   std::size_t inliers = 0;         ///< correspondences with |r| < inlier_threshold_m
   double fitness_rms_m = 0.0;      ///< RMS point-to-plane residual of inlier plane matches [m]
   int iterations = 0;              ///< Gauss-Newton iterations run
+  int correspondence_searches = 0; ///< how many of them searched the map again
   bool converged = false;          ///< the last step was below the convergence thresholds
 
   bool ok() const { return status == RegistrationStatus::kOk; }
