@@ -14,13 +14,15 @@ constexpr int kDegree = 5;
 // B_k(x) = 1/k! · Σ_{i=0}^{k+1} (−1)^i·C(k+1, i)·max(0, x − i)^k.
 double cardinal_bspline(int k, double x) {
   if (x <= 0.0 || x >= k + 1) return 0.0;
-  double sum = 0.0, binom = 1.0, fact = 1.0;
-  for (int i = 2; i <= k; ++i) fact *= i;
-  for (int i = 0; i <= k + 1; ++i) {
-    if (x > i) sum += (i % 2 ? -1.0 : 1.0) * binom * std::pow(x - i, k);
+  static constexpr double kInvFact[] = {1.0, 1.0, 0.5, 1.0 / 6, 1.0 / 24, 1.0 / 120};
+  double sum = 0.0, binom = 1.0;
+  for (int i = 0; i <= k + 1 && x > i; ++i) {
+    double pw = 1.0;
+    for (int e = 0; e < k; ++e) pw *= x - i;
+    sum += (i % 2 ? -1.0 : 1.0) * binom * pw;
     binom = binom * (k + 1 - i) / (i + 1);
   }
-  return sum / fact;
+  return sum * kInvFact[k];
 }
 
 // A scalar with its first two time derivatives, for the product and chain rules of the gait.
@@ -118,23 +120,25 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
   t_end_ns_ = t_begin_ns_ + s_to_ns(duration_s);
 }
 
-double ScenePath::eval(int c, double u, int m) const {
+std::array<double, 5> ScenePath::eval(double u, int m) const {
   // S^(m)(u) = Σ_j (∇^m P)_j · B_{k−m}(u − j) / Δt^m,  ∇ the backward difference.
   const int k = kDegree - m;
   const int j_hi = static_cast<int>(std::floor(u));
-  double sum = 0.0;
+  std::array<double, 5> sum{};
   for (int j = j_hi - k; j <= j_hi; ++j) {
     const double b = cardinal_bspline(k, u - j);
     if (b == 0.0) continue;
-    double diff = 0.0, binom = 1.0;
+    double binom = 1.0;
     for (int r = 0; r <= m; ++r) {
       const int idx = std::clamp(j - r, 0, static_cast<int>(ctrl_.size()) - 1);
-      diff += (r % 2 ? -1.0 : 1.0) * binom * ctrl_[static_cast<std::size_t>(idx)][static_cast<std::size_t>(c)];
+      const double w = (r % 2 ? -1.0 : 1.0) * binom * b;
+      for (std::size_t c = 0; c < 5; ++c) sum[c] += w * ctrl_[static_cast<std::size_t>(idx)][c];
       binom = binom * (m - r) / (r + 1);
     }
-    sum += diff * b;
   }
-  return sum / std::pow(rig_.knot_dt_s, m);
+  const double scale = 1.0 / std::pow(rig_.knot_dt_s, m);
+  for (double& v : sum) v *= scale;
+  return sum;
 }
 
 Kinematics ScenePath::at(TimeNs t_ns) const {
@@ -144,7 +148,8 @@ Kinematics ScenePath::at(TimeNs t_ns) const {
   }
   const double t = ns_to_s(t_ns - t_begin_ns_);
   const double u = std::min(kDegree + t / rig_.knot_dt_s, static_cast<double>(ctrl_.size()) - 1e-9);
-  auto jet = [&](int c) { return Jet{eval(c, u, 0), eval(c, u, 1), eval(c, u, 2)}; };
+  const std::array<double, 5> e0 = eval(u, 0), e1 = eval(u, 1), e2 = eval(u, 2);
+  auto jet = [&](std::size_t c) { return Jet{e0[c], e1[c], e2[c]}; };
   Jet x = jet(0), y = jet(1), z = jet(2), yaw = jet(3), pitch = jet(4), roll{};
   if (rig_.kind == RigConfig::Kind::kHandHeld) {
     const double T = ns_to_s(t_end_ns_ - t_begin_ns_);

@@ -79,6 +79,7 @@ void World::finalize(double cell_m) {
   nx_ = std::max(1, static_cast<int>(std::ceil((bounds_[2] - bounds_[0]) / cell_m_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((bounds_[3] - bounds_[1]) / cell_m_)));
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  for (Primitive& p : primitives) p.R_w_p = box_rotation(p);
   moving_.clear();
   for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
     const Primitive& p = primitives[static_cast<std::size_t>(i)];
@@ -97,12 +98,11 @@ void World::finalize(double cell_m) {
   }
 }
 
-bool World::hit_primitive(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                          double t_s, double t_min, double t_best, RayHit& hit) const {
-  const Eigen::Vector3d c = p.center_at(t_s);
+bool World::hit_primitive(const Primitive& p, const Eigen::Vector3d& c, const Eigen::Vector3d& o,
+                          const Eigen::Vector3d& d, double t_min, double t_best, RayHit& hit) const {
   if (p.kind == Primitive::Kind::kBox) {
     // Slab test in the box's own axes; the entering slab gives the face normal.
-    const Eigen::Matrix3d R = box_rotation(p);
+    const Eigen::Matrix3d& R = p.R_w_p;
     const Eigen::Vector3d ol = R.transpose() * (o - c), dl = R.transpose() * d;
     double t_near = -kInf, t_far = kInf;
     int axis = 0;
@@ -183,9 +183,20 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
     }
   }
   RayHit h;
-  if (dynamic) {
-    for (int i : moving_) {
-      if (hit_primitive(primitives[static_cast<std::size_t>(i)], o, d, t_s, t_min, t_best, h)) {
+  if (dynamic && !moving_.empty()) {
+    // Moving centers once per time (rays of one LiDAR column or one frame share it).
+    thread_local const World* cached_world = nullptr;
+    thread_local double cached_t = std::numeric_limits<double>::quiet_NaN();
+    thread_local std::vector<Eigen::Vector3d> centers;
+    if (cached_world != this || cached_t != t_s || centers.size() != moving_.size()) {
+      centers.clear();
+      for (int i : moving_) centers.push_back(primitives[static_cast<std::size_t>(i)].center_at(t_s));
+      cached_world = this;
+      cached_t = t_s;
+    }
+    for (std::size_t m = 0; m < moving_.size(); ++m) {
+      const int i = moving_[m];
+      if (hit_primitive(primitives[static_cast<std::size_t>(i)], centers[m], o, d, t_min, t_best, h)) {
         t_best = h.t;
         hit = h;
         hit.primitive = i;
@@ -219,10 +230,20 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   double tx = next_boundary(cx, 0, sx), ty = next_boundary(cy, 1, sy);
   const double dtx = std::abs(d.x()) < 1e-12 ? kInf : cell_m_ / std::abs(d.x());
   const double dty = std::abs(d.y()) < 1e-12 ? kInf : cell_m_ / std::abs(d.y());
+  // Mailbox: a primitive spanning several cells is tested once per ray (each test covers the
+  // whole ray, not only the cell's segment). One mailbox per thread, so casts may run in parallel.
+  thread_local std::vector<std::uint64_t> mailbox;
+  thread_local std::uint64_t ray_id = 0;
+  if (mailbox.size() < primitives.size()) mailbox.assign(primitives.size(), 0);
+  ++ray_id;
   while (true) {
     const double t_exit = std::min(tx, ty);
     for (int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
-      if (hit_primitive(primitives[static_cast<std::size_t>(i)], o, d, t_s, t_min, t_best, h)) {
+      std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
+      if (seen == ray_id) continue;
+      seen = ray_id;
+      const Primitive& p = primitives[static_cast<std::size_t>(i)];
+      if (hit_primitive(p, p.center, o, d, t_min, t_best, h)) {
         t_best = h.t;
         hit = h;
         hit.primitive = i;

@@ -44,8 +44,8 @@ class ScenePath : public Trajectory {
   const RigConfig& rig() const { return rig_; }
 
  private:
-  // Channel c's m-th time derivative at spline parameter u.
-  double eval(int c, double u, int m) const;
+  // The m-th time derivative of all five channels at spline parameter u.
+  std::array<double, 5> eval(double u, int m) const;
   RigConfig rig_;
   std::vector<std::array<double, 5>> ctrl_;  ///< x, y, z, yaw, pitch per control point
   TimeNs t_begin_ns_ = 0, t_end_ns_ = 0;

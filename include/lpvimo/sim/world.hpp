@@ -42,6 +42,8 @@ struct Primitive {
 
   /// Center at time t_s (seconds since the sequence start).
   Eigen::Vector3d center_at(double t_s) const;
+  /// Box rotation Rz(yaw)·Ry(pitch) (w ← box), cached by World::finalize().
+  Eigen::Matrix3d R_w_p = Eigen::Matrix3d::Identity();
 };
 
 /// A zone where the local magnetic field is disturbed (steel): B += field_uT·exp(−d²/radius²).
@@ -89,8 +91,8 @@ class World {
   Eigen::Vector4d bounds() const { return bounds_; }
 
  private:
-  bool hit_primitive(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                     double t_s, double t_min, double t_best, RayHit& hit) const;
+  bool hit_primitive(const Primitive& p, const Eigen::Vector3d& c, const Eigen::Vector3d& o,
+                     const Eigen::Vector3d& d, double t_min, double t_best, RayHit& hit) const;
   double cell_m_ = 2.0;
   int nx_ = 0, ny_ = 0;
   Eigen::Vector4d bounds_ = Eigen::Vector4d::Zero();

@@ -1,0 +1,80 @@
+#include "scene_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "scene_pictures.hpp"
+
+namespace lpvimo {
+
+namespace {
+constexpr double kQuality = 0.9;  // the paper's "harsh" corner quality level
+constexpr double kMinDistance = 5.0;
+
+std::size_t count_corners(const cv::Mat& img, const cv::Mat& mask) {
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(img, corners, 1000, kQuality, kMinDistance, mask, 3);
+  return corners.size();
+}
+}  // namespace
+
+void SceneStatistics::add_scan(TimeNs t_ns, const Eigen::Vector3d& p_w, const LidarScanStats& s) {
+  scans_.push_back({t_ns, p_w, s.lambda_min_t_per_point, s.weakest_direction_w, s.returns});
+}
+
+void SceneStatistics::add_render(const PolarizationRender& r) {
+  const int W = r.s0.width, H = r.s0.height;
+  cv::Mat gray(H, W, CV_32F), dop(H, W, CV_32F), aop(H, W, CV_32F), mask(H, W, CV_8U);
+  int low = 0;
+  for (int y = 0; y < H; ++y) {
+    for (int x = 0; x < W; ++x) {
+      gray.at<float>(y, x) = r.s0.at(x, y);
+      dop.at<float>(y, x) = static_cast<float>(dop_to_gray(r.dop.at(x, y)));
+      aop.at<float>(y, x) = static_cast<float>(aop_to_gray(r.aop.at(x, y)));
+      mask.at<uchar>(y, x) = r.low_texture.at(x, y);
+      low += r.low_texture.at(x, y) ? 1 : 0;
+    }
+  }
+  ++frames;
+  low_texture_pixel_share += (static_cast<double>(low) / (W * H) - low_texture_pixel_share) / frames;
+  // Keep corners away from the borders of the low-texture regions (3 px).
+  cv::erode(mask, mask, cv::Mat(), cv::Point(-1, -1), 3);
+  if (cv::countNonZero(mask) == 0) return;
+  corners_gray += count_corners(gray, mask);
+  corners_dop += count_corners(dop, mask);
+  corners_aop += count_corners(aop, mask);
+}
+
+void SceneStatistics::write_lidar_csv(const std::string& path) const {
+  std::ofstream f(path);
+  f << "#timestamp [ns],p_x [m],p_y [m],p_z [m],lambda_min_per_point [],dir_x [],dir_y [],dir_z [],returns\n";
+  for (const ScanRow& s : scans_) {
+    f << s.t_ns << ',' << s.p_w.x() << ',' << s.p_w.y() << ',' << s.p_w.z() << ',' << s.lambda << ','
+      << s.dir.x() << ',' << s.dir.y() << ',' << s.dir.z() << ',' << s.returns << '\n';
+  }
+}
+
+std::string SceneStatistics::summary_yaml(double threshold) const {
+  std::ostringstream o;
+  std::vector<double> l;
+  std::size_t degenerate = 0;
+  for (const ScanRow& s : scans_) {
+    l.push_back(s.lambda);
+    degenerate += s.lambda < threshold ? 1 : 0;
+  }
+  std::sort(l.begin(), l.end());
+  auto q = [&](double p) { return l.empty() ? 0.0 : l[static_cast<std::size_t>(p * (l.size() - 1))]; };
+  o << "lidar_degeneracy:\n  scans: " << l.size() << "\n  lambda_min_per_point_min: " << q(0.0)
+    << "\n  lambda_min_per_point_p10: " << q(0.1) << "\n  lambda_min_per_point_median: " << q(0.5)
+    << "\n  threshold: " << threshold << "\n  scans_below_threshold: " << degenerate << "\n";
+  o << "shi_tomasi_low_texture:\n  quality: " << kQuality << "\n  min_distance_px: " << kMinDistance
+    << "\n  frames: " << frames << "\n  low_texture_pixel_share: " << low_texture_pixel_share
+    << "\n  corners_gray: " << corners_gray << "\n  corners_dop: " << corners_dop
+    << "\n  corners_aop: " << corners_aop << "\n";
+  return o.str();
+}
+
+}  // namespace lpvimo
