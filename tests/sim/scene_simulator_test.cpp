@@ -1,0 +1,96 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "lpvimo/io/dataset_reader.hpp"
+#include "lpvimo/io/dataset_writer.hpp"
+#include "lpvimo/sim/scene_simulator.hpp"
+
+namespace lpvimo {
+namespace {
+
+SimulationConfig small_config(std::uint64_t seed) {
+  SimulationConfig c = SimulationConfig::defaults();
+  c.seed = seed;
+  c.duration_s = 1.5;
+  c.camera_config.width = 64;
+  c.camera_config.height = 48;
+  c.lidar_config.azimuth_step_deg = 2.0;
+  return c;
+}
+
+// Checks IMU-clock order and hashes every message.
+struct OrderChecker : DatasetConsumer {
+  DatasetCalib calib;
+  TimeNs last = -1;
+  std::size_t imu = 0, gt = 0, mag = 0, flow = 0, lidar = 0, cam = 0;
+  double hash = 0.0;
+  void check(TimeNs t_imu) {
+    EXPECT_GE(t_imu, last);
+    last = t_imu;
+  }
+  void on_imu(const ImuSample& s) override { check(s.t_ns); ++imu; hash += s.acc_mps2.sum(); }
+  void on_ground_truth(const GroundTruthSample& s) override { check(s.state.t_ns); ++gt; }
+  void on_mag(const MagSample& s) override { check(s.t_ns + s_to_ns(calib.mag->base.time_offset_s)); ++mag; hash += s.field_uT.sum(); }
+  void on_flow(const FlowSample& s) override { check(s.t_ns + s_to_ns(calib.flow->base.time_offset_s)); ++flow; hash += s.v_x_mps; }
+  void on_lidar(const LidarScan& s) override {
+    check(s.t_ns + s_to_ns(calib.lidar->base.time_offset_s) + s_to_ns(0.1));
+    ++lidar;
+    for (const LidarPoint& p : s.points) hash += p.x;
+  }
+  void on_camera(const CameraFrame& f) override {
+    check(f.t_ns + s_to_ns(calib.cam->base.time_offset_s));
+    ++cam;
+    for (std::uint8_t v : f.image.data) hash += v;
+  }
+};
+
+TEST(SceneSimulator, StreamsInTimeOrderAndIsDeterministic) {
+  const SceneSimulator sim(make_scene('b'), small_config(7));
+  OrderChecker a, b;
+  a.calib = b.calib = sim.calib();
+  const SimulationStats st = sim.run(a);
+  sim.run(b);
+  EXPECT_EQ(a.imu, 301u);  // 200 Hz over [0, 1.5] s
+  EXPECT_EQ(a.gt, 151u);
+  EXPECT_EQ(a.lidar, 15u);  // sweeps starting 0, 0.1, …, 1.4 s end by 1.5 s
+  EXPECT_EQ(a.cam, 16u);
+  EXPECT_EQ(a.flow + st.flow_dropouts, 76u);
+  EXPECT_EQ(a.hash, b.hash);
+  OrderChecker c;
+  c.calib = sim.calib();
+  SceneSimulator(make_scene('b'), small_config(8)).run(c);
+  EXPECT_NE(a.hash, c.hash);
+}
+
+TEST(SceneSimulator, WrittenFolderLoadsBack) {
+  const auto dir = std::filesystem::temp_directory_path() / "lpvimo_sim_test_folder";
+  std::filesystem::remove_all(dir);
+  const SceneSimulator sim(make_scene('a'), small_config(3));
+  SimulationStats st;
+  {
+    DatasetWriter w(dir.string(), sim.calib());
+    st = sim.run(w);
+    w.finish();
+  }
+  const DatasetReader r(dir.string());
+  EXPECT_EQ(r.imu().size(), st.imu);
+  EXPECT_EQ(r.ground_truth().size(), st.gt);
+  EXPECT_EQ(r.lidar_stamps().size(), st.lidar);
+  EXPECT_EQ(r.camera_stamps().size(), st.camera);
+  EXPECT_EQ(r.flow().size(), st.flow);
+  EXPECT_EQ(r.mag().size(), st.mag);
+  ASSERT_TRUE(r.calib().cam && r.calib().lidar);
+  EXPECT_TRUE(r.calib().cam->polarization_mosaic);
+  EXPECT_EQ(r.camera(0).image.width, 64);
+  EXPECT_TRUE(r.calib().lidar->base.T_b_s.matrix().isApprox(sim.config().lidar_mount.T_b_s.matrix(), 1e-9));
+  // Ground truth carries the simulated biases (non-zero initial values by default).
+  EXPECT_NEAR(r.ground_truth()[0].state.b_a.x(), 0.05, 1e-9);
+  EXPECT_TRUE(r.ground_truth()[0].has_velocity_biases);
+  const LidarScan s = r.lidar(0);
+  EXPECT_TRUE(s.has_ring && s.has_time);
+  EXPECT_GT(s.points.size(), 1000u);
+}
+
+}  // namespace
+}  // namespace lpvimo

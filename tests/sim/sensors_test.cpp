@@ -1,0 +1,197 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/sim/flow_simulator.hpp"
+#include "lpvimo/sim/lidar_simulator.hpp"
+#include "lpvimo/sim/magnetometer_simulator.hpp"
+#include "lpvimo/sim/polarization_camera.hpp"
+#include "lpvimo/sim/polarization_model.hpp"
+#include "lpvimo/sim/scene_path.hpp"
+
+namespace lpvimo {
+namespace {
+
+// Ground z = 0 and one wall whose face is the plane x = 10 m: surfaces known in closed form.
+World wall_world() {
+  World w;
+  Material m;
+  m.texture_contrast = 0.1;
+  w.materials = {m};
+  Primitive p;
+  p.center = Eigen::Vector3d(10.5, 0, 5);
+  p.half_extent = Eigen::Vector3d(0.5, 30, 5);
+  w.primitives.push_back(p);
+  w.finalize();
+  return w;
+}
+
+ScenePath fast_turning_path(const World& w) {
+  RigConfig rig;
+  rig.speed_mps = 2.0;
+  rig.static_s = 0.5;
+  return ScenePath({{0, -6}, {4, -2}, {1, 3}, {5, 6}}, w, rig);
+}
+
+double surface_distance(const Eigen::Vector3d& p) { return std::min(std::abs(p.z()), std::abs(p.x() - 10.0)); }
+
+TEST(LidarSimulator, DeskewedPointsLieOnTheSurfaces) {
+  const World w = wall_world();
+  const ScenePath path = fast_turning_path(w);
+  LidarSimConfig cfg;
+  cfg.range_noise_m = 0.0;
+  cfg.random_dropout = 0.0;
+  const LidarSimulator lidar(cfg);
+  const SE3 T_b_l(rotation_from_rpy(0.02, -0.01, -M_PI / 2), Eigen::Vector3d(0.1, 0, 0.3));
+  std::mt19937_64 rng(3);
+  const TimeNs t0 = s_to_ns(2.0);
+  LidarScanStats st;
+  const LidarScan scan = lidar.sweep(w, path, T_b_l, t0, 0, rng, &st);
+  ASSERT_GT(scan.points.size(), 5000u);
+  EXPECT_EQ(st.returns, static_cast<int>(scan.points.size()));
+  double worst_deskewed = 0.0, worst_naive = 0.0;
+  const SE3 T_w_l0 = path.at(t0).T_w_b * T_b_l;
+  for (const LidarPoint& pt : scan.points) {
+    const Eigen::Vector3d p_l(pt.x, pt.y, pt.z);
+    const SE3 T_w_l = path.at(t0 + s_to_ns(pt.time)).T_w_b * T_b_l;
+    worst_deskewed = std::max(worst_deskewed, surface_distance(T_w_l * p_l));
+    worst_naive = std::max(worst_naive, surface_distance(T_w_l0 * p_l));
+    EXPECT_LT(pt.ring, 16);
+    EXPECT_GE(pt.time, 0.0f);
+    EXPECT_LT(pt.time, 0.1f);
+  }
+  EXPECT_LT(worst_deskewed, 1e-4);  // float storage of the points
+  EXPECT_GT(worst_naive, 0.02);     // the motion distortion is really there (≥ 200× larger)
+}
+
+TEST(LidarSimulator, OpenGroundIsDegenerateHorizontally) {
+  World w;
+  w.materials = {Material{}};
+  w.finalize();
+  RigConfig rig;
+  const ScenePath path({{0, 0}, {20, 0}}, w, rig);
+  std::mt19937_64 rng(1);
+  LidarScanStats st;
+  LidarSimulator(LidarSimConfig{}).sweep(w, path, SE3(), s_to_ns(1.0), 0, rng, &st);
+  EXPECT_GT(st.returns, 1000);
+  EXPECT_LT(st.lambda_min_t_per_point, 1e-9);
+  EXPECT_LT(std::abs(st.weakest_direction_w.z()), 1e-6);  // unobservable direction is horizontal
+}
+
+TEST(PolarizationModel, FresnelFormulasAtKnownAngles) {
+  const double n = 1.5;
+  EXPECT_NEAR(specular_dop(std::atan(n), n), 1.0, 1e-9);  // Brewster angle
+  EXPECT_NEAR(specular_dop(0.0, n), 0.0, 1e-12);
+  EXPECT_NEAR(diffuse_dop(0.0, n), 0.0, 1e-12);
+  EXPECT_GT(diffuse_dop(80 * M_PI / 180, n), diffuse_dop(40 * M_PI / 180, n));
+  EXPECT_NEAR(fresnel_reflectance(0.0, n), 0.04, 1e-12);  // ((n−1)/(n+1))²
+  for (double aop : {-1.2, -0.3, 0.0, 0.7, 1.5}) {
+    const Stokes s = Stokes::from(100.0, 0.37, aop);
+    const Stokes r = stokes_from_intensities(polarizer_intensity(s, 0), polarizer_intensity(s, M_PI / 4),
+                                             polarizer_intensity(s, M_PI / 2), polarizer_intensity(s, 3 * M_PI / 4));
+    EXPECT_NEAR(r.s0, 100.0, 1e-9);
+    EXPECT_NEAR(r.dop(), 0.37, 1e-12);
+    EXPECT_NEAR(r.aop(), aop, 1e-12);
+  }
+}
+
+TEST(PolarizationCamera, MosaicInvertsToTheRenderedDopAndAop) {
+  const World w = wall_world();
+  PolarizationCameraConfig cfg;
+  cfg.width = 96;
+  cfg.height = 64;
+  cfg.noise = false;
+  const PolarizationCamera cam(cfg);
+  // Looking along +x at the wall and down at the ground: camera z = w x, x = −w y, y = −w z.
+  Eigen::Matrix3d R_w_c;
+  R_w_c << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const SE3 T_w_c(R_w_c * rotation_from_rpy(-0.3, 0, 0), Eigen::Vector3d(2, 0, 1.2));
+  std::mt19937_64 rng(1);
+  PolarizationRender r;
+  const ImageU8 mosaic = cam.capture(w, T_w_c, 0.0, rng, &r);
+  int checked = 0;
+  for (int j = 0; j < cfg.height / 2; ++j) {
+    for (int i = 0; i < cfg.width / 2; ++i) {
+      // Pattern [[90, 45], [135, 0]].
+      const double i90 = mosaic.at(2 * i, 2 * j), i45 = mosaic.at(2 * i + 1, 2 * j),
+                   i135 = mosaic.at(2 * i, 2 * j + 1), i0 = mosaic.at(2 * i + 1, 2 * j + 1);
+      if (std::max({i0, i45, i90, i135}) >= 255 || r.s0.at(i, j) < 60) continue;
+      const Stokes s = stokes_from_intensities(i0, i45, i90, i135);
+      EXPECT_NEAR(s.s0, r.s0.at(i, j), 1.01);  // 4 × ½ DN rounding / 2
+      EXPECT_NEAR(s.dop(), r.dop.at(i, j), 2.0 / r.s0.at(i, j) * 1.5);
+      if (r.dop.at(i, j) > 0.1) {
+        double d = s.aop() - r.aop.at(i, j);
+        d = std::remainder(d, M_PI);
+        EXPECT_NEAR(d, 0.0, 2.5 / (r.s0.at(i, j) * r.dop.at(i, j)));
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
+  // The ground (diffuse, seen at ≈50° from its normal) is polarized, the wall seen frontally
+  // (top centre, ≈7°) nearly not: ρ_d(50°) ≈ 0.03 against ρ_d(7°) ≈ 4e-4.
+  EXPECT_GT(r.dop.at(cfg.width / 4, cfg.height / 2 - 1), 0.02);
+  EXPECT_LT(r.dop.at(cfg.width / 4, 1), 0.002);
+}
+
+TEST(FlowSimulator, MatchesTheTrueSensorVelocityAndHeight) {
+  World w;
+  Material m;
+  m.texture_contrast = 0.2;
+  w.materials = {m};
+  w.finalize();
+  const ScenePath path = fast_turning_path(w);
+  // Looking down (180° about x), turned 0.4 rad about its axis, below and ahead of the IMU.
+  const SE3 T_b_f(so3_exp(Eigen::Vector3d(M_PI, 0, 0)) * rotation_from_rpy(0, 0, 0.4),
+                  Eigen::Vector3d(0.1, -0.05, -0.3));
+  FlowSimConfig cfg;
+  cfg.velocity_noise_mps = 0.0;
+  cfg.height_noise_m = 0.0;
+  std::mt19937_64 rng(2);
+  int n = 0;
+  for (TimeNs t = s_to_ns(1.0); t < path.t_end_ns() - s_to_ns(1.0); t += s_to_ns(0.37)) {
+    const Kinematics k = path.at(t);
+    const auto f = simulate_flow(cfg, w, k, T_b_f, t, 0.0, rng);
+    ASSERT_TRUE(f.has_value());
+    // Independent: differentiate the sensor position numerically, express in the sensor frame.
+    const TimeNs h = 100'000;
+    const SE3 Tp = path.at(t + h).T_w_b * T_b_f, Tm = path.at(t - h).T_w_b * T_b_f;
+    const Eigen::Vector3d v_w = (Tp.translation() - Tm.translation()) / (2 * ns_to_s(h));
+    const SE3 T_w_f = k.T_w_b * T_b_f;
+    const Eigen::Vector3d v_f = T_w_f.rotation().transpose() * v_w;
+    EXPECT_NEAR(f->v_x_mps, v_f.x(), 1e-5);
+    EXPECT_NEAR(f->v_y_mps, v_f.y(), 1e-5);
+    // Height along the sensor axis over the plane z = 0.
+    const double expected_h = T_w_f.translation().z() / -T_w_f.rotation()(2, 2);
+    EXPECT_NEAR(f->height_m, expected_h, 1e-9);
+    ++n;
+  }
+  EXPECT_GT(n, 5);
+  // Poor texture: the module drops out.
+  w.materials[0].texture_contrast = 0.0005;
+  EXPECT_FALSE(simulate_flow(cfg, w, path.at(s_to_ns(2.0)), T_b_f, 0, 0.0, rng).has_value());
+}
+
+TEST(MagnetometerSimulator, EarthFieldSeenInTheSensorFrame) {
+  World w;
+  w.materials = {Material{}};
+  w.disturbances.push_back({Eigen::Vector3d(5, 0, 1), 1.0, Eigen::Vector3d(0, 0, 30)});
+  w.finalize();
+  MagnetometerSimConfig cfg;
+  cfg.noise_uT = 0.0;
+  cfg.hard_iron_uT.setZero();
+  cfg.soft_iron.setIdentity();
+  std::mt19937_64 rng(1);
+  const SE3 T_w_m(rotation_from_rpy(0.1, -0.2, 2.0), Eigen::Vector3d(-20, 3, 1));
+  const MagSample s = simulate_magnetometer(cfg, w, T_w_m, 0, rng);
+  EXPECT_NEAR(s.field_uT.norm(), cfg.field_uT, 1e-9);
+  EXPECT_LT((T_w_m.rotation() * s.field_uT - cfg.earth_field_w()).norm(), 1e-9);
+  EXPECT_NEAR(std::asin(-cfg.earth_field_w().z() / cfg.field_uT), 60.0 * M_PI / 180, 1e-12);
+  // Near the disturbance the field differs by its amplitude.
+  const MagSample near = simulate_magnetometer(cfg, w, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(5, 0, 1)), 0, rng);
+  EXPECT_NEAR((near.field_uT - cfg.earth_field_w()).norm(), 30.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace lpvimo
