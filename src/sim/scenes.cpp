@@ -14,7 +14,7 @@ using Eigen::Vector3d;
 // Material indices, in the order make_materials() adds them.
 enum Mat {
   kCourtFloor, kLinePaint, kTexturedWall, kPaintedWall, kSteel, kConcrete, kWood, kCloth,
-  kRubber, kAsphalt, kCeiling, kPlainGray, kGrass
+  kRubber, kAsphalt, kCeiling, kPlainGray, kGrass, kPolished
 };
 
 std::vector<Material> make_materials() {
@@ -46,6 +46,8 @@ std::vector<Material> make_materials() {
       m("ceiling", 0.55, 0.20, 0.30, 1.55, 0.02, 0.05, 0.5, false),
       m("plain_gray", 0.35, 0.012, 0.4, 1.5, 0.15, 0.02, 0.4, true),
       m("grass_turf", 0.28, 0.03, 0.3, 1.45, 0.04, 0.12, 0.3, true),
+      // Freshly coated court: almost no texture (the flow module drops out), glossy.
+      m("polished_floor", 0.33, 0.0025, 0.5, 1.5, 0.2, 0.02, 0.35, true),
   };
 }
 
@@ -291,7 +293,7 @@ Scene make_scene(char id) {
     default: throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d or e)");
   }
   s.world.materials = make_materials();
-  s.world.ground_material = id == 'e' ? kRubber : (id == 'c' ? kCourtFloor : kCourtFloor);
+  s.world.ground_material = id == 'e' ? kRubber : (id == 'c' ? kPolished : kCourtFloor);
   s.world.finalize(2.0);
   return s;
 }

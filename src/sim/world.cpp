@@ -183,26 +183,44 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
     }
   }
   RayHit h;
-  if (dynamic && !moving_.empty()) {
-    // Moving centers once per time (rays of one LiDAR column or one frame share it).
-    thread_local const World* cached_world = nullptr;
-    thread_local double cached_t = std::numeric_limits<double>::quiet_NaN();
-    thread_local std::vector<Eigen::Vector3d> centers;
-    if (cached_world != this || cached_t != t_s || centers.size() != moving_.size()) {
-      centers.clear();
-      for (int i : moving_) centers.push_back(primitives[static_cast<std::size_t>(i)].center_at(t_s));
-      cached_world = this;
-      cached_t = t_s;
+  // Moving objects are put into their own grid once per time (the rays of one LiDAR column or
+  // of one camera frame share it), so a ray tests only those in the cells it crosses.
+  struct MovingCache {
+    const World* world = nullptr;
+    double t = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Eigen::Vector3d> centers;                  // per primitive index (moving only)
+    std::vector<std::vector<int>> cells;                   // moving primitive indices per cell
+    std::vector<std::size_t> touched;                      // cells to clear on the next rebuild
+  };
+  thread_local MovingCache mc;
+  const bool use_moving = dynamic && !moving_.empty();
+  if (use_moving && (mc.world != this || mc.t != t_s)) {
+    if (mc.world != this) {
+      mc.cells.assign(cells_.size(), {});
+      mc.touched.clear();
+      mc.centers.assign(primitives.size(), Eigen::Vector3d::Zero());
     }
-    for (std::size_t m = 0; m < moving_.size(); ++m) {
-      const int i = moving_[m];
-      if (hit_primitive(primitives[static_cast<std::size_t>(i)], centers[m], o, d, t_min, t_best, h)) {
-        t_best = h.t;
-        hit = h;
-        hit.primitive = i;
-        found = true;
+    for (std::size_t c : mc.touched) mc.cells[c].clear();
+    mc.touched.clear();
+    for (int i : moving_) {
+      const Primitive& p = primitives[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d c = p.center_at(t_s);
+      mc.centers[static_cast<std::size_t>(i)] = c;
+      const Eigen::Vector2d e = footprint(p);
+      const int x0 = std::clamp(static_cast<int>((c.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int x1 = std::clamp(static_cast<int>((c.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int y0 = std::clamp(static_cast<int>((c.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      const int y1 = std::clamp(static_cast<int>((c.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const std::size_t cell = static_cast<std::size_t>(y) * nx_ + x;
+          if (mc.cells[cell].empty()) mc.touched.push_back(cell);
+          mc.cells[cell].push_back(i);
+        }
       }
     }
+    mc.world = this;
+    mc.t = t_s;
   }
   // 2-D DDA through the grid (Amanatides & Woo), clipped to the grid's x/y box.
   double t0 = 0.0, t1 = t_best;
@@ -238,7 +256,8 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   ++ray_id;
   while (true) {
     const double t_exit = std::min(tx, ty);
-    for (int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
+    const std::size_t cell = static_cast<std::size_t>(cy) * nx_ + cx;
+    for (int i : cells_[cell]) {
       std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
       if (seen == ray_id) continue;
       seen = ray_id;
@@ -248,6 +267,20 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
         hit = h;
         hit.primitive = i;
         found = true;
+      }
+    }
+    if (use_moving) {
+      for (int i : mc.cells[cell]) {
+        std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
+        if (seen == ray_id) continue;
+        seen = ray_id;
+        if (hit_primitive(primitives[static_cast<std::size_t>(i)], mc.centers[static_cast<std::size_t>(i)], o, d,
+                          t_min, t_best, h)) {
+          t_best = h.t;
+          hit = h;
+          hit.primitive = i;
+          found = true;
+        }
       }
     }
     if (t_best <= t_exit || t_exit > t1) break;

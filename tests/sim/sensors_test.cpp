@@ -195,3 +195,37 @@ TEST(MagnetometerSimulator, EarthFieldSeenInTheSensorFrame) {
 
 }  // namespace
 }  // namespace lpvimo
+
+namespace lpvimo {
+namespace {
+
+TEST(World, RaysHitWalkingPedestriansWhereTheyAreAtThatTime) {
+  World w;
+  w.materials = {Material{}};
+  Primitive p;
+  p.kind = Primitive::Kind::kCylinder;
+  p.radius_m = 0.25;
+  p.half_extent = Eigen::Vector3d(0.25, 0.25, 0.85);
+  p.center = Eigen::Vector3d(10, 0, 0.85);
+  p.moving = true;
+  p.walk_dir = Eigen::Vector3d::UnitY();
+  p.walk_amplitude_m = 4.0;
+  p.walk_period_s = 8.0;
+  w.primitives.push_back(p);
+  w.finalize();
+  for (double t : {0.0, 1.0, 2.0, 3.3, 6.0}) {
+    const Eigen::Vector3d c = w.primitives[0].center_at(t);
+    const Eigen::Vector3d o(0, 0, 1.0), d = (Eigen::Vector3d(c.x(), c.y(), 1.0) - o).normalized();
+    RayHit hit;
+    ASSERT_TRUE(w.cast(o, d, 50.0, t, hit)) << t;
+    EXPECT_EQ(hit.primitive, 0);
+    EXPECT_NEAR(hit.t, (c - Eigen::Vector3d(0, 0, 0.85)).head<2>().norm() - 0.25, 1e-9);
+    // Static queries ignore it; a ray through its position at another time misses it.
+    EXPECT_FALSE(w.cast(o, d, 50.0, t, hit, false));
+    // Half a period later (t + 4 s) it is mirrored about its centre line: off the ray unless y = 0.
+    if (std::abs(c.y()) > 1.0) EXPECT_FALSE(w.cast(o, d, 50.0, t + 4.0, hit));
+  }
+}
+
+}  // namespace
+}  // namespace lpvimo
