@@ -79,6 +79,7 @@ void World::finalize(double cell_m) {
   nx_ = std::max(1, static_cast<int>(std::ceil((bounds_[2] - bounds_[0]) / cell_m_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((bounds_[3] - bounds_[1]) / cell_m_)));
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+  for (Primitive& p : primitives) p.R_w_p = box_rotation(p);
   moving_.clear();
   for (int i = 0; i < static_cast<int>(primitives.size()); ++i) {
     const Primitive& p = primitives[static_cast<std::size_t>(i)];
@@ -97,12 +98,11 @@ void World::finalize(double cell_m) {
   }
 }
 
-bool World::hit_primitive(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                          double t_s, double t_min, double t_best, RayHit& hit) const {
-  const Eigen::Vector3d c = p.center_at(t_s);
+bool World::hit_primitive(const Primitive& p, const Eigen::Vector3d& c, const Eigen::Vector3d& o,
+                          const Eigen::Vector3d& d, double t_min, double t_best, RayHit& hit) const {
   if (p.kind == Primitive::Kind::kBox) {
     // Slab test in the box's own axes; the entering slab gives the face normal.
-    const Eigen::Matrix3d R = box_rotation(p);
+    const Eigen::Matrix3d& R = p.R_w_p;
     const Eigen::Vector3d ol = R.transpose() * (o - c), dl = R.transpose() * d;
     double t_near = -kInf, t_far = kInf;
     int axis = 0;
@@ -183,15 +183,44 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
     }
   }
   RayHit h;
-  if (dynamic) {
+  // Moving objects are put into their own grid once per time (the rays of one LiDAR column or
+  // of one camera frame share it), so a ray tests only those in the cells it crosses.
+  struct MovingCache {
+    const World* world = nullptr;
+    double t = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Eigen::Vector3d> centers;                  // per primitive index (moving only)
+    std::vector<std::vector<int>> cells;                   // moving primitive indices per cell
+    std::vector<std::size_t> touched;                      // cells to clear on the next rebuild
+  };
+  thread_local MovingCache mc;
+  const bool use_moving = dynamic && !moving_.empty();
+  if (use_moving && (mc.world != this || mc.t != t_s)) {
+    if (mc.world != this) {
+      mc.cells.assign(cells_.size(), {});
+      mc.touched.clear();
+      mc.centers.assign(primitives.size(), Eigen::Vector3d::Zero());
+    }
+    for (std::size_t c : mc.touched) mc.cells[c].clear();
+    mc.touched.clear();
     for (int i : moving_) {
-      if (hit_primitive(primitives[static_cast<std::size_t>(i)], o, d, t_s, t_min, t_best, h)) {
-        t_best = h.t;
-        hit = h;
-        hit.primitive = i;
-        found = true;
+      const Primitive& p = primitives[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d c = p.center_at(t_s);
+      mc.centers[static_cast<std::size_t>(i)] = c;
+      const Eigen::Vector2d e = footprint(p);
+      const int x0 = std::clamp(static_cast<int>((c.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int x1 = std::clamp(static_cast<int>((c.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int y0 = std::clamp(static_cast<int>((c.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      const int y1 = std::clamp(static_cast<int>((c.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const std::size_t cell = static_cast<std::size_t>(y) * nx_ + x;
+          if (mc.cells[cell].empty()) mc.touched.push_back(cell);
+          mc.cells[cell].push_back(i);
+        }
       }
     }
+    mc.world = this;
+    mc.t = t_s;
   }
   // 2-D DDA through the grid (Amanatides & Woo), clipped to the grid's x/y box.
   double t0 = 0.0, t1 = t_best;
@@ -219,14 +248,39 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   double tx = next_boundary(cx, 0, sx), ty = next_boundary(cy, 1, sy);
   const double dtx = std::abs(d.x()) < 1e-12 ? kInf : cell_m_ / std::abs(d.x());
   const double dty = std::abs(d.y()) < 1e-12 ? kInf : cell_m_ / std::abs(d.y());
+  // Mailbox: a primitive spanning several cells is tested once per ray (each test covers the
+  // whole ray, not only the cell's segment). One mailbox per thread, so casts may run in parallel.
+  thread_local std::vector<std::uint64_t> mailbox;
+  thread_local std::uint64_t ray_id = 0;
+  if (mailbox.size() < primitives.size()) mailbox.assign(primitives.size(), 0);
+  ++ray_id;
   while (true) {
     const double t_exit = std::min(tx, ty);
-    for (int i : cells_[static_cast<std::size_t>(cy) * nx_ + cx]) {
-      if (hit_primitive(primitives[static_cast<std::size_t>(i)], o, d, t_s, t_min, t_best, h)) {
+    const std::size_t cell = static_cast<std::size_t>(cy) * nx_ + cx;
+    for (int i : cells_[cell]) {
+      std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
+      if (seen == ray_id) continue;
+      seen = ray_id;
+      const Primitive& p = primitives[static_cast<std::size_t>(i)];
+      if (hit_primitive(p, p.center, o, d, t_min, t_best, h)) {
         t_best = h.t;
         hit = h;
         hit.primitive = i;
         found = true;
+      }
+    }
+    if (use_moving) {
+      for (int i : mc.cells[cell]) {
+        std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
+        if (seen == ray_id) continue;
+        seen = ray_id;
+        if (hit_primitive(primitives[static_cast<std::size_t>(i)], mc.centers[static_cast<std::size_t>(i)], o, d,
+                          t_min, t_best, h)) {
+          t_best = h.t;
+          hit = h;
+          hit.primitive = i;
+          found = true;
+        }
       }
     }
     if (t_best <= t_exit || t_exit > t1) break;
