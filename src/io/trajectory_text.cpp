@@ -53,13 +53,13 @@ std::optional<std::int64_t> parse_scaled_decimal(std::string_view text, int scal
     if (exponent_negative) exponent = -exponent;
   }
   if (i != text.size()) return std::nullopt;
-  if (digits.empty()) return std::int64_t{0};
+  if (digits.empty()) return std::int64_t{0};  // all zeros
 
   // value = digits · 10^shift
   const long shift = exponent - fraction_digits + scale_pow10;
   bool round_up = false;
   if (shift >= 0) {
-    if (static_cast<long>(digits.size()) + shift > 18) return std::nullopt;
+    if (static_cast<long>(digits.size()) + shift > 19) return std::nullopt;
     digits.append(static_cast<std::size_t>(shift), '0');
   } else {
     const std::size_t drop = static_cast<std::size_t>(-shift);
@@ -71,10 +71,19 @@ std::optional<std::int64_t> parse_scaled_decimal(std::string_view text, int scal
       digits.resize(keep);
     }
   }
-  if (digits.size() > 18) return std::nullopt;  // 18 digits always fit below 2^63
-  std::int64_t value = 0;
-  for (const char c : digits) value = value * 10 + (c - '0');
-  if (round_up) ++value;
+  if (digits.size() > 19) return std::nullopt;
+  constexpr std::uint64_t kMax = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  std::uint64_t magnitude = 0;
+  for (const char c : digits) {
+    const auto d = static_cast<std::uint64_t>(c - '0');
+    if (magnitude > (kMax - d) / 10) return std::nullopt;  // would pass 2^63 − 1
+    magnitude = magnitude * 10 + d;
+  }
+  if (round_up) {
+    if (magnitude == kMax) return std::nullopt;
+    ++magnitude;
+  }
+  const auto value = static_cast<std::int64_t>(magnitude);
   return negative ? -value : value;
 }
 
