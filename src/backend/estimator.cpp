@@ -65,6 +65,17 @@ class Estimator::Impl {
       lidar_offset_ns_ = s_to_ns(calib_.lidar->base.time_offset_s);
       health_.lidar.status = SubsystemStatus::kOk;
     }
+    // The IMU's noise comes from its calibration (datasheet or identified values) when given,
+    // scaled by imu_noise_scale to absorb vibration and unmodelled effects (docs/imu.md).
+    if (calib_.imu && calib_.imu->gyroscope_noise_density > 0.0 &&
+        calib_.imu->accelerometer_noise_density > 0.0) {
+      ImuNoiseParams n;
+      n.gyro_noise_density = calib_.imu->gyroscope_noise_density;
+      n.acc_noise_density = calib_.imu->accelerometer_noise_density;
+      n.gyro_bias_random_walk = calib_.imu->gyroscope_random_walk;
+      n.acc_bias_random_walk = calib_.imu->accelerometer_random_walk;
+      cfg_.imu.noise = n.scaled(cfg_.imu_noise_scale);
+    }
     propagation_.gravity_mps2 = cfg_.imu.gravity_mps2;
     propagation_.max_sample_gap_s = cfg_.imu.max_sample_gap_s;
   }

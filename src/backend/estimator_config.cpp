@@ -76,6 +76,8 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   if (root.has("static_init")) c.static_init = StaticInitParams::load(root.section("static_init"));
   // Gravity is configured once, in imu.gravity_mps2.
   c.static_init.gravity_mps2 = c.imu.gravity_mps2;
+  root.get("imu_noise_scale", c.imu_noise_scale);
+  require_positive(root, "imu_noise_scale", c.imu_noise_scale);
   root.get("static_window_s", c.static_window_s);
   if (root.has("initial_prior")) {
     c.initial_prior = InitialPriorConfig::load(root.section("initial_prior"));

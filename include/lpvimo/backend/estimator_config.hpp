@@ -60,6 +60,9 @@ struct LidarFrontendConfig {
 
 struct EstimatorConfig {
   PreintegrationParams imu;
+  /// Factor on the calibration's IMU noise densities (used instead of imu.* noise keys when the
+  /// calibration has them).
+  double imu_noise_scale = 1.0;
   StaticInitParams static_init;
   double static_window_s = 1.0;  ///< IMU history used for static initialisation [s]
   InitialPriorConfig initial_prior;

@@ -1,0 +1,157 @@
+#include "lpvimo/estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <limits>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/io/config_reader.hpp"
+#include "lpvimo/io/dataset.hpp"
+#include "lpvimo/sim/scene_simulator.hpp"
+#include "lpvimo/sim/scenes.hpp"
+
+namespace lpvimo {
+namespace {
+
+// Streams the simulator into the estimator (no disk) and records the estimate at every scan
+// next to the ground truth at the same stamp.
+class Harness final : public DatasetConsumer {
+ public:
+  Harness(Estimator& est, const DatasetCalib& calib) : est_(est), calib_(calib) {
+    est_.set_scan_callback([this](const ScanResult& r) { results.push_back(r); });
+  }
+  void on_imu(const ImuSample& s) override { est_.add_imu(s); }
+  void on_lidar(const LidarScan& s) override { est_.add_lidar_scan(s); }
+  void on_ground_truth(const GroundTruthSample& g) override { truth.push_back(g.state); }
+
+  // Position error after aligning the first estimated pose with the ground truth at its stamp
+  // (the paper's first-pose alignment): RMSE over all scans [m].
+  double first_pose_aligned_rmse() const {
+    const auto truth_at = [this](TimeNs t) {
+      const NavState* best = &truth.front();
+      for (const auto& s : truth) {
+        if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
+      }
+      return best->T_w_b();
+    };
+    const SE3 align = truth_at(results.front().t_ns) * results.front().T_w_b.inverse();
+    double sum = 0.0;
+    for (const auto& r : results) {
+      sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).translation()).squaredNorm();
+    }
+    return std::sqrt(sum / results.size());
+  }
+
+  std::vector<ScanResult> results;
+  std::vector<NavState> truth;
+
+ private:
+  Estimator& est_;
+  DatasetCalib calib_;
+};
+
+EstimatorConfig lio_config() { return EstimatorConfig::load_file("configs/lio.yaml"); }
+
+TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 10.0;  // 3 s static start, then motion
+  sim.camera = sim.mag = sim.flow = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(lio_config(), simulator.calib());
+  Harness h(est, simulator.calib());
+  simulator.run(h);
+  est.flush();
+
+  ASSERT_TRUE(est.initialized()) << est.health().init_report;
+  ASSERT_GT(h.results.size(), 60u);
+  EXPECT_EQ(est.health().reinitializations, 0u) << est.health().last_event;
+  EXPECT_GE(est.health().lidar_frontend.registrations_ok, h.results.size() - 1);
+  const double rmse = h.first_pose_aligned_rmse();
+  std::printf("LIO on 10 s of scene a: %zu scans, first-pose aligned ATE RMSE %.4f m\n",
+              h.results.size(), rmse);
+  EXPECT_LT(rmse, 0.05);
+
+  // IMU-rate output: a state at the newest IMU stamp with a positive definite covariance.
+  const auto latest = est.latest_state();
+  ASSERT_TRUE(latest.has_value());
+  EXPECT_TRUE(latest->state.is_valid());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 15, 15>> es(latest->covariance);
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  EXPECT_FALSE(est.keyframes().empty());
+  EXPECT_FALSE(est.map_points().empty());
+}
+
+TEST(Estimator, RejectsInvalidInputWithReasonsAndCounts) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(lio_config(), simulator.calib());
+  ImuSample s;
+  s.t_ns = 1'000'000'000;
+  s.acc_mps2 = {0, 0, 9.81};
+  EXPECT_EQ(est.add_imu(s), MessageStatus::kAccepted);
+  EXPECT_EQ(est.add_imu(s), MessageStatus::kRejectedOrder);  // duplicate
+  s.t_ns -= 1000;
+  EXPECT_EQ(est.add_imu(s), MessageStatus::kRejectedOrder);  // going back
+  s.t_ns += 10'000'000;
+  s.gyro_radps.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(est.add_imu(s), MessageStatus::kRejectedInvalid);
+  EXPECT_EQ(est.health().imu.received, 4u);
+  EXPECT_EQ(est.health().imu.used, 1u);
+  EXPECT_EQ(est.health().imu.rejected_order, 2u);
+  EXPECT_EQ(est.health().imu.rejected_invalid, 1u);
+  EXPECT_NE(est.health().imu.last_error.find("non-finite"), std::string::npos);
+
+  LidarScan empty;
+  empty.t_ns = 2'000'000'000;
+  EXPECT_EQ(est.add_lidar_scan(empty), MessageStatus::kRejectedInvalid);
+  EXPECT_EQ(est.health().lidar.rejected_invalid, 1u);
+  EXPECT_FALSE(est.latest_state().has_value());  // not initialized yet
+}
+
+TEST(Estimator, ReportsANonStaticStartInsteadOfInitializing) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(lio_config(), simulator.calib());
+  // A vigorously rotating IMU with a LiDAR scan at the end of each 0.1 s.
+  for (int i = 0; i <= 400; ++i) {
+    ImuSample s;
+    s.t_ns = 1'000'000'000LL + i * 5'000'000LL;
+    s.acc_mps2 = {std::sin(0.1 * i), 0.5, 9.81};
+    s.gyro_radps = {0.0, 0.0, 2.0 * std::sin(0.05 * i)};
+    est.add_imu(s);
+    if (i % 20 == 0 && i > 0) {
+      LidarScan scan;
+      scan.t_ns = s.t_ns - 100'000'000LL;
+      scan.has_time = false;
+      scan.points.push_back({5.0f, 0.0f, 0.0f, 0.0f, 8, 0.0f});
+      est.add_lidar_scan(scan);
+    }
+  }
+  est.flush();
+  EXPECT_FALSE(est.initialized());
+  EXPECT_EQ(est.health().estimator, SubsystemStatus::kFailed);
+  EXPECT_NE(est.health().init_report.find("FAIL"), std::string::npos) << est.health().init_report;
+  EXPECT_GT(est.health().lidar.skipped, 0u);
+}
+
+TEST(EstimatorConfig, LoadsPresetAndRejectsUnknownKeys) {
+  const EstimatorConfig c = lio_config();
+  EXPECT_EQ(c.window.size, 10);
+  EXPECT_TRUE(c.use_lidar);
+  EXPECT_THROW(EstimatorConfig::load(ConfigReader::from_string("windw:\n  size: 3\n", "typo.yaml")),
+               ConfigError);
+  EXPECT_THROW(
+      EstimatorConfig::load(ConfigReader::from_string("window:\n  size: 1\n", "small.yaml")),
+      ConfigError);
+}
+
+TEST(Estimator, LidarEnabledWithoutLidarCalibrationIsAConfigError) {
+  EXPECT_THROW(Estimator(lio_config(), DatasetCalib{}), ConfigError);
+}
+
+}  // namespace
+}  // namespace lpvimo
