@@ -1,0 +1,58 @@
+#include "feature_channels.hpp"
+
+#include <cmath>
+
+#include "lpvimo/adapters/opencv_image.hpp"
+#include "lpvimo/polarization/polarization_converter.hpp"
+
+namespace lpvimo::vision_detail {
+namespace {
+
+/// 256-entry tables g → 127.5·(1 + cos φ), 127.5·(1 + sin φ) with φ = g·2π/255.
+struct AopTrigTables {
+  cv::Mat cos_lut, sin_lut;
+  AopTrigTables() : cos_lut(1, 256, CV_8U), sin_lut(1, 256, CV_8U) {
+    for (int g = 0; g < 256; ++g) {
+      const double phi = g * 2.0 * M_PI / 255.0;
+      cos_lut.at<std::uint8_t>(g) = cv::saturate_cast<std::uint8_t>(127.5 * (1.0 + std::cos(phi)));
+      sin_lut.at<std::uint8_t>(g) = cv::saturate_cast<std::uint8_t>(127.5 * (1.0 + std::sin(phi)));
+    }
+  }
+};
+
+}  // namespace
+
+ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerConfig& config,
+                            cv::CLAHE* clahe) {
+  ChannelImages ch;
+  const cv::Mat gray = as_cv_mat(*images.gray);
+  const auto gi = static_cast<int>(FeatureChannel::kGray);
+  if (clahe) {
+    clahe->apply(gray, ch.image[gi]);
+  } else {
+    ch.image[gi] = gray.clone();  // the caller's buffer may change before the next frame
+  }
+  ch.enabled[gi] = true;
+  if (config.use_dop) {
+    const auto di = static_cast<int>(FeatureChannel::kDop);
+    ch.image[di] = as_cv_mat(*images.dop).clone();
+    ch.enabled[di] = true;
+  }
+  if (config.use_aop) {
+    static const AopTrigTables tables;
+    const cv::Mat aop = as_cv_mat(*images.aop);
+    const auto ci = static_cast<int>(FeatureChannel::kAopCos);
+    const auto si = static_cast<int>(FeatureChannel::kAopSin);
+    cv::LUT(aop, tables.cos_lut, ch.image[ci]);
+    cv::LUT(aop, tables.sin_lut, ch.image[si]);
+    cv::Mat mask;
+    cv::compare(as_cv_mat(*images.dop), cv::Scalar(dop_to_u8(config.aop_min_dop)), mask,
+                cv::CMP_GE);
+    ch.detect_mask[ci] = mask;
+    ch.detect_mask[si] = mask;
+    ch.enabled[ci] = ch.enabled[si] = true;
+  }
+  return ch;
+}
+
+}  // namespace lpvimo::vision_detail

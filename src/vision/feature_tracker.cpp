@@ -1,0 +1,251 @@
+#include "lpvimo/vision/feature_tracker.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <string>
+
+#include "feature_channels.hpp"
+#include "lpvimo/core/error.hpp"
+
+namespace lpvimo {
+namespace {
+
+struct Track {
+  std::uint64_t id = 0;
+  FeatureChannel channel = FeatureChannel::kGray;
+  cv::Point2f uv;
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_px_s = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_norm_s = Eigen::Vector2d::Zero();
+  int length = 1;
+};
+
+void check_image(const ImageU8* img, const char* name, const PinholeRadtanCamera& cam,
+                 TimeNs stamp) {
+  const std::string at = "feature tracker, frame " + std::to_string(stamp) + " ns: ";
+  if (!img || img->empty()) throw InputError(at + name + " image is missing");
+  if (img->width != cam.width || img->height != cam.height || img->channels != 1) {
+    throw InputError(at + name + " image is " + std::to_string(img->width) + "x" +
+                     std::to_string(img->height) + "x" + std::to_string(img->channels) +
+                     ", the camera is " + std::to_string(cam.width) + "x" +
+                     std::to_string(cam.height) + "x1");
+  }
+}
+
+}  // namespace
+
+struct FeatureTracker::Impl {
+  PinholeRadtanCamera camera;
+  FeatureTrackerConfig config;
+  cv::Ptr<cv::CLAHE> clahe;
+  bool has_previous = false;
+  TimeNs previous_stamp = 0;
+  vision_detail::ChannelImages previous;
+  std::vector<Track> tracks;
+  std::uint64_t next_id = 0;
+
+  bool inside(const cv::Point2f& p) const {
+    const float b = static_cast<float>(config.border_px);
+    return p.x >= b && p.y >= b && p.x < camera.width - b && p.y < camera.height - b;
+  }
+
+  /// KLT of every track on its own channel; survivors keep their previous position in `from`.
+  void klt(const vision_detail::ChannelImages& cur, std::vector<cv::Point2f>& from,
+           FeatureFrame& frame) {
+    std::vector<Track> survivors;
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                    config.klt_max_iterations, config.klt_epsilon);
+    for (int c = 0; c < kFeatureChannelCount; ++c) {
+      std::vector<std::size_t> idx;
+      std::vector<cv::Point2f> p0, p1;
+      for (std::size_t i = 0; i < tracks.size(); ++i) {
+        if (static_cast<int>(tracks[i].channel) == c) {
+          idx.push_back(i);
+          p0.push_back(tracks[i].uv);
+        }
+      }
+      if (p0.empty()) continue;
+      std::vector<std::uint8_t> status;
+      std::vector<float> err;
+      cv::calcOpticalFlowPyrLK(previous.image[c], cur.image[c], p0, p1, status, err,
+                               cv::Size(config.klt_window_px, config.klt_window_px),
+                               config.klt_pyramid_levels, criteria);
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        if (!status[k]) {
+          ++frame.klt_lost;
+        } else if (!inside(p1[k])) {
+          ++frame.border_rejected;
+        } else {
+          Track t = tracks[idx[k]];
+          t.uv = p1[k];
+          survivors.push_back(t);
+          from.push_back(p0[k]);
+        }
+      }
+    }
+    tracks.swap(survivors);
+  }
+
+  /// Fundamental-matrix RANSAC on undistorted points at a virtual focal length (VINS-Mono).
+  void ransac(std::vector<cv::Point2f>& from, FeatureFrame& frame) {
+    frame.ransac_candidates = static_cast<int>(tracks.size());
+    if (!config.ransac || tracks.size() < 8) return;
+    std::vector<cv::Point2f> a, b;
+    const double f = config.ransac_focal_px;
+    auto virtual_px = [&](const cv::Point2f& uv, cv::Point2f& out) {
+      Eigen::Vector2d xy;
+      camera.undistort(Eigen::Vector2d(uv.x, uv.y), xy);
+      out = cv::Point2f(static_cast<float>(f * xy.x() + 0.5 * camera.width),
+                        static_cast<float>(f * xy.y() + 0.5 * camera.height));
+    };
+    a.resize(tracks.size());
+    b.resize(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      virtual_px(from[i], a[i]);
+      virtual_px(tracks[i].uv, b[i]);
+    }
+    std::vector<std::uint8_t> inlier;
+    cv::findFundamentalMat(a, b, cv::FM_RANSAC, config.ransac_threshold_px,
+                           config.ransac_confidence, inlier);
+    if (inlier.size() != tracks.size()) return;  // degenerate: OpenCV found no model, keep all
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      if (inlier[i]) {
+        tracks[n] = tracks[i];
+        from[n] = from[i];
+        ++n;
+      }
+    }
+    frame.ransac_rejected = static_cast<int>(tracks.size() - n);
+    tracks.resize(n);
+    from.resize(n);
+  }
+
+  /// Keeps the longest tracks at least min_distance apart (VINS setMask); returns the mask of
+  /// where new corners may go.
+  cv::Mat space_out(FeatureFrame& frame) {
+    cv::Mat mask(camera.height, camera.width, CV_8U, cv::Scalar(255));
+    std::vector<std::size_t> order(tracks.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t i, std::size_t j) { return tracks[i].length > tracks[j].length; });
+    std::vector<Track> kept;
+    const int radius = static_cast<int>(std::lround(config.min_distance_px));
+    for (const std::size_t i : order) {
+      const cv::Point pt(cvRound(tracks[i].uv.x), cvRound(tracks[i].uv.y));
+      if (mask.at<std::uint8_t>(pt) != 255) {
+        ++frame.spacing_rejected;
+        continue;
+      }
+      kept.push_back(tracks[i]);
+      cv::circle(mask, pt, radius, cv::Scalar(0), cv::FILLED);
+    }
+    tracks.swap(kept);
+    return mask;
+  }
+
+  /// Tops the tracks up to max_features: gray first, then DoP, AoP cos, AoP sin.
+  void detect(const vision_detail::ChannelImages& cur, cv::Mat& mask, FeatureFrame& frame) {
+    const int radius = static_cast<int>(std::lround(config.min_distance_px));
+    for (int c = 0; c < kFeatureChannelCount; ++c) {
+      const int need = config.max_features - static_cast<int>(tracks.size());
+      if (need <= 0) break;
+      if (!cur.enabled[c]) continue;
+      cv::Mat m = mask;
+      if (!cur.detect_mask[c].empty()) cv::bitwise_and(mask, cur.detect_mask[c], m);
+      std::vector<cv::Point2f> corners;
+      cv::goodFeaturesToTrack(cur.image[c], corners, need, config.quality_level,
+                              config.min_distance_px, m);
+      for (const cv::Point2f& p : corners) {
+        const cv::Point pt(cvRound(p.x), cvRound(p.y));
+        if (!inside(p) || mask.at<std::uint8_t>(pt) != 255) continue;
+        Track t;
+        t.id = next_id++;
+        t.channel = static_cast<FeatureChannel>(c);
+        t.uv = p;
+        tracks.push_back(t);
+        cv::circle(mask, pt, radius, cv::Scalar(0), cv::FILLED);
+        ++frame.new_per_channel[c];
+      }
+    }
+  }
+};
+
+FeatureTracker::FeatureTracker(const PinholeRadtanCamera& camera,
+                               const FeatureTrackerConfig& config)
+    : impl_(std::make_unique<Impl>()) {
+  camera.validate();
+  config.validate();
+  impl_->camera = camera;
+  impl_->config = config;
+  if (config.equalize_gray) impl_->clahe = cv::createCLAHE(3.0, cv::Size(8, 8));
+}
+
+FeatureTracker::~FeatureTracker() = default;
+
+const FeatureTrackerConfig& FeatureTracker::config() const { return impl_->config; }
+
+FeatureFrame FeatureTracker::track(TimeNs stamp_ns, const FeatureImages& images) {
+  Impl& s = *impl_;
+  if (s.has_previous && stamp_ns <= s.previous_stamp) {
+    throw InputError("feature tracker: frame stamp " + std::to_string(stamp_ns) +
+                     " ns does not increase (previous " + std::to_string(s.previous_stamp) +
+                     " ns)");
+  }
+  check_image(images.gray, "gray", s.camera, stamp_ns);
+  if (s.config.use_dop || s.config.use_aop) check_image(images.dop, "DoP", s.camera, stamp_ns);
+  if (s.config.use_aop) check_image(images.aop, "AoP", s.camera, stamp_ns);
+
+  const vision_detail::ChannelImages cur = vision_detail::make_channels(images, s.config, s.clahe.get());
+  FeatureFrame frame;
+  frame.stamp_ns = stamp_ns;
+  if (s.has_previous && !s.tracks.empty()) {
+    std::vector<cv::Point2f> from;
+    s.klt(cur, from, frame);
+    s.ransac(from, frame);
+    const double dt_s = ns_to_s(stamp_ns - s.previous_stamp);
+    for (std::size_t i = 0; i < s.tracks.size(); ++i) {
+      Track& t = s.tracks[i];
+      ++t.length;
+      t.velocity_px_s = Eigen::Vector2d(t.uv.x - from[i].x, t.uv.y - from[i].y) / dt_s;
+    }
+  }
+  cv::Mat mask = s.space_out(frame);
+  s.detect(cur, mask, frame);
+
+  // Undistort everything once; velocities in the normalized plane from the previous xy.
+  std::vector<Track> kept;
+  kept.reserve(s.tracks.size());
+  const double dt_s = s.has_previous ? ns_to_s(stamp_ns - s.previous_stamp) : 0.0;
+  for (Track& t : s.tracks) {
+    Eigen::Vector2d xy;
+    if (!s.camera.undistort(Eigen::Vector2d(t.uv.x, t.uv.y), xy)) {
+      ++frame.undistort_failed;
+      continue;
+    }
+    t.velocity_norm_s = t.length > 1 ? Eigen::Vector2d((xy - t.xy) / dt_s) : Eigen::Vector2d::Zero();
+    t.xy = xy;
+    if (t.length == 1) t.velocity_px_s.setZero();
+    kept.push_back(t);
+    if (t.length > 1) ++frame.tracked_from_previous;
+    TrackedFeature f;
+    f.id = t.id;
+    f.channel = t.channel;
+    f.uv_px = Eigen::Vector2d(t.uv.x, t.uv.y);
+    f.xy_norm = xy;
+    f.velocity_px_s = t.velocity_px_s;
+    f.velocity_norm_s = t.velocity_norm_s;
+    f.track_length = t.length;
+    frame.features.push_back(f);
+  }
+  s.tracks.swap(kept);
+  s.previous = cur;
+  s.previous_stamp = stamp_ns;
+  s.has_previous = true;
+  return frame;
+}
+
+}  // namespace lpvimo

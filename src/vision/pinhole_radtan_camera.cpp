@@ -1,0 +1,107 @@
+#include "lpvimo/vision/pinhole_radtan_camera.hpp"
+
+#include <Eigen/LU>
+#include <string>
+#include <vector>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/io/config_reader.hpp"
+
+namespace lpvimo {
+
+Eigen::Vector2d PinholeRadtanCamera::distort(const Eigen::Vector2d& xy,
+                                             Eigen::Matrix2d* d_xd_d_xy) const {
+  const double x = xy.x(), y = xy.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + k1 * r2 + k2 * r2 * r2;
+  const Eigen::Vector2d xd(x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x),
+                           y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y);
+  if (d_xd_d_xy) {
+    // d(radial)/dx = 2x·(k1 + 2·k2·r²), likewise for y.
+    const double dr = 2.0 * (k1 + 2.0 * k2 * r2);
+    const double cross = x * y * dr + 2.0 * p1 * x + 2.0 * p2 * y;
+    (*d_xd_d_xy) << radial + x * x * dr + 2.0 * p1 * y + 6.0 * p2 * x, cross,  //
+        cross, radial + y * y * dr + 6.0 * p1 * y + 2.0 * p2 * x;
+  }
+  return xd;
+}
+
+Eigen::Vector2d PinholeRadtanCamera::project_normalized(const Eigen::Vector2d& xy) const {
+  const Eigen::Vector2d xd = distort(xy);
+  return {fx * xd.x() + cx, fy * xd.y() + cy};
+}
+
+Eigen::Vector2d PinholeRadtanCamera::project(const Eigen::Vector3d& p_c) const {
+  return project_normalized(p_c.head<2>() / p_c.z());
+}
+
+bool PinholeRadtanCamera::undistort(const Eigen::Vector2d& uv_px, Eigen::Vector2d& xy) const {
+  const Eigen::Vector2d xd((uv_px.x() - cx) / fx, (uv_px.y() - cy) / fy);
+  xy = xd;
+  for (int it = 0; it < 20; ++it) {
+    Eigen::Matrix2d J;
+    const Eigen::Vector2d r = distort(xy, &J) - xd;
+    const Eigen::Vector2d step = J.lu().solve(r);
+    xy -= step;
+    if (!xy.allFinite()) return false;
+    if (step.squaredNorm() < 1e-20) return true;
+  }
+  return (distort(xy) - xd).norm() < 1e-10;
+}
+
+void PinholeRadtanCamera::validate() const {
+  if (width <= 0 || height <= 0) {
+    throw ConfigError("camera resolution " + std::to_string(width) + "x" + std::to_string(height) +
+                      " must be positive");
+  }
+  if (!(fx > 0.0 && fy > 0.0)) throw ConfigError("camera focal lengths must be positive");
+}
+
+PinholeRadtanCamera PinholeRadtanCamera::load(const ConfigReader& reader) {
+  std::string model;
+  if (reader.has("camera_model")) {
+    reader.get("camera_model", model);
+    if (model != "pinhole") {
+      throw ConfigError(reader.where("camera_model") + " must be 'pinhole', got '" + model + "'");
+    }
+  }
+  if (reader.has("distortion_model")) {
+    reader.get("distortion_model", model);
+    if (model != "radial-tangential" && model != "radtan" && model != "plumb_bob") {
+      throw ConfigError(reader.where("distortion_model") +
+                        " must be 'radial-tangential', got '" + model + "'");
+    }
+  }
+  auto numbers = [&](const char* key, std::size_t n) {
+    std::vector<double> v;
+    reader.require(key, v);
+    if (v.size() != n) {
+      throw ConfigError(reader.where(key) + " must have " + std::to_string(n) + " numbers");
+    }
+    return v;
+  };
+  PinholeRadtanCamera cam;
+  const auto res = numbers("resolution", 2);
+  const auto k = numbers("intrinsics", 4);
+  cam.width = static_cast<int>(res[0]);
+  cam.height = static_cast<int>(res[1]);
+  cam.fx = k[0];
+  cam.fy = k[1];
+  cam.cx = k[2];
+  cam.cy = k[3];
+  if (reader.has("distortion_coefficients")) {
+    const auto d = numbers("distortion_coefficients", 4);
+    cam.k1 = d[0];
+    cam.k2 = d[1];
+    cam.p1 = d[2];
+    cam.p2 = d[3];
+  }
+  try {
+    cam.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(reader.where("intrinsics") + ": " + e.what());
+  }
+  return cam;
+}
+
+}  // namespace lpvimo
