@@ -45,19 +45,42 @@ inline long horizontal_sum_i16(__m128i v) {
   return total;
 }
 
+/// Compile-time layout (the IMX250MZR default, positions of 0°, 45°, 90°, 135°) keeps the four
+/// sample vectors in registers; kGeneric (-1) reads the run-time positions from KernelParams.
+template <int kPos0, int kPos45, int kPos90, int kPos135>
+struct Layout {};
+using GenericLayout = Layout<-1, -1, -1, -1>;
+using Imx250mzrLayout = Layout<3, 1, 0, 2>;
+
+template <int a, int b, int c, int d>
+inline void select_samples(Layout<a, b, c, d>, const __m128i (&px)[4], const KernelParams& p,
+                           __m128i (&i)[4]) {
+  if constexpr (a < 0) {
+    for (int k = 0; k < 4; ++k) i[k] = px[p.pos[k]];
+  } else {
+    i[0] = px[a];
+    i[1] = px[b];
+    i[2] = px[c];
+    i[3] = px[d];
+  }
+}
+
 /// 8 superpixels from 16 raw bytes of each row: gray and g_d as int16 lanes; the AoP table
 /// indices go to `aop_index`. Flagged superpixels get S1 = S2 = 0, which the equations turn into
 /// d = 0 and θ = 0 (g_θ = 128) with no extra blend.
-__attribute__((always_inline)) inline void block8(const std::uint8_t* r0, const std::uint8_t* r1,
-                                                  const KernelParams& p, FlagCounts& counts,
-                                                  __m128i& gray, __m128i& dop,
+template <class L>
+__attribute__((always_inline)) inline void block8(L layout, const std::uint8_t* r0,
+                                                  const std::uint8_t* r1, const KernelParams& p,
+                                                  FlagCounts& counts, __m128i& gray, __m128i& dop,
                                                   std::int32_t* aop_index) {
   const __m128i low = _mm_set1_epi16(0x00FF);
   const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0));
   const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r1));
   const __m128i px[4] = {_mm_and_si128(a, low), _mm_srli_epi16(a, 8), _mm_and_si128(b, low),
                          _mm_srli_epi16(b, 8)};
-  const __m128i i0 = px[p.pos[0]], i45 = px[p.pos[1]], i90 = px[p.pos[2]], i135 = px[p.pos[3]];
+  __m128i by_angle[4];
+  select_samples(layout, px, p, by_angle);
+  const __m128i i0 = by_angle[0], i45 = by_angle[1], i90 = by_angle[2], i135 = by_angle[3];
   const __m128i sum = _mm_add_epi16(_mm_add_epi16(i0, i45), _mm_add_epi16(i90, i135));
   const __m128i vmax = _mm_max_epi16(_mm_max_epi16(px[0], px[1]), _mm_max_epi16(px[2], px[3]));
   const __m128i sat = _mm_cmpgt_epi16(vmax, _mm_set1_epi16(static_cast<short>(p.sat_raw - 1)));
@@ -115,10 +138,9 @@ inline void store_rgb48(std::uint8_t* dst, __m128i r, __m128i g, __m128i b) {
   __builtin_memcpy(dst + 44, &tail, 4);
 }
 
-}  // namespace
-
-int convert_row_u8_simd(const std::uint8_t* r0, const std::uint8_t* r1, int width_sp,
-                        const KernelParams& p, const RowOut& out, PolarizationStats& stats) {
+template <class L>
+int convert_row(L layout, const std::uint8_t* r0, const std::uint8_t* r1, int width_sp,
+                const KernelParams& p, const RowOut& out, PolarizationStats& stats) {
   const int n = width_sp / 16 * 16;
   // Pass 1: gray, DoP and the AoP table indices; pass 2: AoP by table look-up (exact eq. 4-5,
   // no vector atan2 needed); pass 3: interleave the polarized RGB row while it is in L1.
@@ -131,8 +153,8 @@ int convert_row_u8_simd(const std::uint8_t* r0, const std::uint8_t* r1, int widt
   FlagCounts counts;
   for (int x = 0; x < n; x += 16) {
     __m128i gray_a, dop_a, gray_b, dop_b;
-    block8(r0 + 2 * x, r1 + 2 * x, p, counts, gray_a, dop_a, index + x);
-    block8(r0 + 2 * x + 16, r1 + 2 * x + 16, p, counts, gray_b, dop_b, index + x + 8);
+    block8(layout, r0 + 2 * x, r1 + 2 * x, p, counts, gray_a, dop_a, index + x);
+    block8(layout, r0 + 2 * x + 16, r1 + 2 * x + 16, p, counts, gray_b, dop_b, index + x + 8);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(gray_row + x), _mm_packus_epi16(gray_a, gray_b));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dop_row + x), _mm_packus_epi16(dop_a, dop_b));
   }
@@ -149,6 +171,16 @@ int convert_row_u8_simd(const std::uint8_t* r0, const std::uint8_t* r1, int widt
     store_rgb48(out.rgb + 3 * x, dop, gray, aop);
   }
   return n;
+}
+
+}  // namespace
+
+int convert_row_u8_simd(const std::uint8_t* r0, const std::uint8_t* r1, int width_sp,
+                        const KernelParams& p, const RowOut& out, PolarizationStats& stats) {
+  if (p.pos == std::array<int, 4>{3, 1, 0, 2}) {
+    return convert_row(Imx250mzrLayout{}, r0, r1, width_sp, p, out, stats);
+  }
+  return convert_row(GenericLayout{}, r0, r1, width_sp, p, out, stats);
 }
 
 #else

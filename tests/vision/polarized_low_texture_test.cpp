@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -59,6 +60,7 @@ ImageU8 render_frame(const cv::Mat& canvas, int k) {
 struct RunResult {
   double median_tracked = 0.0;
   double median_features = 0.0;
+  std::array<long, kFeatureChannelCount> observations_by_channel{};  ///< over all frames
 };
 
 RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
@@ -73,9 +75,11 @@ RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
   cfg.use_dop = cfg.use_aop = polarized;
   FeatureTracker tracker(cam, cfg);
   std::vector<int> tracked, count;
+  RunResult result;
   for (int k = 0; k < kFrames; ++k) {
     const PolarizedImages& p = frames[k];
     const FeatureFrame f = tracker.track(k * 50'000'000LL, FeatureImages{&p.gray, &p.dop, &p.aop});
+    for (const TrackedFeature& t : f.features) ++result.observations_by_channel[static_cast<int>(t.channel)];
     if (k > 0) {
       tracked.push_back(f.tracked_from_previous);
       count.push_back(static_cast<int>(f.features.size()));
@@ -85,7 +89,9 @@ RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
     std::sort(v.begin(), v.end());
     return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
   };
-  return {median(tracked), median(count)};
+  result.median_tracked = median(tracked);
+  result.median_features = median(count);
+  return result;
 }
 
 TEST(PolarizedLowTexture, PolarizedTracksThreeTimesGrayOnlyAtQuality09) {
@@ -98,6 +104,9 @@ TEST(PolarizedLowTexture, PolarizedTracksThreeTimesGrayOnlyAtQuality09) {
               "frame gray-only %.1f, polarized %.1f (features per frame %.1f vs %.1f)\n",
               kFrames, gray.median_tracked, pol.median_tracked, gray.median_features,
               pol.median_features);
+  const auto& c = pol.observations_by_channel;
+  std::printf("polarized observations by channel: gray %ld, DoP %ld, AoP-cos %ld, AoP-sin %ld\n",
+              c[0], c[1], c[2], c[3]);
   EXPECT_GE(pol.median_tracked, 20.0);
   EXPECT_GE(pol.median_tracked, 3.0 * std::max(1.0, gray.median_tracked));
 }
