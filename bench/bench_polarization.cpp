@@ -17,13 +17,15 @@ namespace {
 
 const cv::Mat& bench_mosaic() {
   static const cv::Mat mosaic = [] {
-    cv::Mat m = cv::imread("../shared/data/polarization/camera_IMX250MZR.png", cv::IMREAD_GRAYSCALE);
+    cv::Mat m =
+        cv::imread("../shared/data/polarization/camera_IMX250MZR.png", cv::IMREAD_GRAYSCALE);
     if (m.empty() || m.cols != 2448 || m.rows != 2048) {
       m.create(2048, 2448, CV_8U);
       std::mt19937 rng(7);
       std::uniform_int_distribution<int> u(0, 255);
       for (int y = 0; y < m.rows; ++y) {
-        for (int x = 0; x < m.cols; ++x) m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(u(rng));
+        for (int x = 0; x < m.cols; ++x)
+          m.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(u(rng));
       }
     }
     return m;

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--pattern", pattern, "row-major polarizer angles of the top-left 2x2");
   app.add_option("--bit-depth", cfg.bit_depth, "significant bits of a 16-bit mosaic (8..16)");
-  app.add_flag("--msb-aligned", cfg.msb_aligned, "16-bit mosaic: significant bits are the top ones");
+  app.add_flag("--msb-aligned", cfg.msb_aligned,
+               "16-bit mosaic: significant bits are the top ones");
   app.add_option("--dark-s0", cfg.dark_s0, "S0 below this (full scale pixel = 1) is dark");
   app.add_option("--saturation", cfg.saturation_level, "raw sample >= this (0..1] is saturated");
   CLI11_PARSE(app, argc, argv);
@@ -61,9 +62,9 @@ int main(int argc, char** argv) {
     cv::Mat bgr;  // lpvimo's rgb is R,G,B; PNG writing through OpenCV expects B,G,R
     cv::cvtColor(lpvimo::as_cv_mat(out.rgb), bgr, cv::COLOR_RGB2BGR);
     write_png(dir / "rgb.png", bgr);
-    std::printf("%s: %dx%d mosaic, pattern %s -> %dx%d outputs in %s (%.2f ms)\n",
-                raw_path.c_str(), raw.cols, raw.rows, cfg.pattern.to_string().c_str(),
-                out.gray.width, out.gray.height, out_dir.c_str(), ms);
+    std::printf("%s: %dx%d mosaic, pattern %s -> %dx%d outputs in %s (%.2f ms)\n", raw_path.c_str(),
+                raw.cols, raw.rows, cfg.pattern.to_string().c_str(), out.gray.width,
+                out.gray.height, out_dir.c_str(), ms);
     std::printf("superpixels %ld, dark %ld, saturated %ld (DoP 0, AoP 0 there)\n",
                 stats.superpixels, stats.dark, stats.saturated);
   } catch (const lpvimo::Error& e) {

@@ -11,11 +11,11 @@ namespace lpvimo::polarization_detail {
 
 /// Everything a row kernel needs, precomputed once per frame.
 struct KernelParams {
-  std::array<int, 4> pos{};   ///< row-major superpixel position of the 0°, 45°, 90°, 135° pixel
-  float dark_s0_u8 = 0.f;     ///< S0 threshold in 8-bit units (255 = full scale)
-  int dark_sum_u8 = 0;        ///< 8-bit input: sum of the four samples below this → dark
-  int sat_raw = 0;            ///< a raw sample ≥ this → saturated
-  float to_u8 = 1.f;          ///< raw sample → 8-bit units (1 for 8-bit input)
+  std::array<int, 4> pos{};  ///< row-major superpixel position of the 0°, 45°, 90°, 135° pixel
+  float dark_s0_u8 = 0.f;    ///< S0 threshold in 8-bit units (255 = full scale)
+  int dark_sum_u8 = 0;       ///< 8-bit input: sum of the four samples below this → dark
+  int sat_raw = 0;           ///< a raw sample ≥ this → saturated
+  float to_u8 = 1.f;         ///< raw sample → 8-bit units (1 for 8-bit input)
 };
 
 /// Destination pointers of one output row.

@@ -46,7 +46,8 @@ MosaicPattern MosaicPattern::parse(const std::string& text) {
     }
     p.angles_deg[n++] = value;
   }
-  if (n != 4) throw ConfigError("mosaic pattern '" + text + "': expected four angles like 90,45,135,0");
+  if (n != 4)
+    throw ConfigError("mosaic pattern '" + text + "': expected four angles like 90,45,135,0");
   p.validate();
   return p;
 }

@@ -104,12 +104,13 @@ void fill_rgb(const RowOut& o, int x) {
 }
 
 template <typename T>
-PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg,
-                              const Scaling& s, StokesImages& out) {
+PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg, const Scaling& s,
+                              StokesImages& out) {
   check_mosaic(raw, "compute_stokes");
   const KernelParams p = make_params(cfg, s);
   const int w = raw.width / 2, h = raw.height / 2;
-  for (ImageF* img : {&out.s0, &out.s1, &out.s2, &out.dop, &out.aop_rad}) ensure_size(*img, w, h, 1);
+  for (ImageF* img : {&out.s0, &out.s1, &out.s2, &out.dop, &out.aop_rad})
+    ensure_size(*img, w, h, 1);
   ensure_size(out.flags, w, h, 1);
   const float norm = 1.f / static_cast<float>(s.max_raw);
   const float dark_s0 = static_cast<float>(cfg.dark_s0);

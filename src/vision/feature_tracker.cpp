@@ -130,8 +130,9 @@ struct FeatureTracker::Impl {
     cv::Mat mask(camera.height, camera.width, CV_8U, cv::Scalar(255));
     std::vector<std::size_t> order(tracks.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t i, std::size_t j) { return tracks[i].length > tracks[j].length; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+      return tracks[i].length > tracks[j].length;
+    });
     std::vector<Track> kept;
     const int radius = static_cast<int>(std::lround(config.min_distance_px));
     for (const std::size_t i : order) {
@@ -199,7 +200,8 @@ FeatureFrame FeatureTracker::track(TimeNs stamp_ns, const FeatureImages& images)
   if (s.config.use_dop || s.config.use_aop) check_image(images.dop, "DoP", s.camera, stamp_ns);
   if (s.config.use_aop) check_image(images.aop, "AoP", s.camera, stamp_ns);
 
-  const vision_detail::ChannelImages cur = vision_detail::make_channels(images, s.config, s.clahe.get());
+  const vision_detail::ChannelImages cur =
+      vision_detail::make_channels(images, s.config, s.clahe.get());
   FeatureFrame frame;
   frame.stamp_ns = stamp_ns;
   if (s.has_previous && !s.tracks.empty()) {
@@ -226,7 +228,8 @@ FeatureFrame FeatureTracker::track(TimeNs stamp_ns, const FeatureImages& images)
       ++frame.undistort_failed;
       continue;
     }
-    t.velocity_norm_s = t.length > 1 ? Eigen::Vector2d((xy - t.xy) / dt_s) : Eigen::Vector2d::Zero();
+    t.velocity_norm_s =
+        t.length > 1 ? Eigen::Vector2d((xy - t.xy) / dt_s) : Eigen::Vector2d::Zero();
     t.xy = xy;
     if (t.length == 1) t.velocity_px_s.setZero();
     kept.push_back(t);

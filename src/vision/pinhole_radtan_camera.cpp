@@ -68,8 +68,8 @@ PinholeRadtanCamera PinholeRadtanCamera::load(const ConfigReader& reader) {
   if (reader.has("distortion_model")) {
     reader.get("distortion_model", model);
     if (model != "radial-tangential" && model != "radtan" && model != "plumb_bob") {
-      throw ConfigError(reader.where("distortion_model") +
-                        " must be 'radial-tangential', got '" + model + "'");
+      throw ConfigError(reader.where("distortion_model") + " must be 'radial-tangential', got '" +
+                        model + "'");
     }
   }
   auto numbers = [&](const char* key, std::size_t n) {

@@ -158,8 +158,8 @@ TEST(PolarizationConverter, RecoversMalusScene12BitBothAlignments) {
 }
 
 TEST(PolarizationConverter, DarkAndSaturatedNeverNaN) {
-  ImageU8 raw(36, 4, 1, 0);                                   // all dark
-  for (int x = 0; x < 36; ++x) raw.at(x, 2) = 255;            // third row saturated
+  ImageU8 raw(36, 4, 1, 0);                         // all dark
+  for (int x = 0; x < 36; ++x) raw.at(x, 2) = 255;  // third row saturated
   PolarizationConfig cfg;
   PolarizedImages out;
   const PolarizationStats s = convert_mosaic(raw, cfg, out);

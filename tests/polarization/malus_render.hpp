@@ -12,9 +12,9 @@ namespace lpvimo::test {
 
 /// Linear polarization state of the light reaching one superpixel.
 struct LightState {
-  double s0 = 0.0;         ///< total intensity, normalised (a full-scale pixel = 1, so ≤ 2)
-  double dop = 0.0;        ///< degree of linear polarization [0, 1]
-  double aop_rad = 0.0;    ///< angle of polarization θ, pixel axes (x right, y down)
+  double s0 = 0.0;       ///< total intensity, normalised (a full-scale pixel = 1, so ≤ 2)
+  double dop = 0.0;      ///< degree of linear polarization [0, 1]
+  double aop_rad = 0.0;  ///< angle of polarization θ, pixel axes (x right, y down)
 };
 
 /// Malus's law behind a linear polarizer at angle α: I(α) = S0/2·(1 + d·cos(2(θ − α))).

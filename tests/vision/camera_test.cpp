@@ -30,8 +30,8 @@ TEST(PinholeRadtanCamera, DistortionJacobianMatchesNumeric) {
   PinholeRadtanCamera c = euroc_cam0();
   c.p1 = 0.01;  // make the tangential terms visible
   c.p2 = -0.02;
-  for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-0.6, 0.4),
-                                   Eigen::Vector2d(0.01, 0.7)}) {
+  for (const Eigen::Vector2d& xy :
+       {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-0.6, 0.4), Eigen::Vector2d(0.01, 0.7)}) {
     Eigen::Matrix2d J;
     c.distort(xy, &J);
     const Eigen::MatrixXd Jn = test::numeric_jacobian(
@@ -59,7 +59,9 @@ TEST(PinholeRadtanCamera, UndistortInvertsProjectAndAgreesWithOpenCv) {
     }
   }
   EXPECT_LT((c.project(Eigen::Vector3d(0.4, -0.2, 2.0)) -
-             c.project_normalized(Eigen::Vector2d(0.2, -0.1))).norm(), 1e-12);
+             c.project_normalized(Eigen::Vector2d(0.2, -0.1)))
+                .norm(),
+            1e-12);
 }
 
 TEST(PinholeRadtanCamera, LoadsEurocSensorYaml) {
@@ -75,9 +77,10 @@ TEST(PinholeRadtanCamera, LoadsEurocSensorYaml) {
 }
 
 TEST(PinholeRadtanCamera, LoadRejectsOtherModels) {
-  EXPECT_THROW(PinholeRadtanCamera::load(ConfigReader::from_string(
-                   "camera_model: omni\nresolution: [10, 10]\nintrinsics: [1, 1, 5, 5]\n", "c.yaml")),
-               ConfigError);
+  EXPECT_THROW(
+      PinholeRadtanCamera::load(ConfigReader::from_string(
+          "camera_model: omni\nresolution: [10, 10]\nintrinsics: [1, 1, 5, 5]\n", "c.yaml")),
+      ConfigError);
   EXPECT_THROW(PinholeRadtanCamera::load(ConfigReader::from_string(
                    "resolution: [10, 10]\nintrinsics: [1, 1, 5]\n", "c.yaml")),
                ConfigError);

@@ -24,7 +24,8 @@ double median(std::vector<T> v) {
 
 TEST(EurocTracking, GrayOnlyWithLviSamDefaults) {
   LPVIMO_REQUIRE_DATA(dir, "euroc_v101/mav0/cam0");
-  const PinholeRadtanCamera cam = PinholeRadtanCamera::load(ConfigReader::from_file(dir + "/sensor.yaml"));
+  const PinholeRadtanCamera cam =
+      PinholeRadtanCamera::load(ConfigReader::from_file(dir + "/sensor.yaml"));
   FeatureTrackerConfig cfg;  // LVI-SAM defaults
   cfg.use_dop = cfg.use_aop = false;
   FeatureTracker tracker(cam, cfg);

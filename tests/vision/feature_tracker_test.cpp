@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <opencv2/imgproc.hpp>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "lpvimo/core/error.hpp"
@@ -28,7 +28,8 @@ ImageU8 textured(int w, int h, double dx, double dy) {
     std::mt19937 rng(11);
     std::uniform_int_distribution<int> px(0, 479), py(0, 399), pr(3, 9), pv(0, 255);
     for (int i = 0; i < 400; ++i) {
-      cv::rectangle(m, cv::Rect(px(rng), py(rng), pr(rng), pr(rng)), cv::Scalar(pv(rng)), cv::FILLED);
+      cv::rectangle(m, cv::Rect(px(rng), py(rng), pr(rng), pr(rng)), cv::Scalar(pv(rng)),
+                    cv::FILLED);
     }
     cv::GaussianBlur(m, m, cv::Size(3, 3), 0.8);
     return m;

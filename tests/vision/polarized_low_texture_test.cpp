@@ -34,7 +34,8 @@ cv::Mat stokes_canvas() {
     if (i % 2) {
       cv::rectangle(s, cv::Rect(c.x, c.y, r, static_cast<int>(usz(rng))), stokes, cv::FILLED);
     } else {
-      cv::ellipse(s, c, cv::Size(r, static_cast<int>(usz(rng))), ux(rng), 0, 360, stokes, cv::FILLED);
+      cv::ellipse(s, c, cv::Size(r, static_cast<int>(usz(rng))), ux(rng), 0, 360, stokes,
+                  cv::FILLED);
     }
   }
   cv::GaussianBlur(s, s, cv::Size(0, 0), 0.7);  // optics: no infinitely sharp edges
@@ -79,7 +80,8 @@ RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
   for (int k = 0; k < kFrames; ++k) {
     const PolarizedImages& p = frames[k];
     const FeatureFrame f = tracker.track(k * 50'000'000LL, FeatureImages{&p.gray, &p.dop, &p.aop});
-    for (const TrackedFeature& t : f.features) ++result.observations_by_channel[static_cast<int>(t.channel)];
+    for (const TrackedFeature& t : f.features)
+      ++result.observations_by_channel[static_cast<int>(t.channel)];
     if (k > 0) {
       tracked.push_back(f.tracked_from_previous);
       count.push_back(static_cast<int>(f.features.size()));
@@ -97,13 +99,14 @@ RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
 TEST(PolarizedLowTexture, PolarizedTracksThreeTimesGrayOnlyAtQuality09) {
   const cv::Mat canvas = stokes_canvas();
   std::vector<PolarizedImages> frames(kFrames);
-  for (int k = 0; k < kFrames; ++k) convert_mosaic(render_frame(canvas, k), PolarizationConfig{}, frames[k]);
+  for (int k = 0; k < kFrames; ++k)
+    convert_mosaic(render_frame(canvas, k), PolarizationConfig{}, frames[k]);
   const RunResult gray = run(false, frames);
   const RunResult pol = run(true, frames);
-  std::printf("low-texture polarized scene, %d frames, quality 0.9: median tracked from previous "
-              "frame gray-only %.1f, polarized %.1f (features per frame %.1f vs %.1f)\n",
-              kFrames, gray.median_tracked, pol.median_tracked, gray.median_features,
-              pol.median_features);
+  std::printf(
+      "low-texture polarized scene, %d frames, quality 0.9: median tracked from previous "
+      "frame gray-only %.1f, polarized %.1f (features per frame %.1f vs %.1f)\n",
+      kFrames, gray.median_tracked, pol.median_tracked, gray.median_features, pol.median_features);
   const auto& c = pol.observations_by_channel;
   std::printf("polarized observations by channel: gray %ld, DoP %ld, AoP-cos %ld, AoP-sin %ld\n",
               c[0], c[1], c[2], c[3]);

@@ -28,13 +28,13 @@ constexpr int kFeatureChannelCount = 4;
 
 /// One feature in the current frame.
 struct TrackedFeature {
-  std::uint64_t id = 0;                                   ///< unique over the tracker's life
-  FeatureChannel channel = FeatureChannel::kGray;         ///< detection / tracking image
-  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();        ///< distorted pixel position
-  Eigen::Vector2d xy_norm = Eigen::Vector2d::Zero();      ///< undistorted normalized (z = 1)
+  std::uint64_t id = 0;                                       ///< unique over the tracker's life
+  FeatureChannel channel = FeatureChannel::kGray;             ///< detection / tracking image
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();            ///< distorted pixel position
+  Eigen::Vector2d xy_norm = Eigen::Vector2d::Zero();          ///< undistorted normalized (z = 1)
   Eigen::Vector2d velocity_px_s = Eigen::Vector2d::Zero();    ///< pixel velocity, px/s
   Eigen::Vector2d velocity_norm_s = Eigen::Vector2d::Zero();  ///< normalized velocity, 1/s
-  int track_length = 1;                                   ///< frames seen, this one included
+  int track_length = 1;                                       ///< frames seen, this one included
 };
 
 /// Output of one frame, with the counts of everything that was removed.

@@ -14,12 +14,12 @@ class ConfigReader;
 
 /// Intrinsics of one camera image (for a polarization camera: of the half-resolution outputs).
 struct PinholeRadtanCamera {
-  int width = 0;    ///< image width, px
-  int height = 0;   ///< image height, px
-  double fx = 1.0;  ///< focal length, px
-  double fy = 1.0;  ///< focal length, px
-  double cx = 0.0;  ///< principal point, px
-  double cy = 0.0;  ///< principal point, px
+  int width = 0;              ///< image width, px
+  int height = 0;             ///< image height, px
+  double fx = 1.0;            ///< focal length, px
+  double fy = 1.0;            ///< focal length, px
+  double cx = 0.0;            ///< principal point, px
+  double cy = 0.0;            ///< principal point, px
   double k1 = 0.0, k2 = 0.0;  ///< radial coefficients
   double p1 = 0.0, p2 = 0.0;  ///< tangential coefficients
 
