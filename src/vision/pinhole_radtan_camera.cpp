@@ -49,6 +49,16 @@ bool PinholeRadtanCamera::undistort(const Eigen::Vector2d& uv_px, Eigen::Vector2
   return (distort(xy) - xd).norm() < 1e-10;
 }
 
+PinholeRadtanCamera PinholeRadtanCamera::ideal(int width, int height, double f_px) {
+  PinholeRadtanCamera c;
+  c.width = width;
+  c.height = height;
+  c.fx = c.fy = f_px;
+  c.cx = 0.5 * width;
+  c.cy = 0.5 * height;
+  return c;
+}
+
 void PinholeRadtanCamera::validate() const {
   if (width <= 0 || height <= 0) {
     throw ConfigError("camera resolution " + std::to_string(width) + "x" + std::to_string(height) +

@@ -157,6 +157,27 @@ TEST(PolarizationConverter, RecoversMalusScene12BitBothAlignments) {
   EXPECT_THROW(convert_mosaic(bad, cfg, out8), InputError);
 }
 
+TEST(PolarizationConverter, SixteenBitPathAgreesWithEightBit) {
+  // v·257 in 16 bits is exactly v/255 of full scale: both paths must give the same images.
+  const ImageU8 raw8 = random_mosaic(70, 24, 9);
+  ImageU16 raw16(raw8.width, raw8.height);
+  for (std::size_t i = 0; i < raw8.data.size(); ++i)
+    raw16.data[i] = static_cast<std::uint16_t>(raw8.data[i] * 257);
+  PolarizationConfig cfg;
+  PolarizedImages a, b;
+  const PolarizationStats sa = convert_mosaic(raw8, cfg, a);
+  cfg.bit_depth = 16;
+  const PolarizationStats sb = convert_mosaic(raw16, cfg, b);
+  EXPECT_EQ(sa.dark, sb.dark);
+  EXPECT_EQ(sa.saturated, sb.saturated);
+  for (std::size_t i = 0; i < a.gray.data.size(); ++i) {
+    EXPECT_LE(std::abs(a.gray.data[i] - b.gray.data[i]), 1);
+    EXPECT_LE(std::abs(a.dop.data[i] - b.dop.data[i]), 1);
+    const int da = std::abs(a.aop.data[i] - b.aop.data[i]);
+    EXPECT_LE(std::min(da, 255 - da), 1);
+  }
+}
+
 TEST(PolarizationConverter, DarkAndSaturatedNeverNaN) {
   ImageU8 raw(36, 4, 1, 0);                         // all dark
   for (int x = 0; x < 36; ++x) raw.at(x, 2) = 255;  // third row saturated

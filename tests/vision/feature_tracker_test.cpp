@@ -11,15 +11,7 @@
 namespace lpvimo {
 namespace {
 
-PinholeRadtanCamera plain_camera(int w, int h) {
-  PinholeRadtanCamera c;
-  c.width = w;
-  c.height = h;
-  c.fx = c.fy = 300.0;
-  c.cx = w / 2.0;
-  c.cy = h / 2.0;
-  return c;
-}
+PinholeRadtanCamera plain_camera(int w, int h) { return PinholeRadtanCamera::ideal(w, h, 300.0); }
 
 /// A random-blob texture shifted by (dx, dy) px (bilinear), deterministic.
 ImageU8 textured(int w, int h, double dx, double dy) {

@@ -65,12 +65,7 @@ struct RunResult {
 };
 
 RunResult run(bool polarized, const std::vector<PolarizedImages>& frames) {
-  PinholeRadtanCamera cam;
-  cam.width = kW;
-  cam.height = kH;
-  cam.fx = cam.fy = 300.0;
-  cam.cx = kW / 2.0;
-  cam.cy = kH / 2.0;
+  const PinholeRadtanCamera cam = PinholeRadtanCamera::ideal(kW, kH, 300.0);
   FeatureTrackerConfig cfg;
   cfg.quality_level = 0.9;  // the paper's "Harsh" setting
   cfg.use_dop = cfg.use_aop = polarized;

@@ -33,6 +33,9 @@ struct PinholeRadtanCamera {
   /// Returns false (and the last iterate) if it has not converged to 1e-10.
   bool undistort(const Eigen::Vector2d& uv_px, Eigen::Vector2d& xy) const;
 
+  /// A distortion-free camera of `width`×`height` px, focal `f_px`, principal point at the centre.
+  static PinholeRadtanCamera ideal(int width, int height, double f_px);
+
   /// Throws ConfigError unless focal lengths are positive and the size is set.
   void validate() const;
   /// EuRoC sensor.yaml keys: resolution [w, h], intrinsics [fu, fv, cu, cv],
