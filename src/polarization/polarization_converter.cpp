@@ -63,15 +63,17 @@ KernelParams make_params(const PolarizationConfig& cfg, const Scaling& s) {
   return p;
 }
 
+[[noreturn]] void sample_out_of_range(int raw_value, int x, int y, const Scaling& s) {
+  throw InputError("polarization mosaic: sample " + std::to_string(raw_value) + " at (" +
+                   std::to_string(x) + ", " + std::to_string(y) + ") exceeds the configured " +
+                   std::to_string(s.max_raw) + " full scale (check bit_depth / msb_aligned)");
+}
+
 /// Raw sample after alignment; throws when it does not fit the configured bit depth.
 template <typename T>
 int aligned_sample(const Image<T>& raw, int x, int y, const Scaling& s) {
   const int v = static_cast<int>(raw.at(x, y)) >> s.shift;
-  if (v > s.max_raw) {
-    throw InputError("polarization mosaic: sample " + std::to_string(raw.at(x, y)) + " at (" +
-                     std::to_string(x) + ", " + std::to_string(y) + ") exceeds the configured " +
-                     std::to_string(s.max_raw) + " full scale (check bit_depth / msb_aligned)");
-  }
+  if (v > s.max_raw) sample_out_of_range(raw.at(x, y), x, y, s);
   return v;
 }
 
@@ -104,41 +106,57 @@ void fill_rgb(const RowOut& o, int x) {
 }
 
 template <typename T>
-PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg, const Scaling& s,
-                              StokesImages& out) {
+PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg,
+                              const Scaling& s, StokesImages& out) {
   check_mosaic(raw, "compute_stokes");
   const KernelParams p = make_params(cfg, s);
   const int w = raw.width / 2, h = raw.height / 2;
-  for (ImageF* img : {&out.s0, &out.s1, &out.s2, &out.dop, &out.aop_rad})
+  for (ImageF* img : {&out.s0, &out.s1, &out.s2, &out.dop, &out.aop_rad}) {
     ensure_size(*img, w, h, 1);
+  }
   ensure_size(out.flags, w, h, 1);
   const float norm = 1.f / static_cast<float>(s.max_raw);
   const float dark_s0 = static_cast<float>(cfg.dark_s0);
   PolarizationStats stats;
   stats.superpixels = static_cast<long>(w) * h;
   for (int y = 0; y < h; ++y) {
+    const T* rows[2] = {raw.row(2 * y), raw.row(2 * y + 1)};
+    float* s0_row = out.s0.row(y);
+    float* s1_row = out.s1.row(y);
+    float* s2_row = out.s2.row(y);
+    float* dop_row = out.dop.row(y);
+    float* aop_row = out.aop_rad.row(y);
+    std::uint8_t* flag_row = out.flags.row(y);
     for (int x = 0; x < w; ++x) {
-      const std::array<int, 4> v = superpixel_samples(raw, x, y, p, s);
+      int v[4];  // by angle: 0°, 45°, 90°, 135°
+      int vmax = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int pos = p.pos[k];
+        const int raw_value = rows[pos / 2][2 * x + pos % 2];
+        v[k] = raw_value >> s.shift;
+        if (v[k] > s.max_raw) sample_out_of_range(raw_value, 2 * x + pos % 2, 2 * y + pos / 2, s);
+        vmax = std::max(vmax, v[k]);
+      }
       const float s0 = 0.5f * static_cast<float>(v[0] + v[1] + v[2] + v[3]) * norm;
       const float s1 = static_cast<float>(v[0] - v[2]) * norm;
       const float s2 = static_cast<float>(v[1] - v[3]) * norm;
-      const bool saturated = *std::max_element(v.begin(), v.end()) >= p.sat_raw;
+      const bool saturated = vmax >= p.sat_raw;
       const bool dark = !saturated && s0 < dark_s0;
-      out.s0.at(x, y) = s0;
-      out.s1.at(x, y) = s1;
-      out.s2.at(x, y) = s2;
+      s0_row[x] = s0;
+      s1_row[x] = s1;
+      s2_row[x] = s2;
+      stats.saturated += saturated;
+      stats.dark += dark;
       if (saturated || dark) {
-        stats.saturated += saturated;
-        stats.dark += dark;
-        out.flags.at(x, y) = saturated ? kSuperpixelSaturated : kSuperpixelDark;
-        out.dop.at(x, y) = 0.f;
-        out.aop_rad.at(x, y) = 0.f;
+        flag_row[x] = saturated ? kSuperpixelSaturated : kSuperpixelDark;
+        dop_row[x] = 0.f;
+        aop_row[x] = 0.f;
         continue;
       }
-      out.flags.at(x, y) = kSuperpixelValid;
-      out.dop.at(x, y) = std::min(1.f, std::sqrt(s1 * s1 + s2 * s2) / std::max(s0, 1e-9f));
+      flag_row[x] = kSuperpixelValid;
+      dop_row[x] = std::min(1.f, std::sqrt(s1 * s1 + s2 * s2) / std::max(s0, 1e-9f));
       // atan2 ∈ (−π, π] keeps the quadrant the paper's plain arctan loses; θ ∈ (−π/2, π/2].
-      out.aop_rad.at(x, y) = 0.5f * std::atan2(s2, s1);
+      aop_row[x] = 0.5f * std::atan2(s2, s1);
     }
   }
   return stats;
