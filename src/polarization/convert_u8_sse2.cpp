@@ -68,10 +68,18 @@ inline void select_samples(Layout<a, b, c, d>, const __m128i (&px)[4], const Ker
 /// 8 superpixels from 16 raw bytes of each row: gray and g_d as int16 lanes; the AoP table
 /// indices go to `aop_index`. Flagged superpixels get S1 = S2 = 0, which the equations turn into
 /// d = 0 and θ = 0 (g_θ = 128) with no extra blend.
+/// Thresholds broadcast once per row (byte stores could alias KernelParams, so the compiler
+/// would otherwise reload and re-broadcast them every block).
+struct Thresholds {
+  __m128i sat_minus_1;  ///< a sample > this is saturated
+  __m128i dark_sum;     ///< ΣI < this is dark
+};
+
 template <class L>
 __attribute__((always_inline)) inline void block8(L layout, const std::uint8_t* r0,
                                                   const std::uint8_t* r1, const KernelParams& p,
-                                                  FlagCounts& counts, __m128i& gray, __m128i& dop,
+                                                  const Thresholds thr, FlagCounts& counts,
+                                                  __m128i& gray, __m128i& dop,
                                                   std::int32_t* aop_index) {
   const __m128i low = _mm_set1_epi16(0x00FF);
   const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(r0));
@@ -83,9 +91,8 @@ __attribute__((always_inline)) inline void block8(L layout, const std::uint8_t* 
   const __m128i i0 = by_angle[0], i45 = by_angle[1], i90 = by_angle[2], i135 = by_angle[3];
   const __m128i sum = _mm_add_epi16(_mm_add_epi16(i0, i45), _mm_add_epi16(i90, i135));
   const __m128i vmax = _mm_max_epi16(_mm_max_epi16(px[0], px[1]), _mm_max_epi16(px[2], px[3]));
-  const __m128i sat = _mm_cmpgt_epi16(vmax, _mm_set1_epi16(static_cast<short>(p.sat_raw - 1)));
-  const __m128i dark = _mm_andnot_si128(
-      sat, _mm_cmplt_epi16(sum, _mm_set1_epi16(static_cast<short>(p.dark_sum_u8))));
+  const __m128i sat = _mm_cmpgt_epi16(vmax, thr.sat_minus_1);
+  const __m128i dark = _mm_andnot_si128(sat, _mm_cmplt_epi16(sum, thr.dark_sum));
   const __m128i bad = _mm_or_si128(sat, dark);
   counts.saturated = _mm_sub_epi16(counts.saturated, sat);  // mask lanes are −1
   counts.dark = _mm_sub_epi16(counts.dark, dark);
@@ -151,10 +158,12 @@ int convert_row(L layout, const std::uint8_t* r0, const std::uint8_t* r1, int wi
   std::uint8_t* const dop_row = out.dop;
   std::uint8_t* const aop_row = out.aop;
   FlagCounts counts;
+  const Thresholds thr{_mm_set1_epi16(static_cast<short>(p.sat_raw - 1)),
+                       _mm_set1_epi16(static_cast<short>(p.dark_sum_u8))};
   for (int x = 0; x < n; x += 16) {
     __m128i gray_a, dop_a, gray_b, dop_b;
-    block8(layout, r0 + 2 * x, r1 + 2 * x, p, counts, gray_a, dop_a, index + x);
-    block8(layout, r0 + 2 * x + 16, r1 + 2 * x + 16, p, counts, gray_b, dop_b, index + x + 8);
+    block8(layout, r0 + 2 * x, r1 + 2 * x, p, thr, counts, gray_a, dop_a, index + x);
+    block8(layout, r0 + 2 * x + 16, r1 + 2 * x + 16, p, thr, counts, gray_b, dop_b, index + x + 8);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(gray_row + x), _mm_packus_epi16(gray_a, gray_b));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(dop_row + x), _mm_packus_epi16(dop_a, dop_b));
   }
@@ -162,6 +171,7 @@ int convert_row(L layout, const std::uint8_t* r0, const std::uint8_t* r1, int wi
   stats.dark += horizontal_sum_i16(counts.dark);
 
   const std::uint8_t* const table = aop_table();
+#pragma GCC unroll 8
   for (int x = 0; x < n; ++x) aop_row[x] = table[index[x]];
 
   for (int x = 0; x < n; x += 16) {

@@ -106,8 +106,8 @@ void fill_rgb(const RowOut& o, int x) {
 }
 
 template <typename T>
-PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg,
-                              const Scaling& s, StokesImages& out) {
+PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg, const Scaling& s,
+                              StokesImages& out) {
   check_mosaic(raw, "compute_stokes");
   const KernelParams p = make_params(cfg, s);
   const int w = raw.width / 2, h = raw.height / 2;
