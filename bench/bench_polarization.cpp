@@ -74,9 +74,8 @@ struct OpenCvConverter {
   }
 };
 
-void BM_PolarizationConvertU8(benchmark::State& state) {
+void convert_u8(benchmark::State& state, const lpvimo::PolarizationConfig& cfg) {
   const lpvimo::ImageU8 raw = lpvimo::from_cv_mat<std::uint8_t>(bench_mosaic());
-  const lpvimo::PolarizationConfig cfg;
   lpvimo::PolarizedImages out;
   lpvimo::convert_mosaic(raw, cfg, out);  // allocate once, as a frame loop would
   for (auto _ : state) {
@@ -85,7 +84,19 @@ void BM_PolarizationConvertU8(benchmark::State& state) {
   }
   state.SetBytesProcessed(state.iterations() * static_cast<long>(raw.data.size()));
 }
+
+void BM_PolarizationConvertU8(benchmark::State& state) {
+  convert_u8(state, lpvimo::PolarizationConfig{});
+}
 BENCHMARK(BM_PolarizationConvertU8)->Unit(benchmark::kMillisecond);
+
+/// Any pattern other than the IMX250MZR default runs the run-time-layout instance.
+void BM_PolarizationConvertU8OtherPattern(benchmark::State& state) {
+  lpvimo::PolarizationConfig cfg;
+  cfg.pattern = lpvimo::MosaicPattern::parse("0,45,135,90");
+  convert_u8(state, cfg);
+}
+BENCHMARK(BM_PolarizationConvertU8OtherPattern)->Unit(benchmark::kMillisecond);
 
 void BM_PolarizationOpenCvReference(benchmark::State& state) {
   const cv::Mat& raw = bench_mosaic();

@@ -147,7 +147,8 @@ inline void store_rgb48(std::uint8_t* dst, __m128i r, __m128i g, __m128i b) {
 
 template <class L>
 int convert_row(L layout, const std::uint8_t* r0, const std::uint8_t* r1, int width_sp,
-                const KernelParams& p, const RowOut& out, PolarizationStats& stats) {
+                const KernelParams& params, const RowOut& out, PolarizationStats& stats) {
+  const KernelParams p = params;  // a local copy: the byte stores below cannot alias it
   const int n = width_sp / 16 * 16;
   // Pass 1: gray, DoP and the AoP table indices; pass 2: AoP by table look-up (exact eq. 4-5,
   // no vector atan2 needed); pass 3: interleave the polarized RGB row while it is in L1.
