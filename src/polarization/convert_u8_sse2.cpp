@@ -1,6 +1,6 @@
 // SSE2 kernel of the 8-bit mosaic conversion: 16 superpixels (2 × 32 raw bytes) per step.
-// Integer arithmetic for the sums and differences, float (reciprocal / rsqrt estimates refined
-// by one Newton step) for the DoP quotient, and the exact AoP from a table over (S1, S2).
+// Integer arithmetic for the sums and differences, float (an rsqrt estimate refined by one
+// Newton step) for the DoP quotient, and the exact AoP from a table over (S1, S2).
 // SSE2 is part of baseline x86-64: no -march flag and no runtime dispatch needed.
 #include "convert_kernels.hpp"
 
@@ -17,7 +17,7 @@ namespace {
 
 /// g_d (eq. 2-3) of four superpixels from q = S1² + S2² and the sum ΣI = 2·S0 (int32 lanes):
 ///   d = sqrt(q)/S0 = 2q / (ΣI·sqrt(q)) = 2q·rsqrt(q·ΣI²)
-/// — one reciprocal square root (estimate + one Newton step, relative error ~1e-7) replaces
+/// — one reciprocal square root (estimate + one Newton step, relative error ~2e-7) replaces
 /// sqrt and divide, which share one slow unit. q = 0 gives d = 0 (dark, flagged, unpolarized).
 inline __m128i dop_ps(__m128i q_i32, __m128i sum_i32) {
   const __m128 q = _mm_cvtepi32_ps(q_i32);
@@ -46,7 +46,7 @@ inline long horizontal_sum_i16(__m128i v) {
 }
 
 /// Compile-time layout (the IMX250MZR default, positions of 0°, 45°, 90°, 135°) keeps the four
-/// sample vectors in registers; kGeneric (-1) reads the run-time positions from KernelParams.
+/// sample vectors in registers; GenericLayout (-1) reads the run-time positions from KernelParams.
 template <int kPos0, int kPos45, int kPos90, int kPos135>
 struct Layout {};
 using GenericLayout = Layout<-1, -1, -1, -1>;
@@ -65,9 +65,6 @@ inline void select_samples(Layout<a, b, c, d>, const __m128i (&px)[4], const Ker
   }
 }
 
-/// 8 superpixels from 16 raw bytes of each row: gray and g_d as int16 lanes; the AoP table
-/// indices go to `aop_index`. Flagged superpixels get S1 = S2 = 0, which the equations turn into
-/// d = 0 and θ = 0 (g_θ = 128) with no extra blend.
 /// Thresholds broadcast once per row (byte stores could alias KernelParams, so the compiler
 /// would otherwise reload and re-broadcast them every block).
 struct Thresholds {
@@ -75,6 +72,9 @@ struct Thresholds {
   __m128i dark_sum;     ///< ΣI < this is dark
 };
 
+/// 8 superpixels from 16 raw bytes of each row: gray and g_d as int16 lanes; the AoP table
+/// indices go to `aop_index`. Flagged superpixels get S1 = S2 = 0, which the equations turn into
+/// d = 0 and θ = 0 (g_θ = 128) with no extra blend.
 template <class L>
 __attribute__((always_inline)) inline void block8(L layout, const std::uint8_t* r0,
                                                   const std::uint8_t* r1, const KernelParams& p,
