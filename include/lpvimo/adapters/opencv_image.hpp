@@ -23,7 +23,8 @@ constexpr int cv_depth_of() {
   return CV_32F;
 }
 
-/// A cv::Mat header over the Image's buffer (no copy; valid while `img` lives and is not resized).
+/// A cv::Mat header over the Image's buffer (no copy; valid while `img` lives and is not
+/// resized). cv::Mat has no const view: do not write through the header of a const Image.
 template <typename T>
 cv::Mat as_cv_mat(const Image<T>& img) {
   return cv::Mat(img.height, img.width, CV_MAKETYPE(cv_depth_of<T>(), img.channels),
