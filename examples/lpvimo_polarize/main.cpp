@@ -63,9 +63,9 @@ int main(int argc, char** argv) {
     cv::cvtColor(lpvimo::as_cv_mat(out.rgb), bgr, cv::COLOR_RGB2BGR);
     write_png(dir / "rgb.png", bgr);
     // The first conversion also builds the AoP table once; lpvimo_bench times steady state.
-    std::printf("%s: %dx%d mosaic, pattern %s -> %dx%d outputs in %s (%.2f ms, first call)\n", raw_path.c_str(),
-                raw.cols, raw.rows, cfg.pattern.to_string().c_str(), out.gray.width,
-                out.gray.height, out_dir.c_str(), ms);
+    std::printf("%s: %dx%d mosaic, pattern %s -> %dx%d outputs in %s (%.2f ms, first call)\n",
+                raw_path.c_str(), raw.cols, raw.rows, cfg.pattern.to_string().c_str(),
+                out.gray.width, out.gray.height, out_dir.c_str(), ms);
     std::printf("superpixels %ld, dark %ld, saturated %ld (DoP 0, AoP 0 there)\n",
                 stats.superpixels, stats.dark, stats.saturated);
   } catch (const lpvimo::Error& e) {
