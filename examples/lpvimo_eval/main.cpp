@@ -31,7 +31,7 @@ struct Args {
   std::string rpe_unit = "f", rpe_pairs = "estimate";
   bool rpe_all_pairs = false;
   std::string out_dir, plot_plane = "auto";
-  int precision = 12;
+  int precision = 10;
   bool no_plots = false;
 };
 
@@ -68,8 +68,8 @@ int run(const Args& args) {
     const std::string& path = args.est_paths[k];
     PoseTrajectory est = read_trajectory(path, parse_trajectory_format(args.est_format),
                                          args.est_times.empty() ? "" : args.est_times[k]);
-    est.name = args.est_names.empty() ? std::filesystem::path(path).stem().string()
-                                      : args.est_names[k];
+    est.name =
+        args.est_names.empty() ? std::filesystem::path(path).stem().string() : args.est_names[k];
     const Association a = associate(ref, est, report.association);
     EstimateReport e;
     e.name = est.name;
@@ -101,11 +101,11 @@ int run(const Args& args) {
   write_text(out / "stats.json", to_json(report));
   std::cout << "wrote " << (out / "stats.json").string() << "\n";
   if (!args.no_plots) {
-    const std::string align_text = report.align == AlignMode::kNone
-                                       ? "no alignment"
-                                       : to_string(report.align) + " alignment";
+    const std::string align_text =
+        report.align == AlignMode::kNone ? "no alignment" : to_string(report.align) + " alignment";
     write_top_view_png((out / "trajectory_top.png").string(), ref, aligned_estimates,
-                       parse_plot_plane(args.plot_plane), "Trajectories, top view (" + align_text + ")");
+                       parse_plot_plane(args.plot_plane),
+                       "Trajectories, top view (" + align_text + ")");
     write_ape_png((out / "ape_xyz.png").string(), curves,
                   ref.has_stamps() ? "time since start [s]" : "frame index",
                   "APE translation error per axis and in 3-D (" + align_text + ")");

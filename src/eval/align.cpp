@@ -89,10 +89,13 @@ Alignment align_position_yaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd
   const Eigen::Vector3d mean_y = ref.rowwise().mean();
   const Eigen::Matrix3Xd x = est.colwise() - mean_x;
   const Eigen::Matrix3Xd y = ref.colwise() - mean_y;
-  const double A = (x.row(0).array() * y.row(0).array() + x.row(1).array() * y.row(1).array()).sum();
-  const double B = (x.row(0).array() * y.row(1).array() - x.row(1).array() * y.row(0).array()).sum();
+  const double A =
+      (x.row(0).array() * y.row(0).array() + x.row(1).array() * y.row(1).array()).sum();
+  const double B =
+      (x.row(0).array() * y.row(1).array() - x.row(1).array() * y.row(0).array()).sum();
   if (A == 0.0 && B == 0.0) {
-    throw InputError("posyaw alignment: the positions have no horizontal extent; yaw is unobservable");
+    throw InputError(
+        "posyaw alignment: the positions have no horizontal extent; yaw is unobservable");
   }
   Alignment a;
   a.R = Eigen::AngleAxisd(std::atan2(B, A), Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -102,8 +105,8 @@ Alignment align_position_yaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd
 
 Alignment align(const PoseTrajectory& ref, const PoseTrajectory& est, AlignMode mode) {
   if (ref.size() != est.size() || ref.empty()) {
-    throw InputError("align: '" + est.name + "' (" + std::to_string(est.size()) +
-                     " poses) and '" + ref.name + "' (" + std::to_string(ref.size()) +
+    throw InputError("align: '" + est.name + "' (" + std::to_string(est.size()) + " poses) and '" +
+                     ref.name + "' (" + std::to_string(ref.size()) +
                      " poses) must be matched pose by pose first");
   }
   switch (mode) {

@@ -19,6 +19,19 @@ std::size_t nearest(const std::vector<TimeNs>& sorted, TimeNs t) {
   return (t - sorted[after - 1] <= *it - t) ? after - 1 : after;
 }
 
+void require_increasing(const PoseTrajectory& t) {
+  if (t.t_ns.size() != t.size()) {
+    throw InputError("associate: '" + t.name + "' has " + std::to_string(t.t_ns.size()) +
+                     " stamps for " + std::to_string(t.size()) + " poses");
+  }
+  for (std::size_t i = 1; i < t.t_ns.size(); ++i) {
+    if (t.t_ns[i] <= t.t_ns[i - 1]) {
+      throw InputError("associate: stamps of '" + t.name + "' do not increase at pose " +
+                       std::to_string(i) + " (" + format_ns_as_seconds(t.t_ns[i]) + " s)");
+    }
+  }
+}
+
 }  // namespace
 
 Association associate(const PoseTrajectory& ref, const PoseTrajectory& est,
@@ -47,6 +60,8 @@ Association associate(const PoseTrajectory& ref, const PoseTrajectory& est,
     if (!(options.max_diff_s >= 0.0)) {
       throw InputError("associate: max time difference must be >= 0 s");
     }
+    require_increasing(ref);
+    require_increasing(est);
     const TimeNs max_diff_ns = s_to_ns(options.max_diff_s);
     const TimeNs offset_ns = s_to_ns(options.offset_s);
     std::vector<TimeNs> est_shifted(est.t_ns);
@@ -63,13 +78,12 @@ Association associate(const PoseTrajectory& ref, const PoseTrajectory& est,
       a.est_index.push_back(est_shorter ? i : j);
     }
     if (a.ref_index.empty()) {
-      throw InputError("associate: no stamps of '" + est.name + "' (offset " +
-                       std::to_string(options.offset_s) + " s) within " +
-                       std::to_string(options.max_diff_s) + " s of '" + ref.name + "' (" +
-                       format_ns_as_seconds(ref.t_ns.front()) + " … " +
-                       format_ns_as_seconds(ref.t_ns.back()) + " s vs " +
-                       format_ns_as_seconds(est.t_ns.front()) + " … " +
-                       format_ns_as_seconds(est.t_ns.back()) + " s)");
+      throw InputError(
+          "associate: no stamps of '" + est.name + "' (offset " + std::to_string(options.offset_s) +
+          " s) within " + std::to_string(options.max_diff_s) + " s of '" + ref.name + "' (" +
+          format_ns_as_seconds(ref.t_ns.front()) + " … " + format_ns_as_seconds(ref.t_ns.back()) +
+          " s vs " + format_ns_as_seconds(est.t_ns.front()) + " … " +
+          format_ns_as_seconds(est.t_ns.back()) + " s)");
     }
   }
   a.ref = ref.subset(a.ref_index);

@@ -71,7 +71,8 @@ std::array<int, 2> plane_axes(PlotPlane plane, const PoseTrajectory& ref) {
     for (std::size_t i = 0; i < ref.size(); ++i) r.add(ref.position(i)(k));
     extent[static_cast<std::size_t>(k)] = ref.empty() ? 0.0 : r.hi - r.lo;
   }
-  const int smallest = static_cast<int>(std::min_element(extent.begin(), extent.end()) - extent.begin());
+  const int smallest =
+      static_cast<int>(std::min_element(extent.begin(), extent.end()) - extent.begin());
   if (smallest == 0) return {1, 2};
   if (smallest == 1) return {0, 2};
   return {0, 1};
@@ -129,8 +130,7 @@ void write_top_view_png(const std::string& png_path, const PoseTrajectory& ref,
 }
 
 void write_ape_png(const std::string& png_path, const std::vector<ApeCurve>& curves,
-                   const std::string& time_label, const std::string& title,
-                   const PlotSize& size) {
+                   const std::string& time_label, const std::string& title, const PlotSize& size) {
   cv::Mat image = blank(size);
   draw_title(image, title);
   const char* labels[4] = {"x error [m]", "y error [m]", "z error [m]", "3-D error [m]"};

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 namespace lpvimo::plot {
@@ -57,9 +58,9 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 }
 
 cv::Scalar series_color(std::size_t i) {
-  static const cv::Scalar kColors[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44},
-                                       {40, 39, 214},  {189, 103, 148}, {75, 86, 140},
-                                       {194, 119, 227}, {34, 189, 188}, {207, 190, 23}};
+  static const cv::Scalar kColors[] = {{180, 119, 31},  {14, 127, 255},  {44, 160, 44},
+                                       {40, 39, 214},   {189, 103, 148}, {75, 86, 140},
+                                       {194, 119, 227}, {34, 189, 188},  {207, 190, 23}};
   return kColors[i % (sizeof(kColors) / sizeof(kColors[0]))];
 }
 
@@ -79,8 +80,7 @@ void Panel::set_range(double x_lo, double x_hi, double y_lo, double y_hi, bool e
     y_hi += 0.5;
   }
   if (equal_scale) {
-    const double px_per_unit =
-        std::min(box_.width / (x_hi - x_lo), box_.height / (y_hi - y_lo));
+    const double px_per_unit = std::min(box_.width / (x_hi - x_lo), box_.height / (y_hi - y_lo));
     const double x_mid = 0.5 * (x_lo + x_hi);
     const double y_mid = 0.5 * (y_lo + y_hi);
     const double half_w = 0.5 * box_.width / px_per_unit;
@@ -101,8 +101,7 @@ cv::Point2d Panel::to_pixel(double x, double y) const {
           box_.y + box_.height - (y - y_lo_) / (y_hi_ - y_lo_) * box_.height};
 }
 
-void Panel::draw_axes(const std::string& x_label, const std::string& y_label,
-                      bool show_x_ticks) {
+void Panel::draw_axes(const std::string& x_label, const std::string& y_label, bool show_x_ticks) {
   const int target_x = std::max(3, box_.width / 110);
   const int target_y = std::max(4, box_.height / 45);
   const std::vector<double> xt = nice_ticks(x_lo_, x_hi_, target_x);
@@ -114,8 +113,8 @@ void Panel::draw_axes(const std::string& x_label, const std::string& y_label,
     cv::line(image_, {px, box_.y}, {px, box_.y + box_.height}, kGrid, 1);
     cv::line(image_, {px, box_.y + box_.height}, {px, box_.y + box_.height + 6}, kInk, 1);
     if (show_x_ticks) {
-      draw_text_centered(image_, tick_label(v, x_step), px, box_.y + box_.height + 24,
-                         kTickScale, 1);
+      draw_text_centered(image_, tick_label(v, x_step), px, box_.y + box_.height + 24, kTickScale,
+                         1);
     }
   }
   for (const double v : yt) {
@@ -157,6 +156,7 @@ void Panel::draw_curve(const std::vector<double>& x, const std::vector<double>& 
   points.reserve(x.size());
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     const cv::Point2d p = to_pixel(x[i], y[i]);
+    drawn_.push_back(p);
     points.emplace_back(static_cast<int>(std::lround(p.x * (1 << kShift))),
                         static_cast<int>(std::lround(p.y * (1 << kShift))));
   }
@@ -221,8 +221,24 @@ void Panel::draw_legend(const std::vector<LegendEntry>& entries) {
     row = std::max(row, s.height + base + 10);
   }
   const int line_len = 40;
-  const cv::Rect frame(box_.x + box_.width - width - line_len - 34, box_.y + 10,
-                       width + line_len + 24, row * static_cast<int>(entries.size()) + 10);
+  const int w = width + line_len + 24;
+  const int h = row * static_cast<int>(entries.size()) + 10;
+  cv::Rect frame;
+  std::size_t least = std::numeric_limits<std::size_t>::max();
+  for (const cv::Point corner :
+       {cv::Point(box_.x + box_.width - w - 10, box_.y + 10), cv::Point(box_.x + 10, box_.y + 10),
+        cv::Point(box_.x + box_.width - w - 10, box_.y + box_.height - h - 10),
+        cv::Point(box_.x + 10, box_.y + box_.height - h - 10)}) {
+    const cv::Rect candidate(corner.x, corner.y, w, h);
+    const std::size_t covered = static_cast<std::size_t>(
+        std::count_if(drawn_.begin(), drawn_.end(), [&](const cv::Point2d& p) {
+          return candidate.contains(cv::Point(static_cast<int>(p.x), static_cast<int>(p.y)));
+        }));
+    if (covered < least) {
+      least = covered;
+      frame = candidate;
+    }
+  }
   cv::rectangle(image_, frame, cv::Scalar::all(255), cv::FILLED);
   cv::rectangle(image_, frame, cv::Scalar::all(160), 1);
   for (std::size_t i = 0; i < entries.size(); ++i) {
@@ -255,8 +271,8 @@ void draw_legend_row(cv::Mat& image, const std::vector<LegendEntry>& entries, in
   int x = (image.cols - total + kSpacing) / 2;
   for (std::size_t i = 0; i < entries.size(); ++i) {
     cv::line(image, {x, center_y}, {x + kLine, center_y}, entries[i].color, 3, cv::LINE_AA);
-    cv::putText(image, entries[i].label, {x + kLine + 8, center_y + 7}, kFont, kLabelScale, kInk,
-                1, cv::LINE_AA);
+    cv::putText(image, entries[i].label, {x + kLine + 8, center_y + 7}, kFont, kLabelScale, kInk, 1,
+                cv::LINE_AA);
     x += kLine + 8 + widths[i] + kSpacing;
   }
 }

@@ -32,8 +32,7 @@ class Panel {
   void set_range(double x_lo, double x_hi, double y_lo, double y_hi, bool equal_scale);
 
   /// Frame, grid, tick values and axis labels (the y label is written vertically).
-  void draw_axes(const std::string& x_label, const std::string& y_label,
-                 bool show_x_ticks = true);
+  void draw_axes(const std::string& x_label, const std::string& y_label, bool show_x_ticks = true);
 
   /// A curve in data coordinates (anti-aliased, sub-pixel precision).
   void draw_curve(const std::vector<double>& x, const std::vector<double>& y,
@@ -46,7 +45,7 @@ class Panel {
   /// A filled circle marker in data coordinates.
   void draw_marker(double x, double y, const cv::Scalar& color, int radius_px);
 
-  /// Legend box in the top-right corner of the axes box.
+  /// Legend box in the corner of the axes box that covers the fewest drawn curve points.
   void draw_legend(const std::vector<LegendEntry>& entries);
 
   const cv::Rect& box() const { return box_; }
@@ -57,6 +56,7 @@ class Panel {
   cv::Mat& image_;
   cv::Rect box_;  // the axes box itself (area minus label margins)
   double x_lo_ = 0, x_hi_ = 1, y_lo_ = 0, y_hi_ = 1;
+  std::vector<cv::Point2d> drawn_;  // pixel positions of every curve vertex, for the legend
 };
 
 /// A one-row legend centred horizontally on the image at height `center_y` (outside any axes).

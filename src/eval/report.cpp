@@ -143,7 +143,8 @@ std::string format_table(const EvalReport& report, int precision) {
     row("APE rotation [rad]", e.ape.rotation);
     row("RPE translation [m]", e.rpe.translation);
     row("RPE rotation [rad]", e.rpe.rotation);
-    if (report.align == AlignMode::kSim3) o << "  Sim(3) scale " << format_double(e.alignment.scale) << "\n";
+    if (report.align == AlignMode::kSim3)
+      o << "  Sim(3) scale " << format_double(e.alignment.scale) << "\n";
   }
   return o.str();
 }

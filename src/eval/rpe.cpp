@@ -45,7 +45,8 @@ IdPairs pairs_by_path(const PoseTrajectory& traj, double delta_m, double tol_m, 
   }
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double target = dist[i] + delta_m;
-    auto it = std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(i) + 1, dist.end(), target);
+    auto it =
+        std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(i) + 1, dist.end(), target);
     std::size_t j = it == dist.end() ? n - 1 : static_cast<std::size_t>(it - dist.begin());
     if (j > i + 1 && std::abs(dist[j - 1] - target) <= std::abs(dist[j] - target)) --j;
     if (std::abs(dist[j] - target) <= tol_m) pairs.emplace_back(i, j);

@@ -110,8 +110,8 @@ void require_fields(const DataLine& l, std::size_t expected, bool at_least, cons
   const bool ok = at_least ? l.fields.size() >= expected : l.fields.size() == expected;
   if (!ok) {
     throw InputError(where(path, l.number) + format + " line needs " +
-                     (at_least ? "at least " : "") + std::to_string(expected) +
-                     " fields, found " + std::to_string(l.fields.size()));
+                     (at_least ? "at least " : "") + std::to_string(expected) + " fields, found " +
+                     std::to_string(l.fields.size()));
   }
 }
 
@@ -197,14 +197,14 @@ PoseTrajectory read_trajectory(const std::string& path, TrajectoryFormat format,
       case TrajectoryFormat::kTum:
         require_fields(l, 8, false, "TUM", path);
         traj.t_ns.push_back(to_stamp_ns(l.fields[0], 9, path, l.number));
-        traj.T_w_b.push_back(pose_from_quaternion({num(1), num(2), num(3)}, num(7), num(4),
-                                                  num(5), num(6), path, l.number));
+        traj.T_w_b.push_back(pose_from_quaternion({num(1), num(2), num(3)}, num(7), num(4), num(5),
+                                                  num(6), path, l.number));
         break;
       case TrajectoryFormat::kAsl:
         require_fields(l, 8, true, "ASL", path);
         traj.t_ns.push_back(to_stamp_ns(l.fields[0], 0, path, l.number));
-        traj.T_w_b.push_back(pose_from_quaternion({num(1), num(2), num(3)}, num(4), num(5),
-                                                  num(6), num(7), path, l.number));
+        traj.T_w_b.push_back(pose_from_quaternion({num(1), num(2), num(3)}, num(4), num(5), num(6),
+                                                  num(7), path, l.number));
         break;
       case TrajectoryFormat::kAuto:
         break;

@@ -72,7 +72,8 @@ std::optional<std::int64_t> parse_scaled_decimal(std::string_view text, int scal
     }
   }
   if (digits.size() > 19) return std::nullopt;
-  constexpr std::uint64_t kMax = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+  constexpr std::uint64_t kMax =
+      static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
   std::uint64_t magnitude = 0;
   for (const char c : digits) {
     const auto d = static_cast<std::uint64_t>(c - '0');
@@ -90,8 +91,8 @@ std::optional<std::int64_t> parse_scaled_decimal(std::string_view text, int scal
 std::string format_ns_as_seconds(TimeNs t_ns) {
   // Work on the magnitude in unsigned arithmetic so that INT64_MIN does not overflow.
   const bool negative = t_ns < 0;
-  const std::uint64_t magnitude = negative ? ~static_cast<std::uint64_t>(t_ns) + 1
-                                           : static_cast<std::uint64_t>(t_ns);
+  const std::uint64_t magnitude =
+      negative ? ~static_cast<std::uint64_t>(t_ns) + 1 : static_cast<std::uint64_t>(t_ns);
   std::string fraction = std::to_string(magnitude % 1'000'000'000ULL);
   fraction.insert(0, 9 - fraction.size(), '0');
   return (negative ? "-" : "") + std::to_string(magnitude / 1'000'000'000ULL) + "." + fraction;

@@ -36,7 +36,8 @@ void write_trajectory(const std::string& path, const PoseTrajectory& trajectory,
   }
   std::ofstream out(path);
   if (!out) throw InputError(path + ": cannot open for writing");
-  if (format == TrajectoryFormat::kAsl) out << "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z\n";
+  if (format == TrajectoryFormat::kAsl)
+    out << "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_w,q_x,q_y,q_z\n";
   if (format == TrajectoryFormat::kTum) out << "# t[s] tx ty tz qx qy qz qw\n";
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const Eigen::Matrix4d& T = trajectory.T_w_b[i];

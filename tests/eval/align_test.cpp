@@ -26,8 +26,8 @@ TEST(Umeyama, RecoversAKnownSim3AndSe3Exactly) {
   EXPECT_LT((sim3.t - kT).norm(), 1e-10);
   EXPECT_NEAR(sim3.scale, 1.7, 1e-12);
 
-  const Alignment se3 = umeyama(positions_of(est), positions_of(test::transformed(est, kR, kT)),
-                                false);
+  const Alignment se3 =
+      umeyama(positions_of(est), positions_of(test::transformed(est, kR, kT)), false);
   EXPECT_LT((se3.R - kR).norm(), 1e-12);
   EXPECT_LT((se3.t - kT).norm(), 1e-10);
   EXPECT_EQ(se3.scale, 1.0);
@@ -49,10 +49,14 @@ TEST(Umeyama, IsALeastSquaresMinimumOnNoisyPoints) {
     for (int k = 0; k < 7; ++k) {  // every single-parameter nudge costs more
       for (const double h : {1e-4, -1e-4}) {
         Alignment a = best;
-        if (k < 3) a.R = best.R * so3_exp(Eigen::Vector3d::Unit(k) * h);
-        else if (k < 6) a.t += Eigen::Vector3d::Unit(k - 3) * h;
-        else if (with_scale) a.scale *= 1.0 + h;
-        else continue;
+        if (k < 3)
+          a.R = best.R * so3_exp(Eigen::Vector3d::Unit(k) * h);
+        else if (k < 6)
+          a.t += Eigen::Vector3d::Unit(k - 3) * h;
+        else if (with_scale)
+          a.scale *= 1.0 + h;
+        else
+          continue;
         EXPECT_GT(cost(a, x, ref), c0) << "parameter " << k << " step " << h;
       }
     }
@@ -98,9 +102,10 @@ TEST(Align, OriginMapsTheFirstPoseExactly) {
   const PoseTrajectory aligned = apply_alignment(align(ref, est, AlignMode::kOrigin), est);
   EXPECT_LT((aligned.T_w_b[0] - ref.T_w_b[0]).norm(), 1e-12);
   // Relative motion is untouched.
-  EXPECT_LT(((aligned.T_w_b[0].inverse() * aligned.T_w_b[7]) - (est.T_w_b[0].inverse() * est.T_w_b[7]))
-                .norm(),
-            1e-10);
+  EXPECT_LT(
+      ((aligned.T_w_b[0].inverse() * aligned.T_w_b[7]) - (est.T_w_b[0].inverse() * est.T_w_b[7]))
+          .norm(),
+      1e-10);
 }
 
 TEST(Align, ApplyScalesThenRotatesAndTranslates) {

@@ -52,6 +52,14 @@ TEST(Associate, ShorterTrajectoryIsWalkedAndTiesPickTheEarlierStamp) {
   EXPECT_EQ(b.est_index, (std::vector<std::size_t>{1, 3}));
 }
 
+TEST(Associate, RejectsStampsThatDoNotIncrease) {
+  EXPECT_THAT(
+      [] {
+        associate(stamped({0, 10}, "ref"), stamped({5, 5}, "est"));
+      },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("do not increase at pose 1")));
+}
+
 TEST(Associate, ByIndexWithoutStamps) {
   PoseTrajectory ref = test::straight_line(5);
   PoseTrajectory est = test::straight_line(5);

@@ -13,10 +13,10 @@ namespace {
 
 struct EvoCase {
   const char* estimate;
-  double ape_se3_rmse;    // evo_ape kitti gt est -a (translation part)
-  double ape_se3_mean;    // same result's mean, max (and count) as cross-checks
+  double ape_se3_rmse;  // evo_ape kitti gt est -a (translation part)
+  double ape_se3_mean;  // same result's mean, max (and count) as cross-checks
   double ape_se3_max;
-  double rpe_10m_rmse;    // evo_rpe kitti gt est --delta 10 --delta_unit m (not aligned)
+  double rpe_10m_rmse;  // evo_rpe kitti gt est --delta 10 --delta_unit m (not aligned)
   double rpe_10m_sse;
 };
 

@@ -33,7 +33,7 @@ TEST(ComputeApe, TranslationAndRotationErrors) {
 
   PoseTrajectory est = ref;
   for (Eigen::Matrix4d& T : est.T_w_b) {
-    T.block<3, 1>(0, 3) += Eigen::Vector3d(1.0, 2.0, -2.0);                 // 3 m off
+    T.block<3, 1>(0, 3) += Eigen::Vector3d(1.0, 2.0, -2.0);                    // 3 m off
     T.block<3, 3>(0, 0) = T.block<3, 3>(0, 0) * rotation_from_rpy(0, 0, 0.1);  // 0.1 rad off
   }
   const ApeResult ape = compute_ape(ref, est);
@@ -79,8 +79,8 @@ TEST(RpePairs, MetresFollowEvoConsecutiveRule) {
 
 TEST(ComputeRpe, ZeroForARigidlyMovedEstimateAndScaleShowsUp) {
   const PoseTrajectory ref = test::random_walk(60, 12);
-  const PoseTrajectory moved = test::transformed(ref, rotation_from_rpy(0.4, 0.1, -2.0),
-                                                 Eigen::Vector3d(5, 6, 7));
+  const PoseTrajectory moved =
+      test::transformed(ref, rotation_from_rpy(0.4, 0.1, -2.0), Eigen::Vector3d(5, 6, 7));
   RpeOptions o;
   o.delta = 4;
   const RpeResult r = compute_rpe(ref, moved, o);
@@ -91,8 +91,8 @@ TEST(ComputeRpe, ZeroForARigidlyMovedEstimateAndScaleShowsUp) {
   // Estimate at twice the scale along a line: every 10 m reference step is 20 m estimated, the
   // relative error is 10 m; pairs along the estimate come every 5 poses, along the reference 10.
   const PoseTrajectory line = test::straight_line(41);
-  const PoseTrajectory doubled = test::transformed(line, Eigen::Matrix3d::Identity(),
-                                                   Eigen::Vector3d::Zero(), 2.0);
+  const PoseTrajectory doubled =
+      test::transformed(line, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 2.0);
   o.delta = 10.0;
   o.unit = RpeUnit::kMeters;
   const RpeResult from_est = compute_rpe(line, doubled, o);

@@ -32,8 +32,8 @@ int count_color(const cv::Mat& image, const cv::Vec3b& color) {
   return n;
 }
 
-const cv::Vec3b kBlue(180, 119, 31);   // first estimate (tab10 blue, BGR)
-const cv::Vec3b kOrange(14, 127, 255); // second estimate
+const cv::Vec3b kBlue(180, 119, 31);    // first estimate (tab10 blue, BGR)
+const cv::Vec3b kOrange(14, 127, 255);  // second estimate
 
 TEST(Plots, TopViewAndApeCurvesAreWrittenAtSizeWithEverySeries) {
   const PoseTrajectory ref = test::random_walk(200, 21);

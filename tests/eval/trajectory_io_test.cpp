@@ -83,8 +83,9 @@ TEST(TrajectoryFormat, DetectedFromTheFirstDataLine) {
 TEST(ReadTrajectory, TumStampsExactAndQuaternionXyzw) {
   // 90° about z: q = (x, y, z, w) = (0, 0, sin 45°, cos 45°), given unnormalized (×2).
   const std::string path = write_temp(
-      "tum.txt", "# t x y z qx qy qz qw\n1403715273.262142976 1 2 3 0 0 1.41421356237 1.41421356237\n"
-                 "1403715273.312142976 4 5 6 0 0 0 1\n");
+      "tum.txt",
+      "# t x y z qx qy qz qw\n1403715273.262142976 1 2 3 0 0 1.41421356237 1.41421356237\n"
+      "1403715273.312142976 4 5 6 0 0 0 1\n");
   const PoseTrajectory t = read_trajectory(path);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t.t_ns[0], 1403715273262142976);
@@ -95,11 +96,10 @@ TEST(ReadTrajectory, TumStampsExactAndQuaternionXyzw) {
 }
 
 TEST(ReadTrajectory, AslNanosecondsQuaternionWFirstExtraColumnsIgnored) {
-  const std::string path = write_temp(
-      "asl.csv",
-      "#timestamp, p_x, p_y, p_z, q_w, q_x, q_y, q_z, v_x\n"
-      "1403715273262142976, 1.5, -2, 0.25, 0, 1, 0, 0, 9\n"
-      "1403715273267142976,1.5,-2,0.25,1,0,0,0,9\n");
+  const std::string path = write_temp("asl.csv",
+                                      "#timestamp, p_x, p_y, p_z, q_w, q_x, q_y, q_z, v_x\n"
+                                      "1403715273262142976, 1.5, -2, 0.25, 0, 1, 0, 0, 9\n"
+                                      "1403715273267142976,1.5,-2,0.25,1,0,0,0,9\n");
   const PoseTrajectory t = read_trajectory(path);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t.t_ns[0], 1403715273262142976);
@@ -134,9 +134,9 @@ TEST(ReadTrajectory, KittiWithTimesFile) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("k_times_short.txt: 1 stamps for the 2 poses"));
   }
-  EXPECT_THROW(read_trajectory(write_temp("t2.txt", "1 0 0 0 0 0 0 1\n"),
-                               TrajectoryFormat::kAuto, times),
-               InputError);
+  EXPECT_THROW(
+      read_trajectory(write_temp("t2.txt", "1 0 0 0 0 0 0 1\n"), TrajectoryFormat::kAuto, times),
+      InputError);
 }
 
 TEST(ReadTrajectory, MalformedInputNamesFileAndLine) {
@@ -161,10 +161,12 @@ TEST(ReadTrajectory, MalformedInputNamesFileAndLine) {
 PoseTrajectory sample_trajectory() {
   PoseTrajectory t;
   t.name = "sample";
-  t.push_back(1403715273262142976, SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
-                                       Eigen::Vector3d(0.1, -2.5, 1e-7)));
-  t.push_back(1403715273262142977, SE3(Eigen::Quaterniond(Eigen::AngleAxisd(-2.9, Eigen::Vector3d::UnitZ())),
-                                       Eigen::Vector3d(1.0 / 3.0, 2.0, 3.0)));
+  t.push_back(1403715273262142976,
+              SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
+                  Eigen::Vector3d(0.1, -2.5, 1e-7)));
+  t.push_back(1403715273262142977,
+              SE3(Eigen::Quaterniond(Eigen::AngleAxisd(-2.9, Eigen::Vector3d::UnitZ())),
+                  Eigen::Vector3d(1.0 / 3.0, 2.0, 3.0)));
   return t;
 }
 

@@ -33,8 +33,8 @@ void write_top_view_png(const std::string& png_path, const PoseTrajectory& ref,
 
 /// One estimate's APE translation error over time, for write_ape_png.
 struct ApeCurve {
-  std::string name;                       ///< legend label
-  std::vector<double> time;               ///< abscissa (seconds from start, or frame index)
+  std::string name;                          ///< legend label
+  std::vector<double> time;                  ///< abscissa (seconds from start, or frame index)
   std::vector<Eigen::Vector3d> error_xyz_m;  ///< p_est − p_ref [m]
 };
 

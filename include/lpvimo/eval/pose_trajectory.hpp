@@ -16,8 +16,8 @@ namespace lpvimo {
 /// Poses T_w_b with optional stamps; `t_ns` is either empty (KITTI without a times file:
 /// association by index) or holds one strictly increasing stamp per pose.
 struct PoseTrajectory {
-  std::string name;                 ///< label for messages, legends and stats (e.g. file name)
-  std::vector<TimeNs> t_ns;         ///< stamps [ns]; empty when the source has none
+  std::string name;                    ///< label for messages, legends and stats (e.g. file name)
+  std::vector<TimeNs> t_ns;            ///< stamps [ns]; empty when the source has none
   std::vector<Eigen::Matrix4d> T_w_b;  ///< raw homogeneous poses, rotation block as given
 
   std::size_t size() const { return T_w_b.size(); }

@@ -14,11 +14,11 @@ namespace lpvimo {
 
 /// Results of one estimate.
 struct EstimateReport {
-  std::string name;        ///< label (legend, table)
-  std::string path;        ///< file it came from
-  std::size_t matched = 0;     ///< associated pose pairs
-  std::size_t ref_total = 0;   ///< poses in the reference
-  std::size_t est_total = 0;   ///< poses in the estimate
+  std::string name;           ///< label (legend, table)
+  std::string path;           ///< file it came from
+  std::size_t matched = 0;    ///< associated pose pairs
+  std::size_t ref_total = 0;  ///< poses in the reference
+  std::size_t est_total = 0;  ///< poses in the estimate
   Alignment alignment;
   ApeResult ape;
   RpeResult rpe;

@@ -1,7 +1,7 @@
 // Trajectory files: TUM (`t tx ty tz qx qy qz qw`, t in seconds), KITTI (3×4 row-major pose per
-// line, optional times file in seconds) and EuRoC/ASL CSV (`t_ns, px, py, pz, qw, qx, qy, qz, ...`).
-// Stamps are parsed from their decimal text straight into integer nanoseconds, so no digit of a
-// 10-digit epoch second is lost to a double.
+// line, optional times file in seconds) and EuRoC/ASL CSV (`t_ns, px, py, pz, qw, qx, qy, qz,
+// ...`). Stamps are parsed from their decimal text straight into integer nanoseconds, so no digit
+// of a 10-digit epoch second is lost to a double.
 #pragma once
 
 #include <optional>
