@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     std::vector<double> scan_ms;
     lpvimo::run::TimingCsv timing(out_dir + "/timing.csv");
     lpvimo::run::HealthCsv health_csv(out_dir + "/health.csv");
-    est.set_scan_callback([&](const lpvimo::ScanResult& r) {
+    est.set_update_callback([&](const lpvimo::StateUpdate& r) {
       trajectory.push_back(r.t_ns, r.T_w_b);
       scan_ms.push_back(r.timing.total_ms);
       timing.write(r);

@@ -21,7 +21,7 @@ TimingCsv::TimingCsv(const std::string& path) : out_(open_or_throw(path)) {
           "optimization [ms],marginalization [ms],map_update [ms],total [ms],solver_iterations\n";
 }
 
-void TimingCsv::write(const ScanResult& r) {
+void TimingCsv::write(const StateUpdate& r) {
   const ScanTiming& t = r.timing;
   out_ << r.t_ns << ',' << t.preprocess_ms << ',' << t.deskew_ms << ',' << t.features_ms << ','
        << t.registration_ms << ',' << t.optimization_ms << ',' << t.marginalization_ms << ','
@@ -34,7 +34,7 @@ HealthCsv::HealthCsv(const std::string& path) : out_(open_or_throw(path)) {
           "registrations_failed,imu_gaps\n";
 }
 
-void HealthCsv::write(const ScanResult& r, const Health& h) {
+void HealthCsv::write(const StateUpdate& r, const Health& h) {
   out_ << r.t_ns << ',' << to_string(h.estimator) << ',' << to_string(h.imu.status) << ','
        << to_string(h.lidar.status) << ',' << r.registered << ',' << r.degenerate << ','
        << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','

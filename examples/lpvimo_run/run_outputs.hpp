@@ -12,7 +12,7 @@ namespace lpvimo::run {
 class TimingCsv {
  public:
   explicit TimingCsv(const std::string& path);
-  void write(const ScanResult& r);
+  void write(const StateUpdate& r);
 
  private:
   std::ofstream out_;
@@ -22,7 +22,7 @@ class TimingCsv {
 class HealthCsv {
  public:
   explicit HealthCsv(const std::string& path);
-  void write(const ScanResult& r, const Health& h);
+  void write(const StateUpdate& r, const Health& h);
 
  private:
   std::ofstream out_;

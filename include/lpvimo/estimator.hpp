@@ -42,16 +42,19 @@ struct StateEstimate {
   Eigen::Matrix<double, 15, 15> covariance = Eigen::Matrix<double, 15, 15>::Identity();
 };
 
-/// Wall-clock stage times of one scan [ms] (reporting only).
+/// Wall-clock stage times of one update [ms] (reporting only).
 struct ScanTiming {
   double preprocess_ms = 0, deskew_ms = 0, features_ms = 0, registration_ms = 0;
   double optimization_ms = 0, marginalization_ms = 0, map_update_ms = 0, total_ms = 0;
 };
 
-/// The outcome of one processed LiDAR scan.
-struct ScanResult {
-  TimeNs t_ns = 0;          ///< the scan stamp on the IMU clock
-  SE3 T_w_b;                ///< optimized body pose at the stamp
+/// The outcome of one new window state: at a LiDAR scan's stamp, or at the state clock
+/// (`state_rate_hz`) when no LiDAR is configured.
+struct StateUpdate {
+  TimeNs t_ns = 0;          ///< the state's stamp on the IMU clock
+  NavState state;           ///< optimized state at the stamp
+  SE3 T_w_b;                ///< its pose (= state.T_w_b())
+  bool has_scan = false;    ///< a LiDAR scan was processed at this stamp
   bool registered = false;  ///< the scan-to-map registration succeeded
   bool degenerate = false;  ///< ... with at least one degenerate direction
   bool keyframe = false;    ///< inserted into the local map
@@ -91,8 +94,8 @@ class Estimator {
   std::vector<Eigen::Vector3f> map_points() const;
   const Health& health() const;
 
-  /// Called after each processed scan.
-  void set_scan_callback(std::function<void(const ScanResult&)> callback);
+  /// Called after each new state (each processed scan, or each state-clock tick).
+  void set_update_callback(std::function<void(const StateUpdate&)> callback);
   /// Called at every IMU sample once initialized (IMU-rate output).
   void set_imu_state_callback(std::function<void(const StateEstimate&)> callback);
 

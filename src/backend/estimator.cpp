@@ -11,7 +11,7 @@
 #include <limits>
 #include <utility>
 
-#include "imu_scan_motion.hpp"
+#include "lidar_frontend.hpp"
 #include "lpvimo/backend/lidar_measurement.hpp"
 #include "lpvimo/backend/pose_prior_factor.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
@@ -22,11 +22,6 @@
 #include "lpvimo/imu/imu_propagation.hpp"
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
-#include "lpvimo/lidar/deskew.hpp"
-#include "lpvimo/lidar/feature_extractor.hpp"
-#include "lpvimo/lidar/local_map.hpp"
-#include "lpvimo/lidar/scan_preprocess.hpp"
-#include "lpvimo/lidar/scan_registration.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
 
 namespace lpvimo {
@@ -53,18 +48,7 @@ Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
 class Estimator::Impl {
  public:
   Impl(EstimatorConfig config, DatasetCalib calib)
-      : cfg_(std::move(config)),
-        calib_(std::move(calib)),
-        window_(window_options(cfg_)),
-        map_(cfg_.lidar.map) {
-    if (cfg_.use_lidar) {
-      if (!calib_.lidar) {
-        throw ConfigError("Estimator: use_lidar is true but the calibration has no lidar0");
-      }
-      T_b_l_ = calib_.lidar->base.T_b_s;
-      lidar_offset_ns_ = s_to_ns(calib_.lidar->base.time_offset_s);
-      health_.lidar.status = SubsystemStatus::kOk;
-    }
+      : cfg_(std::move(config)), calib_(std::move(calib)), window_(window_options(cfg_)) {
     // The IMU's noise comes from its calibration (datasheet or identified values) when given,
     // scaled by imu_noise_scale to absorb vibration and unmodelled effects (docs/imu.md).
     if (calib_.imu && calib_.imu->gyroscope_noise_density > 0.0 &&
@@ -78,6 +62,15 @@ class Estimator::Impl {
     }
     propagation_.gravity_mps2 = cfg_.imu.gravity_mps2;
     propagation_.max_sample_gap_s = cfg_.imu.max_sample_gap_s;
+    if (cfg_.use_lidar) {
+      if (!calib_.lidar) {
+        throw ConfigError("Estimator: use_lidar is true but the calibration has no lidar0");
+      }
+      T_b_l_ = calib_.lidar->base.T_b_s;
+      lidar_offset_ns_ = s_to_ns(calib_.lidar->base.time_offset_s);
+      lidar_.emplace(cfg_.lidar, T_b_l_, propagation_);
+      health_.lidar.status = SubsystemStatus::kOk;
+    }
   }
 
   MessageStatus add_imu(const ImuSample& sample) {
@@ -191,7 +184,7 @@ class Estimator::Impl {
 
   const Health& health() const { return health_; }
 
-  std::function<void(const ScanResult&)> scan_callback_;
+  std::function<void(const StateUpdate&)> update_callback_;
   std::function<void(const StateEstimate&)> imu_state_callback_;
 
  private:
@@ -234,31 +227,49 @@ class Estimator::Impl {
     return std::max(static_cast<double>(t_max), 1e-3);
   }
 
-  // Processes scans in stamp order as soon as the IMU covers their sweep (or, when flushing,
-  // whatever it covers). Every message is handled in time order; nothing depends on arrival
+  // Creates window states in time order: one per LiDAR scan once the IMU covers its whole
+  // sweep (plus the reorder tolerance), or, without LiDAR, one per tick of the state clock once
+  // the IMU covers the tick. When flushing, whatever the IMU covers. Nothing depends on arrival
   // timing beyond the reorder tolerance.
   void process(bool flushing) {
+    const TimeNs tolerance = flushing ? 0 : s_to_ns(cfg_.reorder_tolerance_s);
+    if (!cfg_.use_lidar) {
+      while (!imu_.empty()) {
+        const TimeNs t = next_clock_tick();
+        if (imu_.back().t_ns < t + tolerance) break;
+        last_state_ns_ = t;
+        handle_update(t, nullptr);
+        trim_imu();
+      }
+      return;
+    }
     while (!scans_.empty() && !imu_.empty()) {
       const LidarScan& scan = scans_.front();
       const TimeNs t_end = scan.t_ns + s_to_ns(sweep_duration(scan));
-      const TimeNs tolerance = s_to_ns(cfg_.reorder_tolerance_s);
-      const bool covered = imu_.back().t_ns >= t_end + (flushing ? 0 : tolerance);
-      if (!covered) break;
-      if (imu_.front().t_ns > scan.t_ns) {
-        // No IMU before this scan (it arrived before the IMU stream started): unusable.
-        reject(health_.lidar, MessageStatus::kRejectedLate, "scan before the first IMU sample",
-               scan.t_ns);
-        --health_.lidar.pending;
-        scans_.pop_front();
-        continue;
-      }
+      if (imu_.back().t_ns < t_end + tolerance) break;
       LidarScan current = std::move(scans_.front());
       scans_.pop_front();
       --health_.lidar.pending;
       last_scan_ns_ = current.t_ns;
-      handle_scan(current);
+      if (imu_.front().t_ns > current.t_ns) {
+        // The scan starts before the IMU stream: nothing to predict or initialize from.
+        reject(health_.lidar, MessageStatus::kRejectedLate, "scan before the first IMU sample",
+               current.t_ns);
+        continue;
+      }
+      handle_update(current.t_ns, &current);
       trim_imu();
     }
+  }
+
+  // Without LiDAR: the first tick is static_window_s after the first IMU sample (enough history
+  // for the static initialisation), then every 1/state_rate_hz.
+  TimeNs next_clock_tick() const {
+    const TimeNs period = s_to_ns(1.0 / cfg_.state_rate_hz);
+    if (last_state_ns_ == std::numeric_limits<TimeNs>::min()) {
+      return imu_.front().t_ns + s_to_ns(cfg_.static_window_s);
+    }
+    return last_state_ns_ + period;
   }
 
   void trim_imu() {
@@ -267,24 +278,28 @@ class Estimator::Impl {
     while (imu_.size() > 2 && imu_[1].t_ns < keep_from) imu_.pop_front();
   }
 
-  void handle_scan(const LidarScan& scan) {
+  SensorHealth& driving_sensor() { return cfg_.use_lidar ? health_.lidar : health_.imu; }
+
+  void handle_update(TimeNs t_ns, const LidarScan* scan) {
     const auto t0 = Clock::now();
-    ScanResult result;
-    result.t_ns = scan.t_ns;
-    if (!initialized_) {
-      if (!try_initialize(scan.t_ns)) return;
-    }
-    try {
-      process_scan(scan, &result);
-    } catch (const InputError& e) {
-      // Typically an IMU gap inside the interval: restart from the last good state.
-      health_.lidar.last_error = e.what();
-      reinitialize(std::string("input error while processing a scan: ") + e.what());
+    StateUpdate update;
+    update.t_ns = t_ns;
+    update.has_scan = scan != nullptr;
+    if (!initialized_ && !try_initialize(t_ns)) {
+      if (scan) ++health_.lidar.skipped;
       return;
     }
-    result.timing.total_ms = ms_since(t0);
-    ++health_.lidar.used;
-    if (scan_callback_) scan_callback_(result);
+    try {
+      if (!add_state(t_ns, scan, &update)) return;
+    } catch (const InputError& e) {
+      // Typically an IMU gap inside the interval: restart from the last good state.
+      driving_sensor().last_error = e.what();
+      reinitialize(std::string("input error while adding a state: ") + e.what());
+      return;
+    }
+    update.timing.total_ms = ms_since(t0);
+    if (scan) ++health_.lidar.used;
+    if (update_callback_) update_callback_(update);
   }
 
   bool try_initialize(TimeNs t_ns) {
@@ -295,8 +310,7 @@ class Estimator::Impl {
       if (s.t_ns >= window_start && s.t_ns <= t_ns) window.push_back(s);
     }
     if (window.size() < 2) {
-      health_.init_report = "waiting for IMU data before the first scan";
-      ++health_.lidar.skipped;
+      health_.init_report = "waiting for IMU data before the first state";
       return false;
     }
     const StaticInitResult init = static_initialize(window, cfg_.static_init);
@@ -305,10 +319,9 @@ class Estimator::Impl {
       // Not a static start: keep waiting for a still moment (reported in health).
       health_.estimator = SubsystemStatus::kFailed;
       health_.last_event = "non-static start: static initialisation refused";
-      ++health_.lidar.skipped;
       return false;
     }
-    NavState s0 = init.initial_state(t_ns);
+    const NavState s0 = init.initial_state(t_ns);
     WindowState& w = window_.push(s0);
     add_state_priors(w, s0, 1.0);
     last_good_ = s0;
@@ -316,7 +329,6 @@ class Estimator::Impl {
     health_.initialized = true;
     health_.estimator = SubsystemStatus::kOk;
     health_.last_event = "initialized from a static window";
-    newest_covariance_ = window_.newest_covariance();
     return true;
   }
 
@@ -340,57 +352,37 @@ class Estimator::Impl {
     window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * p.gyro_bias_sigma_radps));
   }
 
-  void process_scan(const LidarScan& scan, ScanResult* result) {
-    ScanTiming& timing = result->timing;
+  // One new window state at t_ns: IMU factor from the previous state, the LiDAR factor when a
+  // scan is given, optimization, divergence check, keyframe, marginalization. False when the
+  // solution diverged (the window was reinitialized).
+  bool add_state(TimeNs t_ns, const LidarScan* scan, StateUpdate* update) {
+    ScanTiming& timing = update->timing;
+    const bool first = window_.newest().t_ns == t_ns;  // the initialisation state
     const NavState prev = window_.newest().nav_state();
-    const double sweep_s = sweep_duration(scan);
-    const bool first_scan = scan.t_ns == prev.t_ns;  // the initialisation scan
 
-    // IMU prediction to the scan stamp, and the preintegration for the IMU factor.
+    // IMU prediction to the new stamp, and the preintegration for the IMU factor.
     NavState predicted = prev;
     std::optional<ImuPreintegration> pim;
-    if (!first_scan) {
+    if (!first) {
       pim.emplace(cfg_.imu, prev.b_a, prev.b_g);
-      pim->add_range(imu_between(prev.t_ns, scan.t_ns), prev.t_ns, scan.t_ns);
+      pim->add_range(imu_between(prev.t_ns, t_ns), prev.t_ns, t_ns);
       predicted = pim->predict(prev);
-      predicted.t_ns = scan.t_ns;
+      predicted.t_ns = t_ns;
     }
 
-    auto t = Clock::now();
-    ScanHealth scan_health;
-    LidarScan clean = preprocess_scan(scan, cfg_.lidar.preprocess, &scan_health);
-    LidarHealth& lh = health_.lidar_frontend;
-    lh.points_dropped += scan_health.input_points - scan_health.kept_points;
-    timing.preprocess_ms = ms_since(t);
-
-    t = Clock::now();
-    if (clean.has_time) {
-      const ImuScanMotion motion(predicted, imu_between(scan.t_ns, scan.t_ns + s_to_ns(sweep_s)),
-                                 sweep_s, cfg_.lidar.deskew_knots, propagation_);
-      deskew_scan(clean, motion, T_b_l_);
-    } else {
-      ++lh.scans_without_time;
+    std::optional<LidarStep> lidar;
+    if (scan) {
+      const double sweep_s = sweep_duration(*scan);
+      lidar = lidar_->process(*scan, sweep_s, predicted, imu_between(t_ns, t_ns + s_to_ns(sweep_s)),
+                              health_.lidar_frontend, timing);
     }
-    timing.deskew_ms = ms_since(t);
-
-    t = Clock::now();
-    const ScanFeatures features =
-        extract_features(clean, cfg_.lidar.preprocess.num_rings, cfg_.lidar.features);
-    timing.features_ms = ms_since(t);
-
-    // Scan-to-map registration from the IMU prediction (the map frame is the world frame).
-    t = Clock::now();
-    std::optional<RegistrationResult> reg;
-    if (!first_scan) {
-      reg = register_scan(features, map_, predicted.T_w_b() * T_b_l_, cfg_.lidar.registration);
-    }
-    timing.registration_ms = ms_since(t);
 
     WindowState* state = &window_.newest();
-    if (!first_scan) {
+    if (!first) {
       NavState initial = predicted;
-      if (reg && reg->ok()) {
-        const SE3 T_w_b = reg->T_m_l * T_b_l_.inverse();
+      const bool registered = lidar && lidar->reg && lidar->reg->ok();
+      if (registered) {
+        const SE3 T_w_b = lidar->reg->T_m_l * T_b_l_.inverse();
         initial.q_w_b = T_w_b.quaternion();
         initial.p_w_b = T_w_b.translation();
       }
@@ -401,41 +393,45 @@ class Estimator::Impl {
                           {prev_state.pose.data(), prev_state.v_w.data(), prev_state.b_a.data(),
                            prev_state.b_g.data(), state->pose.data(), state->v_w.data(),
                            state->b_a.data(), state->b_g.data()}});
-      record_registration(*reg, result);
-      if (reg->ok()) {
-        const BodyPoseMeasurement m = body_pose_from_lidar(reg->T_m_l, reg->information, T_b_l_);
+      if (lidar && lidar->reg) record_registration(*lidar->reg, update);
+      if (registered) {
+        const BodyPoseMeasurement m =
+            body_pose_from_lidar(lidar->reg->T_m_l, lidar->reg->information, T_b_l_);
         window_.add_factor({make_pose_prior_factor(m.T_w_b, sqrt_information_from(m.information)),
                             std::make_shared<ceres::HuberLoss>(cfg_.window.lidar_huber_scale),
                             {state->pose.data()}});
       }
     }
 
-    t = Clock::now();
+    auto t = Clock::now();
     const SolveReport solve = window_.optimize();
-    result->solver_iterations = solve.iterations;
+    update->solver_iterations = solve.iterations;
     timing.optimization_ms = ms_since(t);
     const NavState estimate = state->nav_state();
     if (const std::string why = divergence_reason(solve, estimate); !why.empty()) {
       reinitialize(why);
-      return;
+      return false;
     }
     health_.last_update_ns = estimate.t_ns;
     if (health_.estimator == SubsystemStatus::kReinit) health_.estimator = SubsystemStatus::kOk;
-    result->T_w_b = estimate.T_w_b();
+    update->state = estimate;
+    update->T_w_b = estimate.T_w_b();
     update_keyframe_poses();
 
-    // Keyframe: insert the features into the local map at the optimized pose.
+    // Keyframe: the scan's features enter the local map at the optimized pose.
     t = Clock::now();
-    const SE3 T_w_l = estimate.T_w_b() * T_b_l_;
-    const bool time_due = keyframes_.empty() || ns_to_s(scan.t_ns - keyframes_.back().t_ns) >=
-                                                    cfg_.window.keyframe_time_s;
-    if (first_scan || map_.is_new_keyframe(T_w_l) || time_due) {
-      map_.add_keyframe(T_w_l, features);
-      state->keyframe = true;
-      result->keyframe = true;
-      KeyframeRecord k{scan.t_ns, estimate.T_w_b(), features.edges};
-      k.points_l.insert(k.points_l.end(), features.planes.begin(), features.planes.end());
-      keyframes_.push_back(std::move(k));
+    if (lidar) {
+      const bool time_due = keyframes_.empty() ||
+                            ns_to_s(t_ns - keyframes_.back().t_ns) >= cfg_.window.keyframe_time_s;
+      if (lidar_->map_empty() || lidar_->wants_keyframe(estimate.T_w_b()) || time_due) {
+        lidar_->add_keyframe(estimate.T_w_b(), lidar->features);
+        state->keyframe = true;
+        update->keyframe = true;
+        KeyframeRecord k{t_ns, estimate.T_w_b(), lidar->features.edges};
+        k.points_l.insert(k.points_l.end(), lidar->features.planes.begin(),
+                          lidar->features.planes.end());
+        keyframes_.push_back(std::move(k));
+      }
     }
     timing.map_update_ms = ms_since(t);
 
@@ -443,9 +439,10 @@ class Estimator::Impl {
     while (static_cast<int>(window_.size()) > cfg_.window.size) window_.marginalize_oldest();
     newest_covariance_ = window_.newest_covariance();
     timing.marginalization_ms = ms_since(t);
+    return true;
   }
 
-  void record_registration(const RegistrationResult& reg, ScanResult* result) {
+  void record_registration(const RegistrationResult& reg, StateUpdate* result) {
     LidarHealth& lh = health_.lidar_frontend;
     SensorHealth& h = health_.lidar;
     result->registered = reg.ok();
@@ -518,10 +515,11 @@ class Estimator::Impl {
   TimeNs lidar_offset_ns_ = 0;
   PropagationParams propagation_;
   SlidingWindow window_;
-  LocalMap map_;
+  std::optional<LidarFrontend> lidar_;
   std::deque<ImuSample> imu_;
   std::deque<LidarScan> scans_;
   TimeNs last_scan_ns_ = std::numeric_limits<TimeNs>::min();
+  TimeNs last_state_ns_ = std::numeric_limits<TimeNs>::min();  // state clock without LiDAR
   bool initialized_ = false;
   NavState last_good_;
   Matrix15d newest_covariance_ = Matrix15d::Identity();
@@ -542,8 +540,8 @@ std::optional<StateEstimate> Estimator::latest_state() const { return impl_->lat
 std::vector<KeyframePose> Estimator::keyframes() const { return impl_->keyframes(); }
 std::vector<Eigen::Vector3f> Estimator::map_points() const { return impl_->map_points(); }
 const Health& Estimator::health() const { return impl_->health(); }
-void Estimator::set_scan_callback(std::function<void(const ScanResult&)> callback) {
-  impl_->scan_callback_ = std::move(callback);
+void Estimator::set_update_callback(std::function<void(const StateUpdate&)> callback) {
+  impl_->update_callback_ = std::move(callback);
 }
 void Estimator::set_imu_state_callback(std::function<void(const StateEstimate&)> callback) {
   impl_->imu_state_callback_ = std::move(callback);

@@ -86,6 +86,8 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   if (root.has("window")) c.window = WindowConfig::load(root.section("window"));
   root.get("use_lidar", c.use_lidar);
   if (root.has("lidar")) c.lidar = LidarFrontendConfig::load(root.section("lidar"));
+  root.get("state_rate_hz", c.state_rate_hz);
+  require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);
   require_positive(root, "static_window_s", c.static_window_s);

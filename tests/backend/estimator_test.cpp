@@ -22,7 +22,7 @@ namespace {
 class Harness final : public DatasetConsumer {
  public:
   Harness(Estimator& est, const DatasetCalib& calib) : est_(est), calib_(calib) {
-    est_.set_scan_callback([this](const ScanResult& r) { results.push_back(r); });
+    est_.set_update_callback([this](const StateUpdate& r) { results.push_back(r); });
   }
   void on_imu(const ImuSample& s) override { est_.add_imu(s); }
   void on_lidar(const LidarScan& s) override { est_.add_lidar_scan(s); }
@@ -46,7 +46,7 @@ class Harness final : public DatasetConsumer {
     return std::sqrt(sum / results.size());
   }
 
-  std::vector<ScanResult> results;
+  std::vector<StateUpdate> results;
   std::vector<NavState> truth;
 
  private:

@@ -70,6 +70,8 @@ struct EstimatorConfig {
   WindowConfig window;
   bool use_lidar = true;
   LidarFrontendConfig lidar;
+  /// Without LiDAR, window states are created at this rate [Hz] (with LiDAR: one per scan).
+  double state_rate_hz = 20.0;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
   /// IMU history kept behind the oldest window state [s].

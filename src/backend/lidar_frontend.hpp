@@ -1,0 +1,50 @@
+// The Estimator's LiDAR stage for one scan: preprocessing, IMU-driven deskew, features and
+// scan-to-map registration from the IMU prediction; and the local map the registrations use.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "lpvimo/backend/estimator_config.hpp"
+#include "lpvimo/backend/health.hpp"
+#include "lpvimo/core/nav_state.hpp"
+#include "lpvimo/estimator.hpp"
+#include "lpvimo/imu/imu_propagation.hpp"
+#include "lpvimo/lidar/feature_extractor.hpp"
+#include "lpvimo/lidar/local_map.hpp"
+#include "lpvimo/lidar/scan_registration.hpp"
+
+namespace lpvimo {
+
+/// What one scan produced.
+struct LidarStep {
+  ScanFeatures features;                  ///< in the LiDAR frame at the scan stamp
+  std::optional<RegistrationResult> reg;  ///< absent when the map was still empty
+};
+
+class LidarFrontend {
+ public:
+  LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l,
+                const PropagationParams& propagation);
+
+  /// Deskews `scan` with the IMU from the predicted state at its stamp and registers it against
+  /// the local map (no registration while the map is empty). Counts into `health`.
+  LidarStep process(const LidarScan& scan, double sweep_s, const NavState& predicted,
+                    const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
+                    ScanTiming& timing) const;
+
+  /// Whether the optimized pose calls for a keyframe (distance / angle since the last one).
+  bool wants_keyframe(const SE3& T_w_b) const;
+  /// Inserts the scan's features into the local map at the optimized body pose.
+  void add_keyframe(const SE3& T_w_b, const ScanFeatures& features);
+  bool map_empty() const { return map_.num_keyframes() == 0; }
+  const SE3& T_b_l() const { return T_b_l_; }
+
+ private:
+  LidarFrontendConfig config_;
+  SE3 T_b_l_;
+  PropagationParams propagation_;
+  LocalMap map_;
+};
+
+}  // namespace lpvimo
