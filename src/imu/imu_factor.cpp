@@ -36,11 +36,10 @@ ImuFactorData factor_data(const ImuPreintegration& pim) {
 // Tangent Jacobians of the residual: rows [r_Δp, r_ΔR, r_Δv, r_b_a, r_b_g], one 15×3 per
 // tangent block (δp_i, δθ_i, δv_i, δb_a,i, δb_g,i, δp_j, δθ_j, δv_j, δb_a,j, δb_g,j).
 // Derivation (perturbations p + δp, R·Exp(δθ), v + δv, b + δb):
-//   ∂r_Δp/∂δp_i = −R_iᵀ, ∂/∂δθ_i = [R_iᵀ·Δp_w]×, ∂/∂δv_i = −R_iᵀ·T, ∂/∂δb_i = −J_p,·, ∂/∂δp_j = R_iᵀ
-//   ∂r_Δv/∂δθ_i = [R_iᵀ·Δv_w]×, ∂/∂δv_i = −R_iᵀ, ∂/∂δv_j = R_iᵀ, ∂/∂δb_i = −J_v,·
-//   E = ΔR̃ᵀR_iᵀR_j = Exp(r_ΔR):  ∂r_ΔR/∂δθ_j = J_r⁻¹(r_ΔR),  ∂/∂δθ_i = −J_r⁻¹(r_ΔR)·R_jᵀR_i,
-//   ∂/∂δb_g,i = −J_r⁻¹(r_ΔR)·Eᵀ·J_r(J_R,g·δb_g)·J_R,g
-//   ∂r_b/∂δb_i = −I, ∂r_b/∂δb_j = I
+//   ∂r_Δp/∂δp_i = −R_iᵀ, ∂/∂δθ_i = [R_iᵀ·Δp_w]×, ∂/∂δv_i = −R_iᵀ·T, ∂/∂δb_i = −J_p,·, ∂/∂δp_j =
+//   R_iᵀ ∂r_Δv/∂δθ_i = [R_iᵀ·Δv_w]×, ∂/∂δv_i = −R_iᵀ, ∂/∂δv_j = R_iᵀ, ∂/∂δb_i = −J_v,· E =
+//   ΔR̃ᵀR_iᵀR_j = Exp(r_ΔR):  ∂r_ΔR/∂δθ_j = J_r⁻¹(r_ΔR),  ∂/∂δθ_i = −J_r⁻¹(r_ΔR)·R_jᵀR_i, ∂/∂δb_g,i
+//   = −J_r⁻¹(r_ΔR)·Eᵀ·J_r(J_R,g·δb_g)·J_R,g ∂r_b/∂δb_i = −I, ∂r_b/∂δb_j = I
 // where Δp_w = p_j − p_i − v_i·T − ½g_w·T² and Δv_w = v_j − v_i − g_w·T.
 struct TangentJacobians {
   Matrix15x3 p_i, th_i, v_i, ba_i, bg_i, p_j, th_j, v_j, ba_j, bg_j;
@@ -116,8 +115,7 @@ void write_pose_jacobian(const double* pose, const Eigen::Matrix<double, 15, 15>
 
 class ImuFactor final : public ceres::SizedCostFunction<15, 7, 3, 3, 3, 7, 3, 3, 3> {
  public:
-  ImuFactor(const ImuFactorData& data, const Matrix15d& sqrt_info)
-      : data_(data), L_(sqrt_info) {}
+  ImuFactor(const ImuFactorData& data, const Matrix15d& sqrt_info) : data_(data), L_(sqrt_info) {}
 
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
     using V3 = Eigen::Map<const Eigen::Vector3d>;

@@ -28,8 +28,8 @@ std::vector<NavState> propagate_states(const NavState& start, const std::vector<
     if (s.t_ns == current.t_ns) return;
     if (ns_to_s(s.t_ns - current.t_ns) > params.max_sample_gap_s) {
       throw InputError("propagate_states: IMU gap from " + std::to_string(current.t_ns) + " to " +
-                       std::to_string(s.t_ns) + " ns exceeds max_sample_gap_s = " +
-                       std::to_string(params.max_sample_gap_s));
+                       std::to_string(s.t_ns) +
+                       " ns exceeds max_sample_gap_s = " + std::to_string(params.max_sample_gap_s));
     }
     imu_detail::midpoint_step(current, s, x.b_a, x.b_g, g_w, x.q_w_b, x.v_w, x.p_w_b);
     current = s;

@@ -24,9 +24,9 @@ struct MidpointStep {
 };
 
 inline MidpointStep midpoint_step(const ImuSample& s0, const ImuSample& s1,
-                                  const Eigen::Vector3d& acc_bias,
-                                  const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& g,
-                                  Eigen::Quaterniond& q, Eigen::Vector3d& v, Eigen::Vector3d& p) {
+                                  const Eigen::Vector3d& acc_bias, const Eigen::Vector3d& gyro_bias,
+                                  const Eigen::Vector3d& g, Eigen::Quaterniond& q,
+                                  Eigen::Vector3d& v, Eigen::Vector3d& p) {
   MidpointStep st;
   st.dt_s = ns_to_s(s1.t_ns - s0.t_ns);
   st.acc_hat = 0.5 * (s0.acc_mps2 + s1.acc_mps2) - acc_bias;

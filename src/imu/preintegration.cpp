@@ -4,34 +4,23 @@
 #include <cmath>
 #include <string>
 
+#include "config_check.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "midpoint_step.hpp"
 
 namespace lpvimo {
-namespace {
-void check_positive(const ConfigReader& cfg, const char* key, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw ConfigError(cfg.where(key) + ": must be finite and > 0, got " + std::to_string(value));
-  }
-}
-}  // namespace
 
 PreintegrationParams PreintegrationParams::load(const ConfigReader& cfg) {
   PreintegrationParams p;
   p.noise = ImuNoiseParams::load(cfg);
-  cfg.get("gravity_mps2", p.gravity_mps2);
-  cfg.get("reintegrate_acc_bias_threshold", p.reintegrate_acc_bias_threshold);
-  cfg.get("reintegrate_gyro_bias_threshold", p.reintegrate_gyro_bias_threshold);
-  cfg.get("max_sample_gap_s", p.max_sample_gap_s);
-  cfg.get("max_interval_s", p.max_interval_s);
-  cfg.get("min_variance", p.min_variance);
-  check_positive(cfg, "gravity_mps2", p.gravity_mps2);
-  check_positive(cfg, "reintegrate_acc_bias_threshold", p.reintegrate_acc_bias_threshold);
-  check_positive(cfg, "reintegrate_gyro_bias_threshold", p.reintegrate_gyro_bias_threshold);
-  check_positive(cfg, "max_sample_gap_s", p.max_sample_gap_s);
-  check_positive(cfg, "max_interval_s", p.max_interval_s);
-  check_positive(cfg, "min_variance", p.min_variance);
+  using imu_detail::get_checked;
+  get_checked(cfg, "gravity_mps2", p.gravity_mps2);
+  get_checked(cfg, "reintegrate_acc_bias_threshold", p.reintegrate_acc_bias_threshold);
+  get_checked(cfg, "reintegrate_gyro_bias_threshold", p.reintegrate_gyro_bias_threshold);
+  get_checked(cfg, "max_sample_gap_s", p.max_sample_gap_s);
+  get_checked(cfg, "max_interval_s", p.max_interval_s);
+  get_checked(cfg, "min_variance", p.min_variance);
   return p;
 }
 
@@ -74,10 +63,10 @@ void ImuPreintegration::add(const ImuSample& s) {
                        std::to_string(prev.t_ns) + " ns");
     }
     if (ns_to_s(s.t_ns - prev.t_ns) > params_.max_sample_gap_s) {
-      throw InputError("IMU gap of " + std::to_string(ns_to_s(s.t_ns - prev.t_ns)) +
-                       " s between " + std::to_string(prev.t_ns) + " and " +
-                       std::to_string(s.t_ns) + " ns exceeds max_sample_gap_s = " +
-                       std::to_string(params_.max_sample_gap_s));
+      throw InputError(
+          "IMU gap of " + std::to_string(ns_to_s(s.t_ns - prev.t_ns)) + " s between " +
+          std::to_string(prev.t_ns) + " and " + std::to_string(s.t_ns) +
+          " ns exceeds max_sample_gap_s = " + std::to_string(params_.max_sample_gap_s));
     }
     integrate_step(prev, s);
   }
@@ -112,9 +101,8 @@ void ImuPreintegration::add_range(const std::vector<ImuSample>& samples, TimeNs 
 // so (F·P)_p = P_p + ½δt·(P_v + (F·P)_v) costs no matrix product; with symmetry this leaves
 // five 3×3·3×15 and five 9×3·3×3 products per step instead of the 2·15³ of a dense F·P·Fᵀ.
 void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1) {
-  const imu_detail::MidpointStep st =
-      imu_detail::midpoint_step(s0, s1, acc_bias_lin_, gyro_bias_lin_, Eigen::Vector3d::Zero(),
-                                delta_q_, delta_v_, delta_p_);
+  const imu_detail::MidpointStep st = imu_detail::midpoint_step(
+      s0, s1, acc_bias_lin_, gyro_bias_lin_, Eigen::Vector3d::Zero(), delta_q_, delta_v_, delta_p_);
   const double dt = st.dt_s;
   const Eigen::Matrix3d Jr = so3_right_jacobian(st.gyro_hat * dt);
   const Eigen::Matrix3d A_hat = skew(st.acc_hat);
@@ -129,8 +117,8 @@ void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1)
   Matrix15d& P = covariance_;
   Eigen::Matrix<double, 15, 15> X;
   X.middleRows<3>(3) = dRt * P.middleRows<3>(3) + B_tg * P.middleRows<3>(12);
-  X.middleRows<3>(6) = A_vt * P.middleRows<3>(3) + P.middleRows<3>(6) +
-                       B_va * P.middleRows<3>(9) + B_vg * P.middleRows<3>(12);
+  X.middleRows<3>(6) = A_vt * P.middleRows<3>(3) + P.middleRows<3>(6) + B_va * P.middleRows<3>(9) +
+                       B_vg * P.middleRows<3>(12);
   X.middleRows<3>(0) = P.middleRows<3>(0) + 0.5 * dt * (P.middleRows<3>(6) + X.middleRows<3>(6));
   X.middleRows<6>(9) = P.middleRows<6>(9);
   // P = X·Fᵀ, column blocks likewise, for rows 0..8 only: the bias columns of X·Fᵀ are those
@@ -139,7 +127,8 @@ void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1)
   P.block<9, 3>(0, 6) = X.block<9, 3>(0, 3) * A_vt.transpose() + X.block<9, 3>(0, 6) +
                         X.block<9, 3>(0, 9) * B_va.transpose() +
                         X.block<9, 3>(0, 12) * B_vg.transpose();
-  P.block<9, 3>(0, 0) = X.block<9, 3>(0, 0) + 0.5 * dt * (X.block<9, 3>(0, 6) + P.block<9, 3>(0, 6));
+  P.block<9, 3>(0, 0) =
+      X.block<9, 3>(0, 0) + 0.5 * dt * (X.block<9, 3>(0, 6) + P.block<9, 3>(0, 6));
   P.block<9, 6>(0, 9) = X.block<9, 6>(0, 9);
   P.block<6, 9>(9, 0) = X.block<9, 6>(0, 9).transpose();
 

@@ -12,8 +12,8 @@ DensePreintegrationReference::DensePreintegrationReference(const PreintegrationP
 
 // The error e = [r_Δp, r_ΔR, r_Δv, r_b_a, r_b_g] of one midpoint step written out in full
 // (docs/imu.md): with ā_k = ½(R_k + R_k+1)·â and r_ΔR_k+1 = dRᵀ·r_ΔR_k − J_r·δt·(δb_g + η_g),
-//   r_Δv_k+1 = r_Δv_k − ½δt·[R_k·[â]×·r_ΔR_k + R_k+1·[â]×·r_ΔR_k+1] − ½δt·(R_k + R_k+1)·(δb_a + η_a)
-//   r_Δp_k+1 = r_Δp_k + δt·r_Δv_k + ½δt·(r_Δv_k+1 − r_Δv_k)
+//   r_Δv_k+1 = r_Δv_k − ½δt·[R_k·[â]×·r_ΔR_k + R_k+1·[â]×·r_ΔR_k+1] − ½δt·(R_k + R_k+1)·(δb_a +
+//   η_a) r_Δp_k+1 = r_Δp_k + δt·r_Δv_k + ½δt·(r_Δv_k+1 − r_Δv_k)
 void DensePreintegrationReference::add(const ImuSample& s) {
   if (!has_previous_) {
     previous_ = s;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "config_check.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 
@@ -20,20 +21,13 @@ std::string check_line(const char* what, double value, const char* op, double li
 
 StaticInitParams StaticInitParams::load(const ConfigReader& cfg) {
   StaticInitParams p;
-  cfg.get("gravity_mps2", p.gravity_mps2);
-  cfg.get("min_duration_s", p.min_duration_s);
-  cfg.get("block_s", p.block_s);
-  cfg.get("max_acc_deviation_mps2", p.max_acc_deviation_mps2);
-  cfg.get("max_gyro_deviation_radps", p.max_gyro_deviation_radps);
-  cfg.get("max_gravity_error_mps2", p.max_gravity_error_mps2);
-  for (const char* key : {"gravity_mps2", "min_duration_s", "block_s", "max_acc_deviation_mps2",
-                          "max_gyro_deviation_radps", "max_gravity_error_mps2"}) {
-    double v = 0.0;
-    cfg.get(key, v);
-    if (cfg.has(key) && !(std::isfinite(v) && v > 0.0)) {
-      throw ConfigError(cfg.where(key) + ": must be finite and > 0");
-    }
-  }
+  using imu_detail::get_checked;
+  get_checked(cfg, "gravity_mps2", p.gravity_mps2);
+  get_checked(cfg, "min_duration_s", p.min_duration_s);
+  get_checked(cfg, "block_s", p.block_s);
+  get_checked(cfg, "max_acc_deviation_mps2", p.max_acc_deviation_mps2);
+  get_checked(cfg, "max_gyro_deviation_radps", p.max_gyro_deviation_radps);
+  get_checked(cfg, "max_gravity_error_mps2", p.max_gravity_error_mps2);
   return p;
 }
 
@@ -70,8 +64,7 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& window,
   size_t begin = 0;
   while (begin < window.size()) {
     size_t end = begin;
-    while (end < window.size() &&
-           ns_to_s(window[end].t_ns - window[begin].t_ns) < params.block_s) {
+    while (end < window.size() && ns_to_s(window[end].t_ns - window[begin].t_ns) < params.block_s) {
       ++end;
     }
     if (window.size() - end > 0 &&
@@ -99,12 +92,12 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& window,
              std::to_string(window.front().t_ns) + ", " + std::to_string(window.back().t_ns) +
              "] ns: " + (r.is_static ? "static" : "NOT static") + "\n";
   r.report += check_line("  duration_s", r.duration_s, ">=", params.min_duration_s, ok_dur);
-  r.report += check_line("  acc block-mean deviation [m/s^2]", r.acc_deviation_mps2, "<=",
-                         params.max_acc_deviation_mps2, ok_acc);
-  r.report += check_line("  gyro block-mean deviation [rad/s]", r.gyro_deviation_radps, "<=",
-                         params.max_gyro_deviation_radps, ok_gyro);
-  r.report += check_line("  | |mean acc| - g | [m/s^2]", g_err, "<=",
-                         params.max_gravity_error_mps2, ok_g);
+  r.report += check_line("  acc block-mean deviation [m/s^2]", r.acc_deviation_mps2,
+                         "<=", params.max_acc_deviation_mps2, ok_acc);
+  r.report += check_line("  gyro block-mean deviation [rad/s]", r.gyro_deviation_radps,
+                         "<=", params.max_gyro_deviation_radps, ok_gyro);
+  r.report +=
+      check_line("  | |mean acc| - g | [m/s^2]", g_err, "<=", params.max_gravity_error_mps2, ok_g);
   char vib[128];
   std::snprintf(vib, sizeof(vib), "  (raw std, vibration: acc %.3g m/s^2, gyro %.3g rad/s)\n",
                 r.acc_std_mps2.maxCoeff(), r.gyro_std_radps.maxCoeff());

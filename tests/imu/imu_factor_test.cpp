@@ -17,9 +17,7 @@ namespace {
 // The 8 parameter blocks of a state pair, laid out as Ceres sees them.
 struct Blocks {
   double pose_i[7], v_i[3], ba_i[3], bg_i[3], pose_j[7], v_j[3], ba_j[3], bg_j[3];
-  std::vector<double*> ptrs() {
-    return {pose_i, v_i, ba_i, bg_i, pose_j, v_j, ba_j, bg_j};
-  }
+  std::vector<double*> ptrs() { return {pose_i, v_i, ba_i, bg_i, pose_j, v_j, ba_j, bg_j}; }
 };
 
 void write_state(const NavState& s, double* pose, double* v, double* ba, double* bg) {
@@ -46,8 +44,8 @@ class ImuFactorTest : public ::testing::Test {
 };
 
 TEST_F(ImuFactorTest, AnalyticJacobiansMatchNumericThroughManifolds) {
-  const ImuPreintegration pim = test::preintegrate(params_, imu_.noisy, 0, 200,
-                                                   {0.05, -0.02, 0.1}, {0.01, 0.0, -0.01});
+  const ImuPreintegration pim =
+      test::preintegrate(params_, imu_.noisy, 0, 200, {0.05, -0.02, 0.1}, {0.01, 0.0, -0.01});
   std::unique_ptr<ceres::CostFunction> factor(create_imu_factor(pim));
   // States away from the truth and biases away from the linearisation point, so every term of
   // the Jacobians (including J_r⁻¹ and the bias-rotation term) is exercised.
@@ -104,9 +102,10 @@ TEST_F(ImuFactorTest, AnalyticJacobiansMatchNumericThroughManifolds) {
 }
 
 TEST_F(ImuFactorTest, ResidualVanishesAtTruthWithoutNoise) {
-  const ImuPreintegration pim = test::preintegrate(params_, imu_.ideal, 0, 200, {0, 0, 0}, {0, 0, 0});
-  const Vector15d r = imu_residual(pim, traj_->state_at(imu_.ideal[0].t_ns),
-                                   traj_->state_at(imu_.ideal[200].t_ns));
+  const ImuPreintegration pim =
+      test::preintegrate(params_, imu_.ideal, 0, 200, {0, 0, 0}, {0, 0, 0});
+  const Vector15d r =
+      imu_residual(pim, traj_->state_at(imu_.ideal[0].t_ns), traj_->state_at(imu_.ideal[200].t_ns));
   EXPECT_LT(r.segment<3>(0).norm(), 5e-4);
   EXPECT_LT(r.segment<3>(3).norm(), 1e-4);  // midpoint-rule error at 200 Hz (preintegration_test)
   EXPECT_LT(r.segment<3>(6).norm(), 1e-3);
@@ -115,7 +114,8 @@ TEST_F(ImuFactorTest, ResidualVanishesAtTruthWithoutNoise) {
 
 // A solver run: with state i fixed and j started far off, the factor pulls j to the prediction.
 TEST_F(ImuFactorTest, SolverRecoversPredictedState) {
-  const ImuPreintegration pim = test::preintegrate(params_, imu_.noisy, 0, 200, {0, 0, 0}, {0, 0, 0});
+  const ImuPreintegration pim =
+      test::preintegrate(params_, imu_.noisy, 0, 200, {0, 0, 0}, {0, 0, 0});
   const NavState si = test::true_state(*traj_, imu_, 0);
   const NavState expected = pim.predict(si);
   Vector15d dj;
@@ -146,13 +146,15 @@ TEST_F(ImuFactorTest, GuardsZeroCovarianceLongGapsAndEmptyIntervals) {
   const ImuPreintegration pim = test::preintegrate(zero, imu_.noisy, 0, 50, {0, 0, 0}, {0, 0, 0});
   const Matrix15d L = imu_sqrt_information(pim);
   EXPECT_TRUE(L.allFinite());
-  EXPECT_NEAR((L.transpose() * L).diagonal().maxCoeff(), 1.0 / zero.min_variance, 1e-3 / zero.min_variance);
+  EXPECT_NEAR((L.transpose() * L).diagonal().maxCoeff(), 1.0 / zero.min_variance,
+              1e-3 / zero.min_variance);
   std::unique_ptr<ceres::CostFunction> f(create_imu_factor(pim));
   EXPECT_NE(f, nullptr);
 
   PreintegrationParams short_max = params_;
   short_max.max_interval_s = 0.5;
-  const ImuPreintegration longer = test::preintegrate(short_max, imu_.noisy, 0, 150, {0, 0, 0}, {0, 0, 0});
+  const ImuPreintegration longer =
+      test::preintegrate(short_max, imu_.noisy, 0, 150, {0, 0, 0}, {0, 0, 0});
   EXPECT_THROW(create_imu_factor(longer), InputError);
   const ImuPreintegration empty(params_, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   EXPECT_THROW(create_imu_factor(empty), InputError);

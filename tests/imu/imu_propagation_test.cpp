@@ -21,7 +21,8 @@ TEST(ImuPropagation, FollowsTruthAtArbitraryStamps) {
   start.b_a = sc.initial_acc_bias;
   start.b_g = sc.initial_gyro_bias;
   std::vector<TimeNs> times;
-  for (TimeNs dt = 317'000; dt < 2 * kNsPerSecond; dt += 123'456'789) times.push_back(start.t_ns + dt);
+  for (TimeNs dt = 317'000; dt < 2 * kNsPerSecond; dt += 123'456'789)
+    times.push_back(start.t_ns + dt);
   const std::vector<NavState> out = propagate_states(start, imu.noisy, times);
   ASSERT_EQ(out.size(), times.size());
   for (size_t k = 0; k < out.size(); ++k) {

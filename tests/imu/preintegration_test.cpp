@@ -46,10 +46,11 @@ TEST(Preintegration, NoiseFreeMotionIsReproducedWithSecondOrderConvergence) {
   const Errors e200 = noise_free_errors(200.0);
   const Errors e400 = noise_free_errors(400.0);
   const Errors e1k = noise_free_errors(1000.0);
-  std::printf("noise-free 1 s windows, 200 Hz: %.3g m %.3g m/s %.3g rad; 400 Hz: %.3g %.3g %.3g; "
-              "1 kHz: %.3g %.3g %.3g\n",
-              e200.p_m, e200.v_mps, e200.R_rad, e400.p_m, e400.v_mps, e400.R_rad, e1k.p_m,
-              e1k.v_mps, e1k.R_rad);
+  std::printf(
+      "noise-free 1 s windows, 200 Hz: %.3g m %.3g m/s %.3g rad; 400 Hz: %.3g %.3g %.3g; "
+      "1 kHz: %.3g %.3g %.3g\n",
+      e200.p_m, e200.v_mps, e200.R_rad, e400.p_m, e400.v_mps, e400.R_rad, e1k.p_m, e1k.v_mps,
+      e1k.R_rad);
   // Worst case over the windows of a lively flight (≈ 3 m/s², 1 rad/s).
   EXPECT_LT(e200.p_m, 5e-4);
   EXPECT_LT(e200.v_mps, 1e-3);
@@ -80,8 +81,10 @@ TEST(Preintegration, BlockStructuredPropagationMatchesDenseReference) {
   EXPECT_LT(test::max_relative_error(pim.bias_jacobian(), ref.bias_jacobian()), 1e-12);
   EXPECT_LT((pim.deltas().p - ref.deltas().p).norm(), 1e-14);
   // Symmetric and positive definite.
-  EXPECT_LT((pim.covariance() - pim.covariance().transpose()).norm(), 1e-15 * pim.covariance().norm());
-  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix15d>(pim.covariance()).eigenvalues().minCoeff(), 0.0);
+  EXPECT_LT((pim.covariance() - pim.covariance().transpose()).norm(),
+            1e-15 * pim.covariance().norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Matrix15d>(pim.covariance()).eigenvalues().minCoeff(),
+            0.0);
 }
 
 // The bias Jacobians equal numeric derivatives of the re-integrated deltas, and the first-order
@@ -113,9 +116,11 @@ TEST(Preintegration, BiasCorrectionMatchesReintegration) {
     const ImuDeltas full = re.deltas();
     const double err_p = (corr.p - full.p).norm(), err_v = (corr.v - full.v).norm();
     const double err_R = so3_log(corr.R.transpose() * full.R).norm();
-    const double shift_p = (full.p - d0.p).norm(), shift_R = so3_log(d0.R.transpose() * full.R).norm();
-    std::printf("bias step x%.2f: correction error %.2e m %.2e m/s %.2e rad (shift %.2e m %.2e rad)\n",
-                scale, err_p, err_v, err_R, shift_p, shift_R);
+    const double shift_p = (full.p - d0.p).norm(),
+                 shift_R = so3_log(d0.R.transpose() * full.R).norm();
+    std::printf(
+        "bias step x%.2f: correction error %.2e m %.2e m/s %.2e rad (shift %.2e m %.2e rad)\n",
+        scale, err_p, err_v, err_R, shift_p, shift_R);
     // First order: the remaining error is a small fraction of the shift, shrinking with it.
     EXPECT_LT(err_p, 0.02 * scale * shift_p / 0.1);
     EXPECT_LT(err_R, 0.02 * scale * shift_R / 0.1);
@@ -162,9 +167,10 @@ TEST(Preintegration, MeanNeesOverSeedsIsInChiSquareBand) {
   }
   const auto band15 = test::chi2_mean_band95(15, n_seeds);
   const auto band3 = test::chi2_mean_band95(3, n_seeds);
-  std::printf("mean NEES over %d seeds: %.3f (15 dof, band [%.3f, %.3f]); rotation %.3f ([%.3f, %.3f])\n",
-              n_seeds, nees_sum / n_seeds, band15.first, band15.second, nees_rot_sum / n_seeds,
-              band3.first, band3.second);
+  std::printf(
+      "mean NEES over %d seeds: %.3f (15 dof, band [%.3f, %.3f]); rotation %.3f ([%.3f, %.3f])\n",
+      n_seeds, nees_sum / n_seeds, band15.first, band15.second, nees_rot_sum / n_seeds, band3.first,
+      band3.second);
   EXPECT_GT(nees_sum / n_seeds, band15.first);
   EXPECT_LT(nees_sum / n_seeds, band15.second);
   EXPECT_GT(nees_rot_sum / n_seeds, band3.first);

@@ -69,10 +69,11 @@ TEST(StaticInit, EurocStartMatchesGroundTruth) {
   // With the ground-truth accelerometer bias removed the direction should agree better still.
   Eigen::Vector3d acc_unbiased = r.acc_mean_mps2 - gt[0].b_a;
   const double tilt_err_unbiased = angle_deg(acc_unbiased, up_gt);
-  std::printf("EuRoC static init: up_b error %.3f deg (%.3f deg with GT b_a removed), gyro bias "
-              "error %.2e rad/s, up_b = [%.3f %.3f %.3f]\n",
-              tilt_err, tilt_err_unbiased, (r.gyro_bias - gt[0].b_g).norm(), r.up_b.x(),
-              r.up_b.y(), r.up_b.z());
+  std::printf(
+      "EuRoC static init: up_b error %.3f deg (%.3f deg with GT b_a removed), gyro bias "
+      "error %.2e rad/s, up_b = [%.3f %.3f %.3f]\n",
+      tilt_err, tilt_err_unbiased, (r.gyro_bias - gt[0].b_g).norm(), r.up_b.x(), r.up_b.y(),
+      r.up_b.z());
   EXPECT_GT(r.up_b.x(), 0.9);  // x roughly up
   EXPECT_LT(tilt_err, 1.0);
   EXPECT_LT((r.gyro_bias - gt[0].b_g).norm(), 2e-3);
@@ -80,6 +81,26 @@ TEST(StaticInit, EurocStartMatchesGroundTruth) {
   const std::vector<ImuSample> flying(imu.begin() + 6000, imu.begin() + 6400);
   const StaticInitResult f = static_initialize(flying);
   EXPECT_FALSE(f.is_static) << f.report;
+}
+
+}  // namespace
+}  // namespace lpvimo
+
+namespace lpvimo {
+namespace {
+
+TEST(StaticInit, LoadsParamsAndRejectsBadValues) {
+  const StaticInitParams p = StaticInitParams::load(
+      ConfigReader::from_string("block_s: 0.5\nmax_gyro_deviation_radps: 0.05", "init.yaml"));
+  EXPECT_EQ(p.block_s, 0.5);
+  EXPECT_EQ(p.max_gyro_deviation_radps, 0.05);
+  EXPECT_EQ(p.gravity_mps2, 9.81);
+  try {
+    StaticInitParams::load(ConfigReader::from_string("block_s: 0", "init.yaml"));
+    ADD_FAILURE() << "block_s = 0 must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("block_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The IMU factor between keyframe states i and j, built from an ImuPreintegration.
 //
 // Parameter blocks (8, so other factors can share any of them):
-//   pose_i (7, PoseManifold), v_i (3), b_a,i (3), b_g,i (3), pose_j (7), v_j (3), b_a,j (3), b_g,j (3)
+//   pose_i (7, PoseManifold), v_i (3), b_a,i (3), b_g,i (3), pose_j (7), v_j (3), b_a,j (3), b_g,j
+//   (3)
 // Residual (15, order of docs/conventions.md), with δb = b_i − b̄ (b̄ the linearisation point),
 // corrected deltas ΔR̃ = ΔR·Exp(J_R,g·δb_g), Δṽ = Δv + J_v,a·δb_a + J_v,g·δb_g, Δp̃ likewise,
 // T = t_j − t_i and g_w = (0, 0, −g):

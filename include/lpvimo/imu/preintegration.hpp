@@ -29,9 +29,9 @@ using Matrix96d = Eigen::Matrix<double, 9, 6>;
 
 /// Settings of the preintegration and the IMU factor.
 struct PreintegrationParams {
-  ImuNoiseParams noise;                         ///< error model (docs/imu.md)
-  double gravity_mps2 = 9.81;                   ///< g_w = (0, 0, −gravity_mps2)
-  double reintegrate_acc_bias_threshold = 0.1;  ///< |δb_a| [m/s²] that triggers re-integration
+  ImuNoiseParams noise;                           ///< error model (docs/imu.md)
+  double gravity_mps2 = 9.81;                     ///< g_w = (0, 0, −gravity_mps2)
+  double reintegrate_acc_bias_threshold = 0.1;    ///< |δb_a| [m/s²] that triggers re-integration
   double reintegrate_gyro_bias_threshold = 0.01;  ///< |δb_g| [rad/s] that triggers it
   double max_sample_gap_s = 0.1;  ///< larger gaps between consecutive samples are an InputError
   double max_interval_s = 30.0;   ///< longer i→j intervals are refused by the factor
@@ -73,7 +73,8 @@ class ImuPreintegration {
   /// Deltas at the linearisation point.
   ImuDeltas deltas() const;
   /// Deltas corrected to first order for biases (b_a, b_g).
-  ImuDeltas corrected_deltas(const Eigen::Vector3d& acc_bias, const Eigen::Vector3d& gyro_bias) const;
+  ImuDeltas corrected_deltas(const Eigen::Vector3d& acc_bias,
+                             const Eigen::Vector3d& gyro_bias) const;
   /// State at t_j from the state at t_i (its biases are used for the correction and kept).
   NavState predict(const NavState& state_i) const;
 
