@@ -3,6 +3,7 @@
 // items_per_second = IMU samples per second; the ratio is printed as a counter on the block case.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <vector>
 
 #include "lpvimo/imu/preintegration.hpp"
@@ -25,17 +26,21 @@ const std::vector<lpvimo::ImuSample>& bench_samples() {
   return samples;
 }
 
+// One keyframe interval: kSamples steps with mean, covariance and bias Jacobians.
 template <typename Integrator>
-void run(benchmark::State& state) {
+void integrate_interval() {
   const auto& samples = bench_samples();
   const lpvimo::PreintegrationParams params;
   const Eigen::Vector3d b_a(0.01, -0.02, 0.03), b_g(0.001, 0.002, -0.001);
-  for (auto _ : state) {
-    Integrator pim(params, b_a, b_g);
-    for (int k = 0; k <= kSamples; ++k) pim.add(samples[k]);
-    benchmark::DoNotOptimize(pim.covariance().data());
-    benchmark::ClobberMemory();
-  }
+  Integrator pim(params, b_a, b_g);
+  for (int k = 0; k <= kSamples; ++k) pim.add(samples[k]);
+  benchmark::DoNotOptimize(pim.covariance().data());
+  benchmark::ClobberMemory();
+}
+
+template <typename Integrator>
+void run(benchmark::State& state) {
+  for (auto _ : state) integrate_interval<Integrator>();
   state.SetItemsProcessed(state.iterations() * kSamples);
 }
 
@@ -45,7 +50,28 @@ void BM_PreintegrationBlockStructured(benchmark::State& state) {
 void BM_PreintegrationDenseReference(benchmark::State& state) {
   run<lpvimo::DensePreintegrationReference>(state);
 }
+// Both in alternation, timed with the steady clock, so that the load of a shared machine hits
+// them alike: counters block_ns_per_sample, dense_ns_per_sample and ratio = block / dense.
+void BM_PreintegrationBlockToDenseRatio(benchmark::State& state) {
+  using Clock = std::chrono::steady_clock;
+  double block_ns = 0.0, dense_ns = 0.0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    integrate_interval<lpvimo::ImuPreintegration>();
+    const auto t1 = Clock::now();
+    integrate_interval<lpvimo::DensePreintegrationReference>();
+    const auto t2 = Clock::now();
+    block_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+    dense_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(state.iterations()) * kSamples;
+  state.counters["block_ns_per_sample"] = block_ns / n;
+  state.counters["dense_ns_per_sample"] = dense_ns / n;
+  state.counters["ratio"] = block_ns / dense_ns;
+  state.SetItemsProcessed(state.iterations() * 2 * kSamples);
+}
 BENCHMARK(BM_PreintegrationBlockStructured);
 BENCHMARK(BM_PreintegrationDenseReference);
+BENCHMARK(BM_PreintegrationBlockToDenseRatio);
 
 }  // namespace

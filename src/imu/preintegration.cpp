@@ -79,7 +79,8 @@ void ImuPreintegration::add_range(const std::vector<ImuSample>& samples, TimeNs 
     throw InputError("add_range: t_j " + std::to_string(t_j_ns) + " ns must follow t_i " +
                      std::to_string(t_i_ns) + " ns");
   }
-  add(sample_at(samples, t_i_ns));
+  // Continuing a preintegration that already ends at t_i: its last sample is the start.
+  if (samples_.empty() || samples_.back().t_ns != t_i_ns) add(sample_at(samples, t_i_ns));
   auto it = std::upper_bound(samples.begin(), samples.end(), t_i_ns,
                              [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
   for (; it != samples.end() && it->t_ns < t_j_ns; ++it) add(*it);

@@ -190,6 +190,13 @@ TEST(Preintegration, AddRangeInterpolatesEnds) {
   const NavState truth = traj.state_at(t_j);
   EXPECT_LT((pred.p_w_b - truth.p_w_b).norm(), 2e-4);
   EXPECT_LT(quat_log(truth.q_w_b.conjugate() * pred.q_w_b).norm(), 5e-5);
+  // Two consecutive ranges equal one.
+  const TimeNs t_m = imu.ideal[120].t_ns + 777;
+  ImuPreintegration split(params, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  split.add_range(imu.ideal, t_i, t_m);
+  split.add_range(imu.ideal, t_m, t_j);
+  EXPECT_EQ(split.samples().size(), pim.samples().size() + 1);
+  EXPECT_LT((split.deltas().p - pim.deltas().p).norm(), 1e-9);
   ImuPreintegration other(params, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   EXPECT_THROW(other.add_range(imu.ideal, t_i, imu.ideal.back().t_ns + 1), InputError);
 }

@@ -62,7 +62,8 @@ class ImuPreintegration {
   void add(const ImuSample& sample);
 
   /// Appends the stream restricted to [t_i_ns, t_j_ns], interpolated linearly at both ends.
-  /// `samples` must be sorted and cover [t_i, t_j] (InputError otherwise).
+  /// `samples` must be sorted and cover [t_i, t_j] (InputError otherwise). May continue a
+  /// preintegration that ends at t_i.
   void add_range(const std::vector<ImuSample>& samples, TimeNs t_i_ns, TimeNs t_j_ns);
 
   /// Re-integrates all stored samples at a new linearisation point.
