@@ -114,14 +114,13 @@ void ImuPreintegration::integrate_step(const ImuSample& s0, const ImuSample& s1)
   const Eigen::Matrix3d B_tg = -dt * Jr;
   const Eigen::Matrix3d dRt = st.dR.transpose();
 
-  // X = F·P, row blocks (p 0, θ 3, v 6, b_a 9, b_g 12).
+  // X = F·P, row blocks (p 0, θ 3, v 6); its bias rows equal P's and are never needed.
   Matrix15d& P = covariance_;
-  Eigen::Matrix<double, 15, 15> X;
+  Eigen::Matrix<double, 9, 15> X;
   X.middleRows<3>(3) = dRt * P.middleRows<3>(3) + B_tg * P.middleRows<3>(12);
   X.middleRows<3>(6) = A_vt * P.middleRows<3>(3) + P.middleRows<3>(6) + B_va * P.middleRows<3>(9) +
                        B_vg * P.middleRows<3>(12);
   X.middleRows<3>(0) = P.middleRows<3>(0) + 0.5 * dt * (P.middleRows<3>(6) + X.middleRows<3>(6));
-  X.middleRows<6>(9) = P.middleRows<6>(9);
   // P = X·Fᵀ, column blocks likewise, for rows 0..8 only: the bias columns of X·Fᵀ are those
   // of X, and the bias rows follow by symmetry.
   P.block<9, 3>(0, 3) = X.block<9, 3>(0, 3) * st.dR + X.block<9, 3>(0, 12) * B_tg.transpose();
