@@ -3,7 +3,8 @@
 // items_per_second = IMU samples per second; the ratio is printed as a counter on the block case.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <vector>
 
 #include "lpvimo/imu/preintegration.hpp"
@@ -50,19 +51,25 @@ void BM_PreintegrationBlockStructured(benchmark::State& state) {
 void BM_PreintegrationDenseReference(benchmark::State& state) {
   run<lpvimo::DensePreintegrationReference>(state);
 }
-// Both in alternation, timed with the steady clock, so that the load of a shared machine hits
-// them alike: counters block_ns_per_sample, dense_ns_per_sample and ratio = block / dense.
+// This thread's CPU time [ns]: what the other jobs of a shared machine do not inflate.
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
+}
+
+// Both in alternation, each timed on this thread's CPU clock: counters block_ns_per_sample,
+// dense_ns_per_sample and ratio = block / dense.
 void BM_PreintegrationBlockToDenseRatio(benchmark::State& state) {
-  using Clock = std::chrono::steady_clock;
   double block_ns = 0.0, dense_ns = 0.0;
   for (auto _ : state) {
-    const auto t0 = Clock::now();
+    const double t0 = thread_cpu_ns();
     integrate_interval<lpvimo::ImuPreintegration>();
-    const auto t1 = Clock::now();
+    const double t1 = thread_cpu_ns();
     integrate_interval<lpvimo::DensePreintegrationReference>();
-    const auto t2 = Clock::now();
-    block_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
-    dense_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+    const double t2 = thread_cpu_ns();
+    block_ns += t1 - t0;
+    dense_ns += t2 - t1;
   }
   const double n = static_cast<double>(state.iterations()) * kSamples;
   state.counters["block_ns_per_sample"] = block_ns / n;
