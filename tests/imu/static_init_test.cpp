@@ -89,6 +89,30 @@ TEST(StaticInit, EurocStartMatchesGroundTruth) {
 namespace lpvimo {
 namespace {
 
+// The Crazyflie flights do not start at rest (the drone yaws at ~0.1 rad/s in its first second,
+// confirmed by the mocap): a static initialisation requested there must be refused.
+TEST(StaticInit, CrazyflieStartIsReportedAsMoving) {
+  LPVIMO_REQUIRE_DATA(dir, "util/0425-traj17");
+  const std::vector<ImuSample> imu = test::read_asl_imu(dir + "/imu0/data.csv");
+  const std::vector<NavState> gt =
+      test::read_asl_groundtruth(dir + "/state_groundtruth_estimate0/data.csv");
+  std::vector<ImuSample> first;
+  for (const ImuSample& s : imu) {
+    if (s.t_ns - imu.front().t_ns < kNsPerSecond) first.push_back(s);
+  }
+  const StaticInitResult r = static_initialize(first);
+  std::printf("%s", r.report.c_str());
+  EXPECT_FALSE(r.is_static);
+  EXPECT_THROW(r.initial_state(first.front().t_ns), InputError);
+  // The mocap turns by more than a static body's noise over the same second.
+  size_t j = 0;
+  while (gt[j].t_ns < first.back().t_ns) ++j;
+  const double turned_deg =
+      so3_log(gt[0].R_w_b().transpose() * gt[j].R_w_b()).norm() * 180.0 / M_PI;
+  std::printf("Crazyflie traj17: mocap turns %.2f deg in the first second\n", turned_deg);
+  EXPECT_GT(turned_deg, 2.0);
+}
+
 TEST(StaticInit, LoadsParamsAndRejectsBadValues) {
   const StaticInitParams p = StaticInitParams::load(
       ConfigReader::from_string("block_s: 0.5\nmax_gyro_deviation_radps: 0.05", "init.yaml"));
