@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <Eigen/Eigenvalues>
 
 #include "lpvimo/core/so3.hpp"
@@ -17,7 +19,15 @@ double along(const Matrix6d& dirs, int col, int axis) { return std::abs(dirs(axi
 RegistrationResult register_in(const test::SimScene& scene, const SE3& T_scan, const SE3& guess) {
   const LocalMap map = test::map_from_poses(scene, test::vlp16(), {SE3::identity()}, 0.01);
   const ScanFeatures f = test::static_scan_features(scene, test::vlp16(), T_scan, 0.01, 3);
-  return register_scan(f, map, guess, RegistrationConfig());
+  const RegistrationResult r = register_scan(f, map, guess, RegistrationConfig());
+  const double var = RegistrationConfig().point_noise_m * RegistrationConfig().point_noise_m;
+  std::cout << "normalized eigenvalues: " << r.degeneracy.normalized_eigenvalues.transpose()
+            << "\nraw Hessian eigenvalues: "
+            << Eigen::SelfAdjointEigenSolver<Matrix6d>(r.information_unreduced * var)
+                   .eigenvalues()
+                   .transpose()
+            << "\n";
+  return r;
 }
 
 TEST(Degeneracy, CorridorIsDegenerateAlongItsAxisOnly) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <Eigen/Eigenvalues>
 
 #include "lpvimo/core/so3.hpp"
@@ -34,6 +36,8 @@ TEST(ScanRegistration, RecoversThePoseInARoom) {
       register_scan(f, map, perturbed(kScanPose, 0.3, -0.2, 0.1, 0.03, -0.02, 0.08),
                     RegistrationConfig());
   ASSERT_TRUE(r.ok()) << r.message;
+  std::cout << "normalized eigenvalues: " << r.degeneracy.normalized_eigenvalues.transpose()
+            << "\n";
   EXPECT_TRUE(r.converged);
   EXPECT_LT((r.T_m_l.translation() - kScanPose.translation()).norm(), 0.02);
   EXPECT_LT(angle_deg(r.T_m_l, kScanPose), 0.2);
