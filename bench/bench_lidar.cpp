@@ -23,12 +23,13 @@ struct LidarBenchSetup {
   LocalMap map;
 
   LidarBenchSetup() {
-    raw_scan = test::simulate_scan(scene, beams, test::constant_twist(T_w_l, omega_b, v_b), 0,
-                                   0.01, 5)
-                   .scan;
+    raw_scan =
+        test::simulate_scan(scene, beams, test::constant_twist(T_w_l, omega_b, v_b), 0, 0.01, 5)
+            .scan;
     std::vector<SE3> keyframes;
     for (int k = 0; k < 5; ++k) {
-      keyframes.emplace_back(rotation_from_rpy(0, 0, 0.1 * k), Eigen::Vector3d(0.5 * k, 0.1 * k, 0));
+      keyframes.emplace_back(rotation_from_rpy(0, 0, 0.1 * k),
+                             Eigen::Vector3d(0.5 * k, 0.1 * k, 0));
     }
     map = test::map_from_poses(scene, beams, keyframes, 0.01);
   }
@@ -90,8 +91,10 @@ BENCHMARK(BM_LidarFeatures)->Unit(benchmark::kMillisecond);
 void BM_LidarRegistration(benchmark::State& state) {
   const LidarBenchSetup& s = setup();
   const ScanFeatures f = s.features();
-  for (auto _ : state) benchmark::DoNotOptimize(register_scan(f, s.map, s.guess, RegistrationConfig()));
-  state.counters["map_points"] = static_cast<double>(s.map.planes_m().size() + s.map.edges_m().size());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(register_scan(f, s.map, s.guess, RegistrationConfig()));
+  state.counters["map_points"] =
+      static_cast<double>(s.map.planes_m().size() + s.map.edges_m().size());
 }
 BENCHMARK(BM_LidarRegistration)->Unit(benchmark::kMillisecond);
 

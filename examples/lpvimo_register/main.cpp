@@ -1,7 +1,8 @@
 // lpvimo_register SOURCE TARGET [--init x y z roll pitch yaw]
 // Aligns two point clouds (PCD or PLY) with lpvimo's LiDAR front end and prints the transform
 // T_target_source (four lines of four numbers), the fitness (RMS point-to-plane residual of the
-// inliers, metres) and the degeneracy. The guess: metres and radians, R = Rz(yaw)·Ry(pitch)·Rx(roll).
+// inliers, metres) and the degeneracy. The guess: metres and radians, R =
+// Rz(yaw)·Ry(pitch)·Rx(roll).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>

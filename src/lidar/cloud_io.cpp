@@ -17,7 +17,7 @@ namespace {
 
 struct Field {
   std::string name;
-  char kind = 'F';      // F float, I signed, U unsigned
+  char kind = 'F';       // F float, I signed, U unsigned
   std::size_t size = 4;  // bytes
   std::size_t offset = 0;
 };
@@ -42,17 +42,25 @@ struct RawCloud {
     if (f.kind == 'F') return f.size == 8 ? read<double>(src) : read<float>(src);
     if (f.kind == 'I') {
       switch (f.size) {
-        case 1: return read<std::int8_t>(src);
-        case 2: return read<std::int16_t>(src);
-        case 4: return read<std::int32_t>(src);
-        default: return static_cast<double>(read<std::int64_t>(src));
+        case 1:
+          return read<std::int8_t>(src);
+        case 2:
+          return read<std::int16_t>(src);
+        case 4:
+          return read<std::int32_t>(src);
+        default:
+          return static_cast<double>(read<std::int64_t>(src));
       }
     }
     switch (f.size) {
-      case 1: return read<std::uint8_t>(src);
-      case 2: return read<std::uint16_t>(src);
-      case 4: return read<std::uint32_t>(src);
-      default: return static_cast<double>(read<std::uint64_t>(src));
+      case 1:
+        return read<std::uint8_t>(src);
+      case 2:
+        return read<std::uint16_t>(src);
+      case 4:
+        return read<std::uint32_t>(src);
+      default:
+        return static_cast<double>(read<std::uint64_t>(src));
     }
   }
   void add_field(const std::string& name, char kind, std::size_t size) {
@@ -112,7 +120,8 @@ void read_ascii(std::istream& in, RawCloud& cloud, const std::string& path) {
   std::string token;
   for (std::size_t row = 0; row < cloud.count; ++row) {
     for (const Field& f : cloud.fields) {
-      if (!(in >> token)) fail(path, "file ends before its " + std::to_string(cloud.count) + " points");
+      if (!(in >> token))
+        fail(path, "file ends before its " + std::to_string(cloud.count) + " points");
       try {
         cloud.store_ascii(row, f, token);
       } catch (const std::exception&) {
@@ -129,8 +138,9 @@ bool ply_type(const std::string& t, char& kind, std::size_t& size) {
     const char* b;
     char kind;
     std::size_t size;
-  } kTypes[] = {{"char", "int8", 'I', 1},    {"uchar", "uint8", 'U', 1},  {"short", "int16", 'I', 2},
-                {"ushort", "uint16", 'U', 2}, {"int", "int32", 'I', 4},    {"uint", "uint32", 'U', 4},
+  } kTypes[] = {{"char", "int8", 'I', 1},     {"uchar", "uint8", 'U', 1},
+                {"short", "int16", 'I', 2},   {"ushort", "uint16", 'U', 2},
+                {"int", "int32", 'I', 4},     {"uint", "uint32", 'U', 4},
                 {"float", "float32", 'F', 4}, {"double", "float64", 'F', 8}};
   for (const auto& e : kTypes) {
     if (t == e.a || t == e.b) {
@@ -234,7 +244,8 @@ LidarScan load_point_cloud(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext != ".ply" && ext != ".pcd") fail(path, "unknown point cloud format (expected .pcd or .ply)");
+  if (ext != ".ply" && ext != ".pcd")
+    fail(path, "unknown point cloud format (expected .pcd or .ply)");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the file");
   const RawCloud cloud = ext == ".ply" ? read_ply(in, path) : read_pcd(in, path);

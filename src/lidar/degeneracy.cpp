@@ -31,8 +31,8 @@ Vector6d scaling_diagonal(double length_scale_m) {
 
 }  // namespace
 
-DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum,
-                                      double length_scale_m, const DegeneracyConfig& config) {
+DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum, double length_scale_m,
+                                      const DegeneracyConfig& config) {
   DegeneracyAnalysis a;
   a.length_scale_m = length_scale_m > 1e-3 ? length_scale_m : 1.0;
   const Vector6d s = scaling_diagonal(a.length_scale_m);

@@ -14,8 +14,8 @@ constexpr int kLeafSize = 8;
 
 struct PointKdTree::Impl {
   struct Node {
-    int begin = 0, end = 0;        // range in `order` (leaves)
-    int left = -1, right = -1;     // children (inner nodes)
+    int begin = 0, end = 0;     // range in `order` (leaves)
+    int left = -1, right = -1;  // children (inner nodes)
     int axis = 0;
     float split = 0.0f;
   };

@@ -47,7 +47,8 @@ void RegistrationConfig::validate() const {
   if (!(neighbor_distance_m > 0.0) || !(coarse_neighbor_distance_m >= neighbor_distance_m)) {
     throw ConfigError("need 0 < neighbor_distance_m <= coarse_neighbor_distance_m");
   }
-  if (!(gate_shrink > 0.0 && gate_shrink <= 1.0)) throw ConfigError("gate_shrink must be in (0, 1]");
+  if (!(gate_shrink > 0.0 && gate_shrink <= 1.0))
+    throw ConfigError("gate_shrink must be in (0, 1]");
   if (!(plane_thickness_m > 0.0) || !(line_eigen_ratio > 1.0) || !(robust_scale_m > 0.0) ||
       !(point_noise_m > 0.0) || !(inlier_threshold_m > 0.0)) {
     throw ConfigError(
@@ -129,8 +130,9 @@ class Matcher {
       const Eigen::Vector3d n = s.eigenvectors.col(0);
       const double d = -n.dot(s.centroid);
       bool flat = true;
-      for (int i : idx_) flat = flat && std::abs(n.dot(map_.planes_m()[i].cast<double>()) + d) <=
-                                            cfg_.plane_thickness_m;
+      for (int i : idx_)
+        flat = flat &&
+               std::abs(n.dot(map_.planes_m()[i].cast<double>()) + d) <= cfg_.plane_thickness_m;
       if (flat) out.planes.push_back({p.cast<double>(), n, d});
     }
     for (const Eigen::Vector3f& p : features.edges) {
@@ -159,7 +161,7 @@ struct NormalEquations {
   Matrix6d H = Matrix6d::Zero();  // Σ wᵢ·Jᵢᵀ·Jᵢ (unit noise)
   Vector6d g = Vector6d::Zero();  // Σ wᵢ·Jᵢᵀ·rᵢ
   double weight_sum = 0.0;
-  double weighted_range2 = 0.0;   // Σ wᵢ·|pᵢ|², for the degeneracy length scale
+  double weighted_range2 = 0.0;  // Σ wᵢ·|pᵢ|², for the degeneracy length scale
   std::size_t inliers = 0;
   double plane_inlier_sq_sum = 0.0;
   std::size_t plane_inliers = 0;
@@ -284,8 +286,8 @@ RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& m
   const std::size_t num_features = features.planes.size() + features.edges.size();
   if (static_cast<double>(ne.inliers) < config.min_inlier_ratio * num_features) {
     result.status = RegistrationStatus::kLowInlierRatio;
-    result.message = std::to_string(ne.inliers) + " inliers of " + std::to_string(num_features) +
-                     " features";
+    result.message =
+        std::to_string(ne.inliers) + " inliers of " + std::to_string(num_features) + " features";
     return result;
   }
   result.status = RegistrationStatus::kOk;

@@ -80,7 +80,7 @@ TEST(Degeneracy, ThresholdDoesNotScaleWithCorrespondenceCount) {
 TEST(Degeneracy, ReductionAndProjectorAreConsistent) {
   Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Random();
   Matrix6d H = 0.1 * A * A.transpose() + Matrix6d::Identity();  // all eigenvalues >= 1
-  H.row(2) *= 1e-2;  // make δp_z weak
+  H.row(2) *= 1e-2;                                             // make δp_z weak
   H.col(2) *= 1e-2;
   const DegeneracyAnalysis a = analyze_degeneracy(H, 1.0, 1.0, DegeneracyConfig());
   ASSERT_EQ(a.num_degenerate, 1);

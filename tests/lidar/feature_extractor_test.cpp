@@ -63,7 +63,8 @@ TEST_F(Features, EdgesLieOnGeometricEdgesAndPlanesOnSurfaces) {
 }
 
 TEST_F(Features, EdgesAreSpreadAcrossSectors) {
-  const test::SimScan sim = test::simulate_scan(scene(), test::vlp16(), [&](double) { return pose(); });
+  const test::SimScan sim =
+      test::simulate_scan(scene(), test::vlp16(), [&](double) { return pose(); });
   const ScanFeatures f = extract(sim.scan);
   FeatureConfig cfg;
   // At most max_edges_per_sector per sector and ring: the cap bounds the total.

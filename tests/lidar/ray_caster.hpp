@@ -61,7 +61,8 @@ struct SimScene {
     }
     for (const SimCylinder& c : cylinders) {
       const Eigen::Vector2d d = o.head<2>() - c.c_xy, v = u.head<2>();
-      const double a = v.squaredNorm(), bb = 2.0 * d.dot(v), cc = d.squaredNorm() - c.radius * c.radius;
+      const double a = v.squaredNorm(), bb = 2.0 * d.dot(v),
+                   cc = d.squaredNorm() - c.radius * c.radius;
       const double disc = bb * bb - 4.0 * a * cc;
       if (a < 1e-12 || disc < 0.0) continue;
       for (double t : {(-bb - std::sqrt(disc)) / (2 * a), (-bb + std::sqrt(disc)) / (2 * a)}) {
@@ -105,9 +106,9 @@ inline SimScan simulate_scan(const SimScene& scene, const BeamPattern& beams,
   out.scan.t_ns = t_ns;
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, noise_m > 0.0 ? noise_m : 1.0);
-  const double step_deg = beams.rings > 1 ? (beams.max_elevation_deg - beams.min_elevation_deg) /
-                                                (beams.rings - 1)
-                                          : 0.0;
+  const double step_deg =
+      beams.rings > 1 ? (beams.max_elevation_deg - beams.min_elevation_deg) / (beams.rings - 1)
+                      : 0.0;
   for (int col = 0; col < beams.columns; ++col) {
     const double t = beams.sweep_s * col / beams.columns;
     const SE3 T_w_l = T_w_l_at(t);

@@ -41,7 +41,8 @@ TEST(RealScans, TwentyPerturbedGuessesLandOnTheReference) {
   LPVIMO_REQUIRE_DATA(dir, "lidar");
   const CloudAlignmentConfig config = pairwise_alignment_defaults();
   const AlignmentTarget target(load_point_cloud(dir + "/target.ply"), config);
-  const ScanFeatures source = prepare_alignment_source(load_point_cloud(dir + "/source.ply"), config);
+  const ScanFeatures source =
+      prepare_alignment_source(load_point_cloud(dir + "/source.ply"), config);
   const SE3 T_ref = SE3::from_matrix(read_matrix(dir + "/T_target_source.txt"));
   std::mt19937 rng(20240321);
   std::uniform_real_distribution<double> dt(-0.5, 0.5), da(-10.0 * M_PI / 180, 10.0 * M_PI / 180);

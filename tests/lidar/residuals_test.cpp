@@ -16,7 +16,8 @@ SE3 boxplus(const SE3& T, const Eigen::VectorXd& d) {
 const SE3 kPose(rotation_from_rpy(0.3, -0.2, 1.1), Eigen::Vector3d(1.0, -2.0, 0.5));
 
 TEST(RegistrationResiduals, PointToPlaneJacobianMatchesNumeric) {
-  const PointToPlaneResidual res{{4.0, -1.0, 2.0}, Eigen::Vector3d(0.2, -0.5, 0.8).normalized(), 0.7};
+  const PointToPlaneResidual res{
+      {4.0, -1.0, 2.0}, Eigen::Vector3d(0.2, -0.5, 0.8).normalized(), 0.7};
   Eigen::Matrix<double, 1, 6> J;
   const double r = res.evaluate(kPose, &J);
   const Eigen::Vector3d q = kPose * res.p_l;
@@ -30,8 +31,8 @@ TEST(RegistrationResiduals, PointToPlaneJacobianMatchesNumeric) {
 }
 
 TEST(RegistrationResiduals, PointToLineJacobianMatchesNumeric) {
-  const PointToLineResidual res{{-3.0, 2.0, 1.0}, {0.5, 0.5, -1.0},
-                                Eigen::Vector3d(1.0, 0.3, -0.2).normalized()};
+  const PointToLineResidual res{
+      {-3.0, 2.0, 1.0}, {0.5, 0.5, -1.0}, Eigen::Vector3d(1.0, 0.3, -0.2).normalized()};
   Eigen::Matrix<double, 3, 6> J;
   const Eigen::Vector3d r = res.evaluate(kPose, &J);
   // |r| is the distance of q to the line, and r is orthogonal to the line.

@@ -15,8 +15,8 @@ TEST(ScanPreprocess, DropsAndCountsUnusablePoints) {
   LidarScan scan;
   scan.t_ns = 42;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  scan.points = {{1, 2, 0, 1, 3, 0.01f},   {0, 0, 0, 1, 3, 0.02f},   {nan, 1, 1, 1, 3, 0.0f},
-                 {0.1f, 0, 0, 1, 3, 0.0f}, {200, 0, 0, 1, 3, 0.0f},  {5, 0, 0, 1, 16, 0.0f},
+  scan.points = {{1, 2, 0, 1, 3, 0.01f},   {0, 0, 0, 1, 3, 0.02f},  {nan, 1, 1, 1, 3, 0.0f},
+                 {0.1f, 0, 0, 1, 3, 0.0f}, {200, 0, 0, 1, 3, 0.0f}, {5, 0, 0, 1, 16, 0.0f},
                  {3, 1, 0, 1, 2, nan}};
   ScanHealth h;
   const LidarScan out = preprocess_scan(scan, ScanPreprocessConfig(), &h);
@@ -50,9 +50,8 @@ class RingFromElevation : public ::testing::TestWithParam<test::BeamPattern> {};
 
 TEST_P(RingFromElevation, RecoversTheBeamIndex) {
   const test::BeamPattern beams = GetParam();
-  const test::SimScan sim = test::simulate_scan(test::room_scene(), beams, [](double) {
-    return SE3::identity();
-  });
+  const test::SimScan sim =
+      test::simulate_scan(test::room_scene(), beams, [](double) { return SE3::identity(); });
   LidarScan scan = sim.scan;
   scan.has_ring = false;
   ScanPreprocessConfig cfg;
@@ -65,7 +64,8 @@ TEST_P(RingFromElevation, RecoversTheBeamIndex) {
   ASSERT_EQ(out.points.size(), sim.scan.points.size());
   EXPECT_TRUE(h.ring_from_elevation);
   std::size_t same = 0;
-  for (std::size_t i = 0; i < out.points.size(); ++i) same += out.points[i].ring == sim.scan.points[i].ring;
+  for (std::size_t i = 0; i < out.points.size(); ++i)
+    same += out.points[i].ring == sim.scan.points[i].ring;
   EXPECT_EQ(same, out.points.size()) << beams.rings << " rings";
 }
 

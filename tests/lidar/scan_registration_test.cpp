@@ -32,9 +32,8 @@ TEST(ScanRegistration, RecoversThePoseInARoom) {
   const test::SimScene scene = test::room_scene();
   const LocalMap map = test::map_from_poses(scene, test::vlp16(), {kMapPose}, 0.01);
   const ScanFeatures f = test::static_scan_features(scene, test::vlp16(), kScanPose, 0.01, 7);
-  const RegistrationResult r =
-      register_scan(f, map, perturbed(kScanPose, 0.3, -0.2, 0.1, 0.03, -0.02, 0.08),
-                    RegistrationConfig());
+  const RegistrationResult r = register_scan(
+      f, map, perturbed(kScanPose, 0.3, -0.2, 0.1, 0.03, -0.02, 0.08), RegistrationConfig());
   ASSERT_TRUE(r.ok()) << r.message;
   std::cout << "normalized eigenvalues: " << r.degeneracy.normalized_eigenvalues.transpose()
             << "\n";
@@ -60,25 +59,24 @@ TEST(ScanRegistration, DeskewedMovingScanAgainstATwoKeyframeMap) {
   test::SimScan sim =
       test::simulate_scan(scene, test::vlp16(), test::constant_twist(kScanPose, omega, v));
   deskew_scan(sim.scan, ConstantTwistMotion(omega, v), SE3::identity());
-  const ScanFeatures f = extract_features(preprocess_scan(sim.scan, ScanPreprocessConfig()), 16,
-                                          FeatureConfig());
-  const RegistrationResult r = register_scan(f, map, perturbed(kScanPose, -0.2, 0.2, 0, 0, 0, -0.05),
-                                             RegistrationConfig());
+  const ScanFeatures f =
+      extract_features(preprocess_scan(sim.scan, ScanPreprocessConfig()), 16, FeatureConfig());
+  const RegistrationResult r =
+      register_scan(f, map, perturbed(kScanPose, -0.2, 0.2, 0, 0, 0, -0.05), RegistrationConfig());
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_LT((r.T_m_l.translation() - kScanPose.translation()).norm(), 0.02);
   EXPECT_LT(angle_deg(r.T_m_l, kScanPose), 0.2);
 }
 
 TEST(ScanRegistration, FailsClearlyWithoutMapOrCorrespondences) {
-  const ScanFeatures f =
-      test::static_scan_features(test::room_scene(), test::vlp16(), kScanPose);
+  const ScanFeatures f = test::static_scan_features(test::room_scene(), test::vlp16(), kScanPose);
   const RegistrationResult empty = register_scan(f, LocalMap(), kScanPose, RegistrationConfig());
   EXPECT_EQ(empty.status, RegistrationStatus::kEmptyMap);
   EXPECT_FALSE(empty.message.empty());
   // A map of a different place 1 km away: nothing within the gates.
   const LocalMap far = test::map_from_poses(test::room_scene(), test::vlp16(), {kMapPose});
-  const RegistrationResult none = register_scan(
-      f, far, perturbed(kScanPose, 1000, 0, 0, 0, 0, 0), RegistrationConfig());
+  const RegistrationResult none =
+      register_scan(f, far, perturbed(kScanPose, 1000, 0, 0, 0, 0, 0), RegistrationConfig());
   EXPECT_EQ(none.status, RegistrationStatus::kTooFewCorrespondences);
   EXPECT_NE(none.message.find("correspondences"), std::string::npos) << none.message;
   EXPECT_FALSE(none.ok());

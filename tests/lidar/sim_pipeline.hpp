@@ -13,7 +13,8 @@ namespace lpvimo::test {
 inline ScanFeatures static_scan_features(const SimScene& scene, const BeamPattern& beams,
                                          const SE3& T_w_l, double noise_m = 0.0,
                                          unsigned seed = 1) {
-  const SimScan sim = simulate_scan(scene, beams, [&](double) { return T_w_l; }, 0, noise_m, seed);
+  const SimScan sim = simulate_scan(
+      scene, beams, [&](double) { return T_w_l; }, 0, noise_m, seed);
   ScanPreprocessConfig pre;
   pre.num_rings = beams.rings;
   pre.min_elevation_deg = beams.min_elevation_deg;
@@ -26,7 +27,8 @@ inline LocalMap map_from_poses(const SimScene& scene, const BeamPattern& beams,
                                const std::vector<SE3>& T_w_l, double noise_m = 0.0) {
   LocalMap map;
   unsigned seed = 100;
-  for (const SE3& T : T_w_l) map.add_keyframe(T, static_scan_features(scene, beams, T, noise_m, ++seed));
+  for (const SE3& T : T_w_l)
+    map.add_keyframe(T, static_scan_features(scene, beams, T, noise_m, ++seed));
   return map;
 }
 

@@ -45,8 +45,8 @@ struct DegeneracyAnalysis {
 /// Analyses `H` (the unit-noise Hessian Σ wᵢ Jᵢᵀ Jᵢ in [δp, δθ] order), the sum of weights
 /// `weight_sum` = Σ wᵢ and the length scale `length_scale_m` (RMS distance of the matched points
 /// from the sensor: a rotation δθ moves such a point by about ℓ·δθ).
-DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum,
-                                      double length_scale_m, const DegeneracyConfig& config);
+DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum, double length_scale_m,
+                                      const DegeneracyConfig& config);
 
 /// The information matrix of the analysis applied to `information` (same eigenbasis as H up to
 /// a scalar): Λ' = Λ·information_scale, reassembled in the [δp, δθ] tangent.

@@ -35,9 +35,9 @@ class ConstantTwistMotion : public ScanMotion {
 
 /// Outcome of deskew_scan().
 struct DeskewStats {
-  bool deskewed = false;         ///< false when the scan had no per-point time (left unchanged)
+  bool deskewed = false;           ///< false when the scan had no per-point time (left unchanged)
   std::size_t motion_queries = 0;  ///< distinct point times for which the motion was evaluated
-  double max_time_s = 0.0;       ///< latest point time in the sweep [s]
+  double max_time_s = 0.0;         ///< latest point time in the sweep [s]
 };
 
 /// Moves every point of `scan` (in frame l at its own time) to frame l at the scan stamp:

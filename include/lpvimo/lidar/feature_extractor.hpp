@@ -14,15 +14,15 @@ class ConfigReader;
 
 /// Feature extraction settings (LIO-SAM defaults where it has them).
 struct FeatureConfig {
-  int half_window = 5;                ///< neighbours each side in the smoothness sum
-  int sectors = 6;                    ///< sectors per ring, each picks its own features
-  int max_edges_per_sector = 20;      ///< sharpest points kept as edges per sector
-  double edge_threshold = 1.0;        ///< smoothness above this may be an edge [m²]
-  double plane_threshold = 0.1;       ///< smoothness below this is a plane point [m²]
-  double occlusion_gap_m = 0.3;       ///< range jump between neighbours that marks occlusion
-  double parallel_ratio = 0.02;       ///< range jump / range on both sides: beam ∥ surface
-  double plane_voxel_m = 0.4;         ///< plane points are voxel-downsampled to this leaf
-  int min_ring_points = 20;           ///< rings with fewer points give no features
+  int half_window = 5;            ///< neighbours each side in the smoothness sum
+  int sectors = 6;                ///< sectors per ring, each picks its own features
+  int max_edges_per_sector = 20;  ///< sharpest points kept as edges per sector
+  double edge_threshold = 1.0;    ///< smoothness above this may be an edge [m²]
+  double plane_threshold = 0.1;   ///< smoothness below this is a plane point [m²]
+  double occlusion_gap_m = 0.3;   ///< range jump between neighbours that marks occlusion
+  double parallel_ratio = 0.02;   ///< range jump / range on both sides: beam ∥ surface
+  double plane_voxel_m = 0.4;     ///< plane points are voxel-downsampled to this leaf
+  int min_ring_points = 20;       ///< rings with fewer points give no features
 
   /// Reads the keys above (all optional); throws ConfigError on bad values.
   static FeatureConfig load(const ConfigReader& reader);
@@ -32,8 +32,8 @@ struct FeatureConfig {
 
 /// Edge and plane points of one scan, in the LiDAR frame at the scan stamp.
 struct ScanFeatures {
-  PointCloud3f edges;   ///< sharp points (point-to-line residuals)
-  PointCloud3f planes;  ///< flat points, voxel-downsampled (point-to-plane residuals)
+  PointCloud3f edges;                 ///< sharp points (point-to-line residuals)
+  PointCloud3f planes;                ///< flat points, voxel-downsampled (point-to-plane residuals)
   std::size_t rejected_occluded = 0;  ///< points marked unreliable by an occlusion
   std::size_t rejected_parallel = 0;  ///< points marked unreliable: beam nearly parallel to surface
 };

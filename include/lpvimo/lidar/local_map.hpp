@@ -18,12 +18,12 @@ class ConfigReader;
 
 /// Local-map settings.
 struct LocalMapConfig {
-  int max_keyframes = 25;              ///< keyframes kept (oldest forgotten first)
-  double radius_m = 50.0;              ///< keyframes farther than this from the newest are dropped
-  double edge_voxel_m = 0.2;           ///< map edge leaf size
-  double plane_voxel_m = 0.4;          ///< map plane leaf size
-  double keyframe_distance_m = 1.0;    ///< is_new_keyframe(): translation since the last one
-  double keyframe_angle_rad = 0.2;     ///< is_new_keyframe(): rotation since the last one
+  int max_keyframes = 25;            ///< keyframes kept (oldest forgotten first)
+  double radius_m = 50.0;            ///< keyframes farther than this from the newest are dropped
+  double edge_voxel_m = 0.2;         ///< map edge leaf size
+  double plane_voxel_m = 0.4;        ///< map plane leaf size
+  double keyframe_distance_m = 1.0;  ///< is_new_keyframe(): translation since the last one
+  double keyframe_angle_rad = 0.2;   ///< is_new_keyframe(): rotation since the last one
 
   /// Reads the keys above (all optional); throws ConfigError on bad values.
   static LocalMapConfig load(const ConfigReader& reader);

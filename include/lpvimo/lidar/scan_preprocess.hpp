@@ -28,15 +28,15 @@ struct ScanPreprocessConfig {
 
 /// What happened to one scan's points: every dropped point is counted here.
 struct ScanHealth {
-  std::size_t input_points = 0;        ///< points received
-  std::size_t kept_points = 0;         ///< points passed on
-  std::size_t dropped_nonfinite = 0;   ///< NaN or infinite coordinates
-  std::size_t dropped_origin = 0;      ///< exactly (0, 0, 0): missed returns
-  std::size_t dropped_range = 0;       ///< outside [min_range_m, max_range_m]
-  std::size_t dropped_bad_ring = 0;    ///< ring ≥ num_rings (given or derived)
-  bool ring_from_elevation = false;    ///< the scan had no ring; it was derived from elevation
-  bool time_missing = false;           ///< the scan had no per-point time: no deskew possible
-  std::vector<std::string> warnings;   ///< human-readable notes the caller may log
+  std::size_t input_points = 0;       ///< points received
+  std::size_t kept_points = 0;        ///< points passed on
+  std::size_t dropped_nonfinite = 0;  ///< NaN or infinite coordinates
+  std::size_t dropped_origin = 0;     ///< exactly (0, 0, 0): missed returns
+  std::size_t dropped_range = 0;      ///< outside [min_range_m, max_range_m]
+  std::size_t dropped_bad_ring = 0;   ///< ring ≥ num_rings (given or derived)
+  bool ring_from_elevation = false;   ///< the scan had no ring; it was derived from elevation
+  bool time_missing = false;          ///< the scan had no per-point time: no deskew possible
+  std::vector<std::string> warnings;  ///< human-readable notes the caller may log
 };
 
 /// Returns the usable points of `scan` (same stamp and flags; `has_ring` becomes true).
