@@ -27,7 +27,7 @@ void FeatureConfig::validate() const {
   if (sectors < 1) throw ConfigError("sectors must be >= 1");
   if (max_edges_per_sector < 0) throw ConfigError("max_edges_per_sector must be >= 0");
   if (!(plane_threshold >= 0.0) || !(edge_threshold > plane_threshold)) {
-    throw ConfigError("need 0 <= plane_threshold < edge_threshold");
+    throw ConfigError("plane_threshold must be >= 0 and < edge_threshold");
   }
   if (!(occlusion_gap_m > 0.0) || !(parallel_ratio > 0.0) || !(plane_voxel_m > 0.0)) {
     throw ConfigError("occlusion_gap_m, parallel_ratio and plane_voxel_m must be > 0");

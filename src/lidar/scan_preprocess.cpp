@@ -20,11 +20,11 @@ ScanPreprocessConfig ScanPreprocessConfig::load(const ConfigReader& reader) {
 
 void ScanPreprocessConfig::validate() const {
   if (!(min_range_m >= 0.0) || !(max_range_m > min_range_m)) {
-    throw ConfigError("need 0 <= min_range_m < max_range_m");
+    throw ConfigError("min_range_m must be >= 0 and < max_range_m");
   }
   if (num_rings < 1 || num_rings > 1024) throw ConfigError("num_rings must be in [1, 1024]");
   if (!(max_elevation_deg > min_elevation_deg) && num_rings > 1) {
-    throw ConfigError("need min_elevation_deg < max_elevation_deg");
+    throw ConfigError("min_elevation_deg must be < max_elevation_deg");
   }
 }
 

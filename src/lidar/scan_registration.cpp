@@ -45,7 +45,7 @@ void RegistrationConfig::validate() const {
   if (max_iterations < 1) throw ConfigError("max_iterations must be >= 1");
   if (knn < 3) throw ConfigError("knn must be >= 3 (a plane needs three points)");
   if (!(neighbor_distance_m > 0.0) || !(coarse_neighbor_distance_m >= neighbor_distance_m)) {
-    throw ConfigError("need 0 < neighbor_distance_m <= coarse_neighbor_distance_m");
+    throw ConfigError("neighbor_distance_m must be > 0 and <= coarse_neighbor_distance_m");
   }
   if (!(gate_shrink > 0.0 && gate_shrink <= 1.0))
     throw ConfigError("gate_shrink must be in (0, 1]");

@@ -42,7 +42,7 @@ class Features : public ::testing::Test {
   }
 };
 
-TEST_F(Features, EdgesLieOnGeometricEdgesAndPlanesOnSurfaces) {
+TEST_F(Features, EdgesLieOnGeometricEdgesAndUnreliablePointsAreRejected) {
   const test::SimScene s = scene();
   const test::SimScan sim = test::simulate_scan(s, test::vlp16(), [&](double) { return pose(); });
   const ScanFeatures f = extract(sim.scan);

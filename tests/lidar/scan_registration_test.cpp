@@ -6,7 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
+#include "lpvimo/io/config_reader.hpp"
 #include "lpvimo/lidar/deskew.hpp"
 #include "sim_pipeline.hpp"
 
@@ -85,6 +87,25 @@ TEST(ScanRegistration, FailsClearlyWithoutMapOrCorrespondences) {
   few.planes.assign(f.planes.begin(), f.planes.begin() + 20);
   EXPECT_EQ(register_scan(few, far, kScanPose, RegistrationConfig()).status,
             RegistrationStatus::kTooFewCorrespondences);
+}
+
+TEST(ScanRegistration, ConfigLoadsWithItsDegeneracySection) {
+  const auto reader = ConfigReader::from_string(
+      "max_iterations: 12\nrobust_scale_m: 0.2\ndegeneracy:\n  min_normalized_eigenvalue: 0.05\n",
+      "lidar.yaml");
+  const RegistrationConfig c = RegistrationConfig::load(reader);
+  EXPECT_EQ(c.max_iterations, 12);
+  EXPECT_EQ(c.robust_scale_m, 0.2);
+  EXPECT_EQ(c.degeneracy.min_normalized_eigenvalue, 0.05);
+  EXPECT_TRUE(reader.unknown_keys().empty());
+  const auto bad = ConfigReader::from_string("knn: 2\n", "lidar.yaml");
+  try {
+    RegistrationConfig::load(bad);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("lidar.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("knn"), std::string::npos) << e.what();
+  }
 }
 
 // The same front end for 16-, 32-, 64- and 128-ring sensors.
