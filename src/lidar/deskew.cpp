@@ -1,6 +1,10 @@
 #include "lpvimo/lidar/deskew.hpp"
 
 #include <algorithm>
+#include <string>
+#include <utility>
+
+#include "lpvimo/core/error.hpp"
 
 #include "lpvimo/core/so3.hpp"
 
@@ -8,6 +12,34 @@ namespace lpvimo {
 
 SE3 ConstantTwistMotion::T_start_t(double t_s) const {
   return SE3(quat_exp(omega_b_ * t_s), v_b_ * t_s);
+}
+
+SampledMotion::SampledMotion(std::vector<double> t_s, std::vector<SE3> T_b0_bt)
+    : t_s_(std::move(t_s)), T_b0_bt_(std::move(T_b0_bt)) {
+  if (t_s_.size() < 2 || t_s_.size() != T_b0_bt_.size()) {
+    throw InputError("SampledMotion: need at least two (time, pose) samples of equal count, got " +
+                     std::to_string(t_s_.size()) + " times and " + std::to_string(T_b0_bt_.size()) +
+                     " poses");
+  }
+  for (std::size_t i = 1; i < t_s_.size(); ++i) {
+    if (!(t_s_[i] > t_s_[i - 1])) {
+      throw InputError("SampledMotion: sample times must increase strictly (sample " +
+                       std::to_string(i) + ")");
+    }
+  }
+}
+
+SE3 SampledMotion::T_start_t(double t_s) const {
+  // Segment [i, i+1] containing t (the first or last one outside the samples: extrapolation).
+  const auto it = std::upper_bound(t_s_.begin() + 1, t_s_.end() - 1, t_s);
+  const std::size_t i = static_cast<std::size_t>(it - t_s_.begin()) - 1;
+  const double tau = (t_s - t_s_[i]) / (t_s_[i + 1] - t_s_[i]);
+  const SE3& a = T_b0_bt_[i];
+  const SE3& b = T_b0_bt_[i + 1];
+  // Rotation: a·Exp(τ·Log(a⁻¹·b)) (slerp, valid for τ outside [0, 1] too); translation linear.
+  const Eigen::Quaterniond q =
+      a.quaternion() * quat_exp(tau * quat_log(a.quaternion().conjugate() * b.quaternion()));
+  return SE3(q, a.translation() + tau * (b.translation() - a.translation()));
 }
 
 DeskewStats deskew_scan(LidarScan& scan, const ScanMotion& motion, const SE3& T_b_l) {

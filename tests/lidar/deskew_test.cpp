@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "ray_caster.hpp"
 
@@ -66,6 +67,25 @@ TEST(Deskew, ScanWithoutTimeIsLeftUnchanged) {
   EXPECT_FALSE(stats.deskewed);
   ASSERT_EQ(sim.scan.points.size(), before.points.size());
   EXPECT_EQ(sim.scan.points[100].x, before.points[100].x);
+}
+
+TEST(Deskew, SampledMotionAtImuRateMatchesTheExactMotion) {
+  // What the Estimator feeds: poses propagated at 200 Hz covering the sweep (one sample short of
+  // its end, so the last 5 ms are extrapolated).
+  const MovingRig rig;
+  const ConstantTwistMotion exact(rig.omega_b, rig.v_b);
+  std::vector<double> t_s;
+  std::vector<SE3> poses;
+  for (int k = 0; k <= 19; ++k) {
+    t_s.push_back(0.005 * k);
+    poses.push_back(exact.T_start_t(0.005 * k));
+  }
+  test::SimScan sim = rig.scan();
+  deskew_scan(sim.scan, SampledMotion(t_s, poses), rig.T_b_l);
+  EXPECT_LT(rig.max_error_m(sim.scan, sim.hits_w), 1e-4);
+  EXPECT_THROW(SampledMotion({0.0}, {SE3()}), InputError);
+  EXPECT_THROW(SampledMotion({0.0, 0.0}, {SE3(), SE3()}), InputError);
+  EXPECT_THROW(SampledMotion({0.0, 0.1}, {SE3()}), InputError);
 }
 
 TEST(Deskew, ConstantTwistStartsAtIdentity) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "lpvimo/core/se3.hpp"
 #include "lpvimo/lidar/lidar_point.hpp"
@@ -31,6 +32,21 @@ class ConstantTwistMotion : public ScanMotion {
  private:
   Eigen::Vector3d omega_b_;
   Eigen::Vector3d v_b_;
+};
+
+/// Motion sampled at discrete times (e.g. the IMU propagation at each IMU sample): poses
+/// T_b0_bt at increasing times t_s [s after the scan stamp], interpolated between samples
+/// (translation linearly, rotation by slerp) and extrapolated from the nearest segment outside.
+class SampledMotion : public ScanMotion {
+ public:
+  /// Throws InputError when fewer than two samples are given, the sizes differ or the times do
+  /// not increase strictly.
+  SampledMotion(std::vector<double> t_s, std::vector<SE3> T_b0_bt);
+  SE3 T_start_t(double t_s) const override;
+
+ private:
+  std::vector<double> t_s_;
+  std::vector<SE3> T_b0_bt_;
 };
 
 /// Outcome of deskew_scan().
