@@ -42,7 +42,7 @@ class Features : public ::testing::Test {
   }
 };
 
-TEST_F(Features, EdgesLieOnGeometricEdgesAndPlanesOnSurfaces) {
+TEST_F(Features, EdgesLieOnGeometricEdgesAndUnreliablePointsAreRejected) {
   const test::SimScene s = scene();
   const test::SimScan sim = test::simulate_scan(s, test::vlp16(), [&](double) { return pose(); });
   const ScanFeatures f = extract(sim.scan);
@@ -63,7 +63,8 @@ TEST_F(Features, EdgesLieOnGeometricEdgesAndPlanesOnSurfaces) {
 }
 
 TEST_F(Features, EdgesAreSpreadAcrossSectors) {
-  const test::SimScan sim = test::simulate_scan(scene(), test::vlp16(), [&](double) { return pose(); });
+  const test::SimScan sim =
+      test::simulate_scan(scene(), test::vlp16(), [&](double) { return pose(); });
   const ScanFeatures f = extract(sim.scan);
   FeatureConfig cfg;
   // At most max_edges_per_sector per sector and ring: the cap bounds the total.
