@@ -22,14 +22,18 @@ struct NullConsumer : lpvimo::DatasetConsumer {};
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"lpvimo_sim: simulated LiDAR / polarization camera / IMU / magnetometer / optical-flow dataset"};
+  CLI::App app{
+      "lpvimo_sim: simulated LiDAR / polarization camera / IMU / magnetometer / optical-flow "
+      "dataset"};
   std::string scene_id = "a", out_dir;
   std::uint64_t seed = 1;
   double duration_s = 0.0;
   lpvimo::SimulationConfig cfg = lpvimo::SimulationConfig::defaults();
   bool paper_camera = false, no_write = false, no_camera = false, no_lidar = false;
   double degenerate_threshold = 0.01;
-  app.add_option("--scene", scene_id, "scene a, b, c, d or e")->required()->check(CLI::IsMember({"a", "b", "c", "d", "e"}));
+  app.add_option("--scene", scene_id, "scene a, b, c, d or e")
+      ->required()
+      ->check(CLI::IsMember({"a", "b", "c", "d", "e"}));
   app.add_option("--out", out_dir, "output dataset folder")->required();
   app.add_option("--seed", seed, "random seed (noise only; the geometry is fixed per scene)");
   app.add_option("--duration", duration_s, "stop after S seconds (0 = whole path)");
@@ -42,7 +46,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-camera", no_camera, "no camera frames");
   app.add_flag("--no-lidar", no_lidar, "no LiDAR scans");
   app.add_flag("--no-write", no_write, "stream to statistics only, write no dataset");
-  app.add_option("--degenerate-threshold", degenerate_threshold, "lambda_min per point below which a scan counts as degenerate");
+  app.add_option("--degenerate-threshold", degenerate_threshold,
+                 "lambda_min per point below which a scan counts as degenerate");
   CLI11_PARSE(app, argc, argv);
   if (paper_camera) {
     cfg.camera_config.width = 2448;
@@ -57,21 +62,28 @@ int main(int argc, char** argv) {
     namespace fs = std::filesystem;
     fs::create_directories(out_dir);
     const auto wall0 = std::chrono::steady_clock::now();
-    auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+    auto wall = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    };
     lpvimo::SceneSimulator sim(lpvimo::make_scene(scene_id[0]), cfg);
     const double t_total = lpvimo::ns_to_s(sim.t_end_ns());
-    std::printf("[lpvimo_sim] scene %c: %s\n  path %.1f m (paper %.0f m), %.1f s simulated, rig %s\n",
-                scene_id[0], sim.scene().description.c_str(), sim.path().length_m(), sim.scene().paper_length_m,
-                t_total, sim.scene().rig.kind == lpvimo::RigConfig::Kind::kCart ? "wheeled cart" : "hand-held");
+    std::printf(
+        "[lpvimo_sim] scene %c: %s\n  path %.1f m (paper %.0f m), %.1f s simulated, rig %s\n",
+        scene_id[0], sim.scene().description.c_str(), sim.path().length_m(),
+        sim.scene().paper_length_m, t_total,
+        sim.scene().rig.kind == lpvimo::RigConfig::Kind::kCart ? "wheeled cart" : "hand-held");
     std::fflush(stdout);
 
     lpvimo::SceneStatistics stats;
     sim.on_lidar_stats = [&](lpvimo::TimeNs t, const lpvimo::LidarScanStats& s) {
       stats.add_scan(t, (sim.path().at(t).T_w_b * cfg.lidar_mount.T_b_s).translation(), s);
     };
-    sim.on_render = [&](const lpvimo::CameraFrame&, const lpvimo::PolarizationRender& r) { stats.add_render(r); };
+    sim.on_render = [&](const lpvimo::CameraFrame&, const lpvimo::PolarizationRender& r) {
+      stats.add_render(r);
+    };
     sim.on_progress = [&](double f) {
-      std::printf("  %3.0f %%  sim %.1f / %.1f s  wall %.1f s\n", 100 * f, f * t_total, t_total, wall());
+      std::printf("  %3.0f %%  sim %.1f / %.1f s  wall %.1f s\n", 100 * f, f * t_total, t_total,
+                  wall());
       std::fflush(stdout);
     };
     lpvimo::SimulationStats counts;
@@ -91,24 +103,28 @@ int main(int argc, char** argv) {
     lpvimo::PolarizationRender render;
     std::mt19937_64 rng(seed);
     lpvimo::PolarizationCamera(cfg.camera_config)
-        .capture(sim.scene().world, sim.path().at(t_mid).T_w_b * cfg.camera_mount.T_b_s, lpvimo::ns_to_s(t_mid), rng, &render);
+        .capture(sim.scene().world, sim.path().at(t_mid).T_w_b * cfg.camera_mount.T_b_s,
+                 lpvimo::ns_to_s(t_mid), rng, &render);
     lpvimo::write_polarized_rgb((fs::path(out_dir) / "polarized_rgb.png").string(), render);
     stats.write_lidar_csv((fs::path(out_dir) / "lidar_degeneracy.csv").string());
 
     std::ofstream y(fs::path(out_dir) / "scene_stats.yaml");
     y << "scene: " << scene_id << "\nseed: " << seed << "\npath_length_m: " << sim.path().length_m()
       << "\npaper_length_m: " << sim.scene().paper_length_m << "\nsimulated_s: " << t_total
-      << "\nwall_s: " << wall_run << "\ncamera: [" << cfg.camera_config.width << ", " << cfg.camera_config.height
-      << ", " << cfg.camera_config.rate_hz << "]\ncounts:\n  imu0: " << counts.imu << "\n  state_groundtruth_estimate0: "
-      << counts.gt << "\n  mag0: " << counts.mag << "\n  flow0: " << counts.flow << "\n  flow_dropouts: "
-      << counts.flow_dropouts << "\n  range0: " << counts.range << "\n  lidar0: " << counts.lidar
-      << "\n  lidar_points: " << counts.lidar_points << "\n  lidar_missed: " << counts.lidar_missed
-      << "\n  cam0: " << counts.camera << "\n"
+      << "\nwall_s: " << wall_run << "\ncamera: [" << cfg.camera_config.width << ", "
+      << cfg.camera_config.height << ", " << cfg.camera_config.rate_hz
+      << "]\ncounts:\n  imu0: " << counts.imu << "\n  state_groundtruth_estimate0: " << counts.gt
+      << "\n  mag0: " << counts.mag << "\n  flow0: " << counts.flow
+      << "\n  flow_dropouts: " << counts.flow_dropouts << "\n  range0: " << counts.range
+      << "\n  lidar0: " << counts.lidar << "\n  lidar_points: " << counts.lidar_points
+      << "\n  lidar_missed: " << counts.lidar_missed << "\n  cam0: " << counts.camera << "\n"
       << stats.summary_yaml(degenerate_threshold);
-    std::printf("[lpvimo_sim] done in %.1f s wall (+ pictures %.1f s): %zu imu, %zu scans (%zu points, %zu missed),"
-                " %zu frames, %zu mag, %zu flow (%zu dropouts)\n",
-                wall_run, wall() - wall_run, counts.imu, counts.lidar, counts.lidar_points, counts.lidar_missed,
-                counts.camera, counts.mag, counts.flow, counts.flow_dropouts);
+    std::printf(
+        "[lpvimo_sim] done in %.1f s wall (+ pictures %.1f s): %zu imu, %zu scans (%zu points, %zu "
+        "missed),"
+        " %zu frames, %zu mag, %zu flow (%zu dropouts)\n",
+        wall_run, wall() - wall_run, counts.imu, counts.lidar, counts.lidar_points,
+        counts.lidar_missed, counts.camera, counts.mag, counts.flow, counts.flow_dropouts);
     std::printf("%s", stats.summary_yaml(degenerate_threshold).c_str());
   } catch (const lpvimo::Error& e) {
     std::fprintf(stderr, "lpvimo_sim: %s\n", e.what());

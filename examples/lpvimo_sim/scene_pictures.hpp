@@ -12,7 +12,8 @@
 namespace lpvimo {
 
 /// Writes a PNG top view (about `max_px` on the long side) of the world and the path.
-void write_top_view(const std::string& path, const Scene& scene, const ScenePath& traj, int max_px = 800);
+void write_top_view(const std::string& path, const Scene& scene, const ScenePath& traj,
+                    int max_px = 800);
 
 /// Writes the polarized RGB image of a render (superpixel resolution) as PNG.
 void write_polarized_rgb(const std::string& path, const PolarizationRender& render);

@@ -39,7 +39,8 @@ void SceneStatistics::add_render(const PolarizationRender& r) {
     }
   }
   ++frames;
-  low_texture_pixel_share += (static_cast<double>(low) / (W * H) - low_texture_pixel_share) / frames;
+  low_texture_pixel_share +=
+      (static_cast<double>(low) / (W * H) - low_texture_pixel_share) / frames;
   // Keep corners away from the borders of the low-texture regions (3 px).
   cv::erode(mask, mask, cv::Mat(), cv::Point(-1, -1), 3);
   if (cv::countNonZero(mask) == 0) return;
@@ -50,10 +51,11 @@ void SceneStatistics::add_render(const PolarizationRender& r) {
 
 void SceneStatistics::write_lidar_csv(const std::string& path) const {
   std::ofstream f(path);
-  f << "#timestamp [ns],p_x [m],p_y [m],p_z [m],lambda_min_per_point [],dir_x [],dir_y [],dir_z [],returns\n";
+  f << "#timestamp [ns],p_x [m],p_y [m],p_z [m],lambda_min_per_point [],dir_x [],dir_y [],dir_z "
+       "[],returns\n";
   for (const ScanRow& s : scans_) {
-    f << s.t_ns << ',' << s.p_w.x() << ',' << s.p_w.y() << ',' << s.p_w.z() << ',' << s.lambda << ','
-      << s.dir.x() << ',' << s.dir.y() << ',' << s.dir.z() << ',' << s.returns << '\n';
+    f << s.t_ns << ',' << s.p_w.x() << ',' << s.p_w.y() << ',' << s.p_w.z() << ',' << s.lambda
+      << ',' << s.dir.x() << ',' << s.dir.y() << ',' << s.dir.z() << ',' << s.returns << '\n';
   }
 }
 
@@ -66,7 +68,9 @@ std::string SceneStatistics::summary_yaml(double threshold) const {
     degenerate += s.lambda < threshold ? 1 : 0;
   }
   std::sort(l.begin(), l.end());
-  auto q = [&](double p) { return l.empty() ? 0.0 : l[static_cast<std::size_t>(p * (l.size() - 1))]; };
+  auto q = [&](double p) {
+    return l.empty() ? 0.0 : l[static_cast<std::size_t>(p * (l.size() - 1))];
+  };
   o << "lidar_degeneracy:\n  scans: " << l.size() << "\n  lambda_min_per_point_min: " << q(0.0)
     << "\n  lambda_min_per_point_p10: " << q(0.1) << "\n  lambda_min_per_point_median: " << q(0.5)
     << "\n  threshold: " << threshold << "\n  scans_below_threshold: " << degenerate << "\n";

@@ -6,7 +6,8 @@
 namespace lpvimo {
 
 Eigen::Vector3d flow_sensor_velocity(const Kinematics& k, const SE3& T_b_f) {
-  const Eigen::Vector3d v_b = k.T_w_b.rotation().transpose() * k.v_w + k.omega_b.cross(T_b_f.translation());
+  const Eigen::Vector3d v_b =
+      k.T_w_b.rotation().transpose() * k.v_w + k.omega_b.cross(T_b_f.translation());
   return T_b_f.rotation().transpose() * v_b;
 }
 
@@ -25,7 +26,8 @@ std::optional<FlowSample> simulate_flow(const FlowSimConfig& c, const World& wor
   // falling off above 2 m, plus jitter.
   const Material& m = world.materials[static_cast<std::size_t>(hit.material)];
   const double q = 255.0 * std::sqrt(std::max(0.0, m.texture_contrast) / 0.04) *
-                       std::exp(-std::max(0.0, d - 2.0) / 3.0) + 10.0 * nq;
+                       std::exp(-std::max(0.0, d - 2.0) / 3.0) +
+                   10.0 * nq;
   const int quality = static_cast<int>(std::clamp(std::lround(q), 0L, 255L));
   if (quality < c.min_quality) return std::nullopt;
   const Eigen::Vector3d v_f = flow_sensor_velocity(k, T_b_f);

@@ -17,9 +17,10 @@ LidarSimulator::LidarSimulator(const LidarSimConfig& c) : config_(c) {
 
 Eigen::Vector3d LidarSimulator::beam(int ring, int column) const {
   const double el_deg =
-      config_.rings == 1 ? 0.0
-                         : config_.min_elevation_deg + (config_.max_elevation_deg - config_.min_elevation_deg) *
-                                                           ring / (config_.rings - 1);
+      config_.rings == 1
+          ? 0.0
+          : config_.min_elevation_deg + (config_.max_elevation_deg - config_.min_elevation_deg) *
+                                            ring / (config_.rings - 1);
   const double el = el_deg * M_PI / 180.0;
   // The head spins clockwise seen from above (as a Velodyne): azimuth decreases with time.
   const double az = -2.0 * M_PI * column / columns_;
@@ -57,7 +58,8 @@ LidarScan LidarSimulator::sweep(const World& world, const Trajectory& traj, cons
         continue;
       }
       const double cos_i = std::abs(hit.normal.dot(d));
-      const double refl = world.materials[static_cast<std::size_t>(hit.material)].lidar_reflectivity;
+      const double refl =
+          world.materials[static_cast<std::size_t>(hit.material)].lidar_reflectivity;
       const double strength = refl * cos_i * (50.0 / hit.t) * (50.0 / hit.t);
       if (cos_i < 0.03 || strength < config_.min_return || u < config_.random_dropout) {
         ++st.missed;

@@ -7,7 +7,8 @@ namespace lpvimo {
 Eigen::Vector3d MagnetometerSimConfig::earth_field_w() const {
   const double D = declination_deg * M_PI / 180.0, I = inclination_deg * M_PI / 180.0;
   // ENU: horizontal part points to magnetic north (north turned east by D), vertical part down.
-  return field_uT * Eigen::Vector3d(std::cos(I) * std::sin(D), std::cos(I) * std::cos(D), -std::sin(I));
+  return field_uT *
+         Eigen::Vector3d(std::cos(I) * std::sin(D), std::cos(I) * std::cos(D), -std::sin(I));
 }
 
 MagSample simulate_magnetometer(const MagnetometerSimConfig& c, const World& world,

@@ -18,7 +18,8 @@ constexpr double kMaxRange = 300.0;
 Eigen::Vector3d perturbed_normal(const Eigen::Vector3d& n, const Eigen::Vector3d& p, double rough,
                                  double scale) {
   if (rough <= 0) return n;
-  const Eigen::Vector3d a = std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d a =
+      std::abs(n.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d t1 = n.cross(a).normalized(), t2 = n.cross(t1);
   const Eigen::Vector3d q = p / scale;
   const double u = 2 * value_noise(q + Eigen::Vector3d(3.7, 1.3, 9.1)) - 1;
@@ -75,7 +76,8 @@ void PolarizationCamera::shade(const World& world, const Eigen::Vector3d& o,
     const Eigen::Vector3d n_c = R_c_w * n;
     const double phi_d = image_angle(n_c, v_c);
     const Eigen::Vector3d perp = n_c.cross(v_c);
-    const double phi_s = perp.norm() > 1e-9 ? image_angle(perp.normalized(), v_c) : phi_d + M_PI / 2;
+    const double phi_s =
+        perp.norm() > 1e-9 ? image_angle(perp.normalized(), v_c) : phi_d + M_PI / 2;
     s = Stokes::from(l_diff, diffuse_dop(theta, m.refractive_index), phi_d) +
         Stokes::from(l_spec, specular_dop(theta, m.refractive_index), phi_s);
   }
@@ -103,7 +105,8 @@ ImageU8 PolarizationCamera::capture(const World& world, const SE3& T_w_c, double
         const Eigen::Vector3d d_c((2 * i + 0.5 - cx) / f, (2 * j + 0.5 - cy) / f, 1.0);
         double s0, dop, aop;
         bool low;
-        shade(world, o, (R_w_c * d_c).normalized(), R_c_w, t_s, config_.sun_dir_w, s0, dop, aop, low);
+        shade(world, o, (R_w_c * d_c).normalized(), R_c_w, t_s, config_.sun_dir_w, s0, dop, aop,
+              low);
         r.s0.at(i, j) = static_cast<float>(s0 * config_.exposure);
         r.dop.at(i, j) = static_cast<float>(dop);
         r.aop.at(i, j) = static_cast<float>(aop);
@@ -131,10 +134,12 @@ ImageU8 PolarizationCamera::capture(const World& world, const SE3& T_w_c, double
       for (int k = 0; k < 4; ++k) {
         const int x = 2 * i + k % 2, y = 2 * j + k / 2;
         // Malus: I = ½·(S0 + S1·cos2θ + S2·sin2θ)  (polarizer_intensity(), unrolled).
-        double dn = 0.5 * (s.s0 + s.s1 * c2[static_cast<std::size_t>(k)] + s.s2 * s2[static_cast<std::size_t>(k)]);
+        double dn = 0.5 * (s.s0 + s.s1 * c2[static_cast<std::size_t>(k)] +
+                           s.s2 * s2[static_cast<std::size_t>(k)]);
         if (config_.noise) {
           const double e = std::max(0.0, dn * e_per_dn);
-          dn = (e + std::sqrt(e + config_.read_noise_e * config_.read_noise_e) * gauss(rng)) / e_per_dn;
+          dn = (e + std::sqrt(e + config_.read_noise_e * config_.read_noise_e) * gauss(rng)) /
+               e_per_dn;
         }
         mosaic.at(x, y) = static_cast<std::uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
       }

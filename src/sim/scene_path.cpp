@@ -69,7 +69,8 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
   for (std::size_t i = 1; i < wp.size(); ++i) s_wp[i] = s_wp[i - 1] + (wp[i] - wp[i - 1]).norm();
   std::vector<double> corners;
   for (std::size_t i = 1; i + 1 < wp.size(); ++i) {
-    const Eigen::Vector2d a = (wp[i] - wp[i - 1]).normalized(), b = (wp[i + 1] - wp[i]).normalized();
+    const Eigen::Vector2d a = (wp[i] - wp[i - 1]).normalized(),
+                          b = (wp[i + 1] - wp[i]).normalized();
     if (a.dot(b) < std::cos(M_PI / 6)) corners.push_back(s_wp[i]);
   }
   corners.push_back(0.0);
@@ -84,13 +85,15 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
     std::size_t i = 1;
     while (i + 1 < wp.size() && s_wp[i] < s) ++i;
     dir = (wp[i] - wp[i - 1]).normalized();
-    const double f = std::clamp((s - s_wp[i - 1]) / std::max(1e-9, s_wp[i] - s_wp[i - 1]), 0.0, 1.0);
+    const double f =
+        std::clamp((s - s_wp[i - 1]) / std::max(1e-9, s_wp[i] - s_wp[i - 1]), 0.0, 1.0);
     return Eigen::Vector2d(wp[i - 1] + f * (wp[i] - wp[i - 1]));
   };
   // Control points at the arc length reached in one knot interval at the local speed.
   std::vector<double> s_ctrl{0.0};
   while (s_ctrl.back() < s_wp.back()) {
-    s_ctrl.push_back(std::min(s_wp.back(), s_ctrl.back() + speed_at(s_ctrl.back()) * rig.knot_dt_s));
+    s_ctrl.push_back(
+        std::min(s_wp.back(), s_ctrl.back() + speed_at(s_ctrl.back()) * rig.knot_dt_s));
   }
   const int hold = kDegree + static_cast<int>(std::ceil(rig.static_s / rig.knot_dt_s));
   double yaw_prev = 0.0;

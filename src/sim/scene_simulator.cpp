@@ -31,13 +31,14 @@ SimulationConfig SimulationConfig::defaults() {
   c.imu_config.initial_acc_bias = Eigen::Vector3d(0.05, -0.03, 0.08);
   c.imu_config.initial_gyro_bias = Eigen::Vector3d(0.002, -0.003, 0.001);
   // VLP-16 on a mast above the IMU, cable to the back (turned −90° about z), slightly tilted.
-  c.lidar_mount.T_b_s = SE3(rotation_from_rpy(0.008, -0.012, -M_PI / 2), Eigen::Vector3d(0.08, 0.0, 0.32));
+  c.lidar_mount.T_b_s =
+      SE3(rotation_from_rpy(0.008, -0.012, -M_PI / 2), Eigen::Vector3d(0.08, 0.0, 0.32));
   c.lidar_mount.time_offset_s = 0.0025;
   // Camera looking forward and 10° down: optical axes x right, y down, z forward.
   Eigen::Matrix3d R_b_opt;
   R_b_opt << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  c.camera_mount.T_b_s =
-      SE3(R_b_opt * rotation_from_rpy(-10.0 * M_PI / 180.0, 0.004, -0.006), Eigen::Vector3d(0.12, 0.03, 0.15));
+  c.camera_mount.T_b_s = SE3(R_b_opt * rotation_from_rpy(-10.0 * M_PI / 180.0, 0.004, -0.006),
+                             Eigen::Vector3d(0.12, 0.03, 0.15));
   c.camera_mount.time_offset_s = -0.006;
   // Magnetometer mounted backwards on the rear of the rig.
   c.mag_mount.T_b_s = SE3(rotation_from_rpy(0.01, 0.0, M_PI), Eigen::Vector3d(-0.15, 0.02, 0.10));
@@ -45,7 +46,8 @@ SimulationConfig SimulationConfig::defaults() {
   // Flow module under the rig looking down (z_f = −z_b), turned 90° about its axis.
   Eigen::Matrix3d R_b_down;
   R_b_down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  c.flow_mount.T_b_s = SE3(R_b_down * rotation_from_rpy(0, 0, M_PI / 2), Eigen::Vector3d(0.10, -0.02, -0.25));
+  c.flow_mount.T_b_s =
+      SE3(R_b_down * rotation_from_rpy(0, 0, M_PI / 2), Eigen::Vector3d(0.10, -0.02, -0.25));
   c.flow_mount.time_offset_s = -0.015;
   return c;
 }
@@ -149,17 +151,26 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
       cam{1.0 / c.camera_config.rate_hz, t0};
   auto key = [&](int s) -> TimeNs {
     switch (s) {
-      case 0: return c.imu && k_imu < imu.noisy.size() && imu.noisy[k_imu].t_ns <= t1 ? imu.noisy[k_imu].t_ns : kNever;
-      case 1: return gt.next() <= t1 ? gt.next() : kNever;
-      case 2: return c.mag && mag.next() <= t1 ? mag.next() : kNever;
-      case 3: return c.flow && flow.next() <= t1 ? flow.next() : kNever;
-      case 4: return c.lidar && scan.next() + sweep_ns <= t1 ? scan.next() + sweep_ns : kNever;
-      default: return c.camera && cam.next() <= t1 ? cam.next() : kNever;
+      case 0:
+        return c.imu && k_imu < imu.noisy.size() && imu.noisy[k_imu].t_ns <= t1
+                   ? imu.noisy[k_imu].t_ns
+                   : kNever;
+      case 1:
+        return gt.next() <= t1 ? gt.next() : kNever;
+      case 2:
+        return c.mag && mag.next() <= t1 ? mag.next() : kNever;
+      case 3:
+        return c.flow && flow.next() <= t1 ? flow.next() : kNever;
+      case 4:
+        return c.lidar && scan.next() + sweep_ns <= t1 ? scan.next() + sweep_ns : kNever;
+      default:
+        return c.camera && cam.next() <= t1 ? cam.next() : kNever;
     }
   };
   auto bias_index = [&](TimeNs t) {
     const double u = ns_to_s(t - t0) * c.imu_config.rate_hz;
-    return std::min(imu.acc_bias.size() - 1, static_cast<std::size_t>(std::max(0.0, std::round(u))));
+    return std::min(imu.acc_bias.size() - 1,
+                    static_cast<std::size_t>(std::max(0.0, std::round(u))));
   };
   double next_progress = 0.05;
   while (true) {
@@ -175,7 +186,10 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
     if (best < 0) break;
     const double t_s = ns_to_s(t_best - t0);
     switch (best) {
-      case 0: out.on_imu(imu.noisy[k_imu++]); ++stats.imu; break;
+      case 0:
+        out.on_imu(imu.noisy[k_imu++]);
+        ++stats.imu;
+        break;
       case 1: {
         GroundTruthSample g;
         g.state = traj.state_at(t_best);
@@ -197,8 +211,9 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
       }
       case 3: {
         double height = 0.0;
-        const auto f = simulate_flow(c.flow_config, scene_.world, traj.at(t_best), c.flow_mount.T_b_s,
-                                     t_best - s_to_ns(c.flow_mount.time_offset_s), t_s, rng_flow, &height);
+        const auto f =
+            simulate_flow(c.flow_config, scene_.world, traj.at(t_best), c.flow_mount.T_b_s,
+                          t_best - s_to_ns(c.flow_mount.time_offset_s), t_s, rng_flow, &height);
         if (f) {
           out.on_flow(*f);
           ++stats.flow;
@@ -215,7 +230,8 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
       case 4: {
         const TimeNs t_start = scan.next();
         LidarScanStats st;
-        LidarScan s = lidar.sweep(scene_.world, traj, c.lidar_mount.T_b_s, t_start, t0, rng_lidar, &st);
+        LidarScan s =
+            lidar.sweep(scene_.world, traj, c.lidar_mount.T_b_s, t_start, t0, rng_lidar, &st);
         s.t_ns = t_start - s_to_ns(c.lidar_mount.time_offset_s);
         out.on_lidar(s);
         if (on_lidar_stats) on_lidar_stats(t_start, st);
@@ -230,7 +246,8 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
         PolarizationRender render;
         CameraFrame frame;
         frame.t_ns = t_best - s_to_ns(c.camera_mount.time_offset_s);
-        frame.image = camera.capture(scene_.world, T_w_c, t_s, rng_cam, on_render ? &render : nullptr);
+        frame.image =
+            camera.capture(scene_.world, T_w_c, t_s, rng_cam, on_render ? &render : nullptr);
         out.on_camera(frame);
         if (on_render) on_render(frame, render);
         ++cam.k;
@@ -238,7 +255,8 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
         break;
       }
     }
-    const double frac = static_cast<double>(t_best - t0) / static_cast<double>(std::max<TimeNs>(1, t1 - t0));
+    const double frac =
+        static_cast<double>(t_best - t0) / static_cast<double>(std::max<TimeNs>(1, t1 - t0));
     if (on_progress && frac >= next_progress) {
       on_progress(frac);
       next_progress += 0.05;

@@ -13,13 +13,27 @@ using Eigen::Vector3d;
 
 // Material indices, in the order make_materials() adds them.
 enum Mat {
-  kCourtFloor, kLinePaint, kTexturedWall, kPaintedWall, kSteel, kConcrete, kWood, kCloth,
-  kRubber, kAsphalt, kCeiling, kPlainGray, kGrass, kPolished
+  kCourtFloor,
+  kLinePaint,
+  kTexturedWall,
+  kPaintedWall,
+  kSteel,
+  kConcrete,
+  kWood,
+  kCloth,
+  kRubber,
+  kAsphalt,
+  kCeiling,
+  kPlainGray,
+  kGrass,
+  kPolished
 };
 
+// Low-texture materials are smooth coatings (no micro-normal roughness): uniform in intensity,
+// their polarization follows the geometry alone.
 std::vector<Material> make_materials() {
-  auto m = [](const char* name, double albedo, double contrast, double scale, double n,
-              double spec, double rough, double refl, bool low) {
+  auto m = [](const char* name, double albedo, double contrast, double scale, double n, double spec,
+              double rough, double refl, bool low) {
     Material x;
     x.name = name;
     x.albedo = albedo;
@@ -33,21 +47,21 @@ std::vector<Material> make_materials() {
     return x;
   };
   return {
-      m("court_floor", 0.35, 0.015, 0.4, 1.5, 0.15, 0.03, 0.35, true),
+      m("court_floor", 0.35, 0.015, 0.4, 1.5, 0.15, 0.0, 0.35, true),
       m("line_paint", 0.85, 0.02, 0.2, 1.5, 0.10, 0.02, 0.8, false),
       m("textured_wall", 0.50, 0.35, 0.25, 1.5, 0.02, 0.05, 0.5, false),
-      m("painted_wall", 0.36, 0.012, 0.5, 1.5, 0.08, 0.02, 0.45, true),
+      m("painted_wall", 0.36, 0.012, 0.5, 1.5, 0.08, 0.0, 0.45, true),
       m("steel", 0.30, 0.05, 0.2, 1.8, 0.45, 0.01, 0.9, false),
       m("concrete", 0.45, 0.25, 0.15, 1.55, 0.03, 0.06, 0.5, false),
       m("wood", 0.40, 0.30, 0.08, 1.5, 0.05, 0.04, 0.4, false),
       m("cloth", 0.25, 0.30, 0.06, 1.4, 0.02, 0.10, 0.3, false),
-      m("rubber_track", 0.30, 0.02, 0.5, 1.5, 0.06, 0.04, 0.3, true),
+      m("rubber_track", 0.30, 0.02, 0.5, 1.5, 0.06, 0.0, 0.3, true),
       m("asphalt", 0.20, 0.40, 0.04, 1.6, 0.03, 0.08, 0.25, false),
       m("ceiling", 0.55, 0.20, 0.30, 1.55, 0.02, 0.05, 0.5, false),
-      m("plain_gray", 0.35, 0.012, 0.4, 1.5, 0.15, 0.02, 0.4, true),
-      m("grass_turf", 0.28, 0.03, 0.3, 1.45, 0.04, 0.12, 0.3, true),
+      m("plain_gray", 0.35, 0.012, 0.4, 1.5, 0.15, 0.0, 0.4, true),
+      m("grass_turf", 0.28, 0.03, 0.3, 1.45, 0.04, 0.0, 0.3, true),
       // Freshly coated court: almost no texture (the flow module drops out), glossy.
-      m("polished_floor", 0.33, 0.0025, 0.5, 1.5, 0.2, 0.02, 0.35, true),
+      m("polished_floor", 0.33, 0.0025, 0.5, 1.5, 0.2, 0.0, 0.35, true),
   };
 }
 
@@ -65,8 +79,8 @@ struct Builder {
   }
   // An axis-aligned box from corner (x0, y0, z0) to (x1, y1, z1).
   void aabb(double x0, double y0, double z0, double x1, double y1, double z1, int mat) {
-    box({(x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2}, {(x1 - x0) / 2, (y1 - y0) / 2, (z1 - z0) / 2},
-        mat);
+    box({(x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2},
+        {(x1 - x0) / 2, (y1 - y0) / 2, (z1 - z0) / 2}, mat);
   }
   void cylinder(Vector2d c, double r, double height, int mat) {
     Primitive p;
@@ -80,7 +94,8 @@ struct Builder {
   // A steel pole that also disturbs the magnetic field around it.
   void steel_pole(Vector2d c, double r, double height, double field_uT) {
     cylinder(c, r, height, kSteel);
-    w.disturbances.push_back({Vector3d(c.x(), c.y(), 1.0), 1.5, Vector3d(0.6, -0.4, 1.0) * field_uT});
+    w.disturbances.push_back(
+        {Vector3d(c.x(), c.y(), 1.0), 1.5, Vector3d(0.6, -0.4, 1.0) * field_uT});
   }
   // A ramp whose top rises linearly from (x0, ·, z0) to (x1, ·, z1) over y ∈ [y0, y1].
   void ramp_x(double x0, double x1, double y0, double y1, double z0, double z1, int mat) {
@@ -113,8 +128,8 @@ struct Builder {
   // Pedestrians walking back and forth inside the x/y box; deterministic for `seed`.
   void pedestrians(int n, double x0, double y0, double x1, double y1, unsigned seed) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1), ua(0, 2 * M_PI),
-        amp(2.0, 6.0), per(8.0, 20.0);
+    std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1), ua(0, 2 * M_PI), amp(2.0, 6.0),
+        per(8.0, 20.0);
     for (int i = 0; i < n; ++i) {
       Primitive p;
       p.kind = Primitive::Kind::kCylinder;
@@ -188,7 +203,8 @@ Scene scene_b() {
   Builder b{s.world};
   small_court(b);
   b.pedestrians(16, 0, 0, 16, 28, 0xB0B);
-  s.waypoints = {{1, 1}, {15, 1}, {15, 27}, {1, 27}, {1, 2}, {8, 8}, {15, 14}, {8, 20}, {1, 14}, {4, 5}, {14, 5}, {14, 10}};
+  s.waypoints = {{1, 1},   {15, 1}, {15, 27}, {1, 27}, {1, 2},  {8, 8},
+                 {15, 14}, {8, 20}, {1, 14},  {4, 5},  {14, 5}, {14, 10}};
   s.rig.kind = RigConfig::Kind::kHandHeld;
   s.rig.speed_mps = 1.1;
   s.rig.body_height_m = 1.2;
@@ -242,9 +258,10 @@ Scene scene_d() {
   for (Primitive& p : s.world.primitives) {
     if (p.moving && p.center.x() > 24) p.center.z() += 0.45;
   }
-  s.waypoints = {{1, 1}, {15, 1}, {15, 27}, {1, 27}, {1, 4}, {13, 4}, {13, 10}, {21, 10}, {30, 10},
-                 {30, 4}, {34, 4}, {34, 20}, {27, 20}, {27, 14}, {30, 14}, {30, 10}, {20, 10},
-                 {3, 10}, {3, 24}, {12, 24}, {12, 14}, {6, 14}, {6, 6}, {14, 6}, {14, 20}};
+  s.waypoints = {{1, 1},   {15, 1},  {15, 27}, {1, 27}, {1, 4},   {13, 4},  {13, 10},
+                 {21, 10}, {30, 10}, {30, 4},  {34, 4}, {34, 20}, {27, 20}, {27, 14},
+                 {30, 14}, {30, 10}, {20, 10}, {3, 10}, {3, 24},  {12, 24}, {12, 14},
+                 {6, 14},  {6, 6},   {14, 6},  {14, 20}};
   s.rig.kind = RigConfig::Kind::kHandHeld;
   s.rig.speed_mps = 1.15;
   s.rig.body_height_m = 1.2;
@@ -273,8 +290,8 @@ Scene scene_e() {
   b.aabb(-30, 20, 0, -24, 30, 3.0, kTexturedWall);  // shed far west
   for (int i = 0; i < 4; ++i) b.aabb(118 + 1.2 * i, 30, 0, 118.15 + 1.2 * i, 34, 2.2, kSteel);
   b.bench(100, 40, M_PI / 2, kWood);
-  s.waypoints = {{0, 0},   {100, 0},  {100, 70}, {0, 70},  {0, 5},  {25, 20}, {75, 20},
-                 {75, 33}, {30, 33},  {30, 50}};
+  s.waypoints = {{0, 0},   {100, 0}, {100, 70}, {0, 70},  {0, 5},
+                 {25, 20}, {75, 20}, {75, 33},  {30, 33}, {30, 50}};
   s.rig.kind = RigConfig::Kind::kHandHeld;
   s.rig.speed_mps = 1.3;
   s.rig.body_height_m = 1.2;
@@ -285,12 +302,23 @@ Scene scene_e() {
 Scene make_scene(char id) {
   Scene s;
   switch (id) {
-    case 'a': s = scene_a(); break;
-    case 'b': s = scene_b(); break;
-    case 'c': s = scene_c(); break;
-    case 'd': s = scene_d(); break;
-    case 'e': s = scene_e(); break;
-    default: throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d or e)");
+    case 'a':
+      s = scene_a();
+      break;
+    case 'b':
+      s = scene_b();
+      break;
+    case 'c':
+      s = scene_c();
+      break;
+    case 'd':
+      s = scene_d();
+      break;
+    case 'e':
+      s = scene_e();
+      break;
+    default:
+      throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d or e)");
   }
   s.world.materials = make_materials();
   s.world.ground_material = id == 'e' ? kRubber : (id == 'c' ? kPolished : kCourtFloor);

@@ -57,7 +57,8 @@ double value_noise(const Eigen::Vector3d& p) {
 
 Eigen::Vector3d Primitive::center_at(double t_s) const {
   if (!moving) return center;
-  return center + walk_dir * walk_amplitude_m * std::sin(2.0 * M_PI * t_s / walk_period_s + walk_phase_rad);
+  return center +
+         walk_dir * walk_amplitude_m * std::sin(2.0 * M_PI * t_s / walk_period_s + walk_phase_rad);
 }
 
 void World::finalize(double cell_m) {
@@ -71,7 +72,8 @@ void World::finalize(double cell_m) {
       throw ConfigError("world: primitive with material index " + std::to_string(p.material) +
                         " outside the " + std::to_string(materials.size()) + " materials");
     }
-    const Eigen::Vector2d e = footprint(p) + Eigen::Vector2d::Constant(p.moving ? p.walk_amplitude_m : 0.0);
+    const Eigen::Vector2d e =
+        footprint(p) + Eigen::Vector2d::Constant(p.moving ? p.walk_amplitude_m : 0.0);
     bounds_.head<2>() = bounds_.head<2>().cwiseMin(p.center.head<2>() - e);
     bounds_.tail<2>() = bounds_.tail<2>().cwiseMax(p.center.head<2>() + e);
   }
@@ -88,10 +90,14 @@ void World::finalize(double cell_m) {
       continue;
     }
     const Eigen::Vector2d e = footprint(p);
-    const int x0 = std::clamp(static_cast<int>((p.center.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
-    const int x1 = std::clamp(static_cast<int>((p.center.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
-    const int y0 = std::clamp(static_cast<int>((p.center.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
-    const int y1 = std::clamp(static_cast<int>((p.center.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+    const int x0 =
+        std::clamp(static_cast<int>((p.center.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+    const int x1 =
+        std::clamp(static_cast<int>((p.center.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+    const int y0 =
+        std::clamp(static_cast<int>((p.center.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+    const int y1 =
+        std::clamp(static_cast<int>((p.center.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) cells_[static_cast<std::size_t>(y) * nx_ + x].push_back(i);
     }
@@ -99,7 +105,8 @@ void World::finalize(double cell_m) {
 }
 
 bool World::hit_primitive(const Primitive& p, const Eigen::Vector3d& c, const Eigen::Vector3d& o,
-                          const Eigen::Vector3d& d, double t_min, double t_best, RayHit& hit) const {
+                          const Eigen::Vector3d& d, double t_min, double t_best,
+                          RayHit& hit) const {
   if (p.kind == Primitive::Kind::kBox) {
     // Slab test in the box's own axes; the entering slab gives the face normal.
     const Eigen::Matrix3d& R = p.R_w_p;
@@ -188,9 +195,9 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   struct MovingCache {
     const World* world = nullptr;
     double t = std::numeric_limits<double>::quiet_NaN();
-    std::vector<Eigen::Vector3d> centers;                  // per primitive index (moving only)
-    std::vector<std::vector<int>> cells;                   // moving primitive indices per cell
-    std::vector<std::size_t> touched;                      // cells to clear on the next rebuild
+    std::vector<Eigen::Vector3d> centers;  // per primitive index (moving only)
+    std::vector<std::vector<int>> cells;   // moving primitive indices per cell
+    std::vector<std::size_t> touched;      // cells to clear on the next rebuild
   };
   thread_local MovingCache mc;
   const bool use_moving = dynamic && !moving_.empty();
@@ -207,10 +214,14 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
       const Eigen::Vector3d c = p.center_at(t_s);
       mc.centers[static_cast<std::size_t>(i)] = c;
       const Eigen::Vector2d e = footprint(p);
-      const int x0 = std::clamp(static_cast<int>((c.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
-      const int x1 = std::clamp(static_cast<int>((c.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
-      const int y0 = std::clamp(static_cast<int>((c.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
-      const int y1 = std::clamp(static_cast<int>((c.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      const int x0 =
+          std::clamp(static_cast<int>((c.x() - e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int x1 =
+          std::clamp(static_cast<int>((c.x() + e.x() - bounds_[0]) / cell_m_), 0, nx_ - 1);
+      const int y0 =
+          std::clamp(static_cast<int>((c.y() - e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
+      const int y1 =
+          std::clamp(static_cast<int>((c.y() + e.y() - bounds_[1]) / cell_m_), 0, ny_ - 1);
       for (int y = y0; y <= y1; ++y) {
         for (int x = x0; x <= x1; ++x) {
           const std::size_t cell = static_cast<std::size_t>(y) * nx_ + x;
@@ -274,8 +285,8 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
         std::uint64_t& seen = mailbox[static_cast<std::size_t>(i)];
         if (seen == ray_id) continue;
         seen = ray_id;
-        if (hit_primitive(primitives[static_cast<std::size_t>(i)], mc.centers[static_cast<std::size_t>(i)], o, d,
-                          t_min, t_best, h)) {
+        if (hit_primitive(primitives[static_cast<std::size_t>(i)],
+                          mc.centers[static_cast<std::size_t>(i)], o, d, t_min, t_best, h)) {
           t_best = h.t;
           hit = h;
           hit.primitive = i;

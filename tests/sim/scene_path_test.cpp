@@ -76,7 +76,8 @@ TEST(ScenePath, IdealImuIntegratesBackToTheGroundTruth) {
   const TimeNs step = 1'000'000;
   for (TimeNs t = t_start; t < t_stop; t += step) {
     // Midpoint rule on the ideal readings at t + ½Δt.
-    const ImuSample m = ImuSimulator::ideal_sample(p.at(t + step / 2), t + step / 2, cfg.gravity_mps2);
+    const ImuSample m =
+        ImuSimulator::ideal_sample(p.at(t + step / 2), t + step / 2, cfg.gravity_mps2);
     const double dt = ns_to_s(step);
     const Eigen::Matrix3d R_mid = R * so3_exp(0.5 * dt * m.gyro_radps);
     const Eigen::Vector3d a_w = R_mid * m.acc_mps2 + g;

@@ -29,10 +29,25 @@ struct OrderChecker : DatasetConsumer {
     EXPECT_GE(t_imu, last);
     last = t_imu;
   }
-  void on_imu(const ImuSample& s) override { check(s.t_ns); ++imu; hash += s.acc_mps2.sum(); }
-  void on_ground_truth(const GroundTruthSample& s) override { check(s.state.t_ns); ++gt; }
-  void on_mag(const MagSample& s) override { check(s.t_ns + s_to_ns(calib.mag->base.time_offset_s)); ++mag; hash += s.field_uT.sum(); }
-  void on_flow(const FlowSample& s) override { check(s.t_ns + s_to_ns(calib.flow->base.time_offset_s)); ++flow; hash += s.v_x_mps; }
+  void on_imu(const ImuSample& s) override {
+    check(s.t_ns);
+    ++imu;
+    hash += s.acc_mps2.sum();
+  }
+  void on_ground_truth(const GroundTruthSample& s) override {
+    check(s.state.t_ns);
+    ++gt;
+  }
+  void on_mag(const MagSample& s) override {
+    check(s.t_ns + s_to_ns(calib.mag->base.time_offset_s));
+    ++mag;
+    hash += s.field_uT.sum();
+  }
+  void on_flow(const FlowSample& s) override {
+    check(s.t_ns + s_to_ns(calib.flow->base.time_offset_s));
+    ++flow;
+    hash += s.v_x_mps;
+  }
   void on_lidar(const LidarScan& s) override {
     check(s.t_ns + s_to_ns(calib.lidar->base.time_offset_s) + s_to_ns(0.1));
     ++lidar;
@@ -83,7 +98,8 @@ TEST(SceneSimulator, WrittenFolderLoadsBack) {
   ASSERT_TRUE(r.calib().cam && r.calib().lidar);
   EXPECT_TRUE(r.calib().cam->polarization_mosaic);
   EXPECT_EQ(r.camera(0).image.width, 64);
-  EXPECT_TRUE(r.calib().lidar->base.T_b_s.matrix().isApprox(sim.config().lidar_mount.T_b_s.matrix(), 1e-9));
+  EXPECT_TRUE(
+      r.calib().lidar->base.T_b_s.matrix().isApprox(sim.config().lidar_mount.T_b_s.matrix(), 1e-9));
   // Ground truth carries the simulated biases (non-zero initial values by default).
   EXPECT_NEAR(r.ground_truth()[0].state.b_a.x(), 0.05, 1e-9);
   EXPECT_TRUE(r.ground_truth()[0].has_velocity_biases);

@@ -34,7 +34,9 @@ ScenePath fast_turning_path(const World& w) {
   return ScenePath({{0, -6}, {4, -2}, {1, 3}, {5, 6}}, w, rig);
 }
 
-double surface_distance(const Eigen::Vector3d& p) { return std::min(std::abs(p.z()), std::abs(p.x() - 10.0)); }
+double surface_distance(const Eigen::Vector3d& p) {
+  return std::min(std::abs(p.z()), std::abs(p.x() - 10.0));
+}
 
 TEST(LidarSimulator, DeskewedPointsLieOnTheSurfaces) {
   const World w = wall_world();
@@ -88,8 +90,9 @@ TEST(PolarizationModel, FresnelFormulasAtKnownAngles) {
   EXPECT_NEAR(fresnel_reflectance(0.0, n), 0.04, 1e-12);  // ((n−1)/(n+1))²
   for (double aop : {-1.2, -0.3, 0.0, 0.7, 1.5}) {
     const Stokes s = Stokes::from(100.0, 0.37, aop);
-    const Stokes r = stokes_from_intensities(polarizer_intensity(s, 0), polarizer_intensity(s, M_PI / 4),
-                                             polarizer_intensity(s, M_PI / 2), polarizer_intensity(s, 3 * M_PI / 4));
+    const Stokes r = stokes_from_intensities(
+        polarizer_intensity(s, 0), polarizer_intensity(s, M_PI / 4),
+        polarizer_intensity(s, M_PI / 2), polarizer_intensity(s, 3 * M_PI / 4));
     EXPECT_NEAR(r.s0, 100.0, 1e-9);
     EXPECT_NEAR(r.dop(), 0.37, 1e-12);
     EXPECT_NEAR(r.aop(), aop, 1e-12);
@@ -189,7 +192,8 @@ TEST(MagnetometerSimulator, EarthFieldSeenInTheSensorFrame) {
   EXPECT_LT((T_w_m.rotation() * s.field_uT - cfg.earth_field_w()).norm(), 1e-9);
   EXPECT_NEAR(std::asin(-cfg.earth_field_w().z() / cfg.field_uT), 60.0 * M_PI / 180, 1e-12);
   // Near the disturbance the field differs by its amplitude.
-  const MagSample near = simulate_magnetometer(cfg, w, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(5, 0, 1)), 0, rng);
+  const MagSample near = simulate_magnetometer(
+      cfg, w, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(5, 0, 1)), 0, rng);
   EXPECT_NEAR((near.field_uT - cfg.earth_field_w()).norm(), 30.0, 1e-9);
 }
 
@@ -223,7 +227,9 @@ TEST(World, RaysHitWalkingPedestriansWhereTheyAreAtThatTime) {
     // Static queries ignore it; a ray through its position at another time misses it.
     EXPECT_FALSE(w.cast(o, d, 50.0, t, hit, false));
     // Half a period later (t + 4 s) it is mirrored about its centre line: off the ray unless y = 0.
-    if (std::abs(c.y()) > 1.0) EXPECT_FALSE(w.cast(o, d, 50.0, t + 4.0, hit));
+    if (std::abs(c.y()) > 1.0) {
+      EXPECT_FALSE(w.cast(o, d, 50.0, t + 4.0, hit));
+    }
   }
 }
 

@@ -35,6 +35,7 @@ Eigen::Vector3d flow_sensor_velocity(const Kinematics& k, const SE3& T_b_f);
 /// ground in range). `t_s` is the scene time for the moving objects.
 std::optional<FlowSample> simulate_flow(const FlowSimConfig& config, const World& world,
                                         const Kinematics& k, const SE3& T_b_f, TimeNs t_ns,
-                                        double t_s, std::mt19937_64& rng, double* height_m = nullptr);
+                                        double t_s, std::mt19937_64& rng,
+                                        double* height_m = nullptr);
 
 }  // namespace lpvimo

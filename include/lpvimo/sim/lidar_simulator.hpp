@@ -19,18 +19,18 @@ namespace lpvimo {
 struct LidarSimConfig {
   int rings = 16;
   double min_elevation_deg = -15.0, max_elevation_deg = 15.0;
-  double azimuth_step_deg = 0.2;   ///< [deg]
-  double rate_hz = 10.0;           ///< sweeps per second [Hz]
-  double range_noise_m = 0.03;     ///< range noise std [m] (VLP-16: ±3 cm)
+  double azimuth_step_deg = 0.2;  ///< [deg]
+  double rate_hz = 10.0;          ///< sweeps per second [Hz]
+  double range_noise_m = 0.03;    ///< range noise std [m] (VLP-16: ±3 cm)
   double min_range_m = 0.8, max_range_m = 100.0;
-  double min_return = 0.02;        ///< weak-return threshold on reflectivity·cosθ·(50 m / r)²
-  double random_dropout = 0.005;   ///< extra probability of a missed return
+  double min_return = 0.02;       ///< weak-return threshold on reflectivity·cosθ·(50 m / r)²
+  double random_dropout = 0.005;  ///< extra probability of a missed return
 };
 
 /// What the sweep saw, from the true hits (for statistics and tests).
 struct LidarScanStats {
-  int returns = 0;               ///< points in the scan
-  int missed = 0;                ///< beams without a usable return (dropped)
+  int returns = 0;                                   ///< points in the scan
+  int missed = 0;                                    ///< beams without a usable return (dropped)
   Eigen::Matrix3d info_t = Eigen::Matrix3d::Zero();  ///< Σ n·nᵀ of the true hit normals (w)
   Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();  ///< [δp, δθ] Σ J·Jᵀ
   /// Smallest eigenvalue of info_t / returns (0 … 1/3): translation observability per point.

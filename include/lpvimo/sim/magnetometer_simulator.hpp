@@ -13,14 +13,14 @@
 namespace lpvimo {
 
 struct MagnetometerSimConfig {
-  double rate_hz = 50.0;            ///< [Hz]
-  double field_uT = 53.0;           ///< Earth field magnitude [µT]
-  double declination_deg = -8.0;    ///< east of true north [deg]
-  double inclination_deg = 60.0;    ///< dip below the horizon [deg]
+  double rate_hz = 50.0;                         ///< [Hz]
+  double field_uT = 53.0;                        ///< Earth field magnitude [µT]
+  double declination_deg = -8.0;                 ///< east of true north [deg]
+  double inclination_deg = 60.0;                 ///< dip below the horizon [deg]
   Eigen::Vector3d hard_iron_uT{3.5, -2.0, 5.0};  ///< [µT]
-  Eigen::Matrix3d soft_iron = (Eigen::Matrix3d() << 1.04, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01,
-                               0.015, 1.01).finished();
-  double noise_uT = 0.1;            ///< white noise std per axis [µT]
+  Eigen::Matrix3d soft_iron =
+      (Eigen::Matrix3d() << 1.04, 0.02, -0.01, 0.02, 0.97, 0.015, -0.01, 0.015, 1.01).finished();
+  double noise_uT = 0.1;  ///< white noise std per axis [µT]
 
   /// The Earth field in the ENU world frame [µT].
   Eigen::Vector3d earth_field_w() const;

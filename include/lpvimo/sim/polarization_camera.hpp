@@ -17,24 +17,24 @@
 namespace lpvimo {
 
 struct PolarizationCameraConfig {
-  int width = 612, height = 512;     ///< mosaic size [px] (even)
-  double hfov_deg = 70.0;            ///< horizontal field of view [deg] (sets fx = fy)
-  double rate_hz = 10.0;             ///< frame rate [Hz]
+  int width = 612, height = 512;  ///< mosaic size [px] (even)
+  double hfov_deg = 70.0;         ///< horizontal field of view [deg] (sets fx = fy)
+  double rate_hz = 10.0;          ///< frame rate [Hz]
   std::array<double, 4> pattern_deg{90, 45, 135, 0};  ///< row-major top-left superpixel
-  double exposure = 450.0;           ///< S0 [DN] per unit radiance (a pixel gets ≈ S0/2)
-  double full_well_e = 10500.0;      ///< electrons at 255 DN
-  double read_noise_e = 2.5;         ///< read noise std [e⁻]
-  bool noise = true;                 ///< shot + read noise (off: ideal quantized intensities)
+  double exposure = 450.0;       ///< S0 [DN] per unit radiance (a pixel gets ≈ S0/2)
+  double full_well_e = 10500.0;  ///< electrons at 255 DN
+  double read_noise_e = 2.5;     ///< read noise std [e⁻]
+  bool noise = true;             ///< shot + read noise (off: ideal quantized intensities)
   Eigen::Vector3d sun_dir_w{0.3, -0.5, 0.81};  ///< towards the sun (sky polarization) (normalized)
-  double fx() const;  ///< focal length [px]
+  double fx() const;                           ///< focal length [px]
 };
 
 /// The noise-free render behind one frame, at superpixel resolution (width/2 × height/2).
 struct PolarizationRender {
-  ImageF s0;          ///< total radiance (S0) [DN]
-  ImageF dop;         ///< degree of linear polarization (0..1)
-  ImageF aop;         ///< angle of polarization in image axes (−π/2, π/2] [rad]
-  ImageU8 low_texture;///< 255 where the ray hit a low-texture material
+  ImageF s0;            ///< total radiance (S0) [DN]
+  ImageF dop;           ///< degree of linear polarization (0..1)
+  ImageF aop;           ///< angle of polarization in image axes (−π/2, π/2] [rad]
+  ImageU8 low_texture;  ///< 255 where the ray hit a low-texture material
 };
 
 class PolarizationCamera {

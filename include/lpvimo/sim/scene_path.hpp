@@ -17,16 +17,16 @@ namespace lpvimo {
 struct RigConfig {
   enum class Kind { kCart, kHandHeld };
   Kind kind = Kind::kCart;
-  double speed_mps = 1.0;          ///< cruise speed [m/s]
-  double corner_speed_mps = 0.4;   ///< speed at sharp corners [m/s]
-  double corner_zone_m = 2.0;      ///< distance over which the speed ramps near a corner [m]
-  double body_height_m = 0.9;      ///< IMU height above the terrain [m]
-  double static_s = 3.0;           ///< standing still at start and end [s]
-  double knot_dt_s = 0.2;          ///< B-spline knot spacing [s]
+  double speed_mps = 1.0;         ///< cruise speed [m/s]
+  double corner_speed_mps = 0.4;  ///< speed at sharp corners [m/s]
+  double corner_zone_m = 2.0;     ///< distance over which the speed ramps near a corner [m]
+  double body_height_m = 0.9;     ///< IMU height above the terrain [m]
+  double static_s = 3.0;          ///< standing still at start and end [s]
+  double knot_dt_s = 0.2;         ///< B-spline knot spacing [s]
   // Hand-held gait (ignored for the cart). Amplitudes [m] / [rad], step frequency [Hz].
   double step_hz = 1.8;
   double bob_m = 0.015, sway_m = 0.02, roll_rad = 0.03, pitch_rad = 0.02;
-  double gait_ramp_s = 1.5;        ///< the gait fades in/out over this time [s]
+  double gait_ramp_s = 1.5;  ///< the gait fades in/out over this time [s]
 };
 
 class ScenePath : public Trajectory {

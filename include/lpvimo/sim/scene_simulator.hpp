@@ -30,8 +30,8 @@ struct SensorMount {
 
 struct SimulationConfig {
   std::uint64_t seed = 1;
-  double duration_s = 0.0;     ///< 0: the whole path; else stop after this many seconds
-  double gt_rate_hz = 100.0;   ///< ground-truth rate [Hz]
+  double duration_s = 0.0;    ///< 0: the whole path; else stop after this many seconds
+  double gt_rate_hz = 100.0;  ///< ground-truth rate [Hz]
   bool imu = true, lidar = true, camera = true, mag = true, flow = true;
   ImuSimulatorConfig imu_config;
   LidarSimConfig lidar_config;

@@ -19,10 +19,10 @@ namespace lpvimo {
 struct Scene {
   char id = 'a';
   std::string description;
-  World world;                           ///< finalized
-  std::vector<Eigen::Vector2d> waypoints;///< path in the x/y plane [m]
+  World world;                             ///< finalized
+  std::vector<Eigen::Vector2d> waypoints;  ///< path in the x/y plane [m]
   RigConfig rig;
-  double paper_length_m = 0.0;           ///< the paper's path length for this scene [m]
+  double paper_length_m = 0.0;  ///< the paper's path length for this scene [m]
 };
 
 /// Builds scene 'a'..'e'; ConfigError for any other id.

@@ -15,14 +15,14 @@ namespace lpvimo {
 /// Optical and magnetic properties of a surface.
 struct Material {
   std::string name;
-  double albedo = 0.5;             ///< mean diffuse reflectance (0..1)
-  double texture_contrast = 0.0;   ///< relative albedo variation of the texture (0 = uniform)
-  double texture_scale_m = 0.5;    ///< feature size of the texture [m]
-  double refractive_index = 1.5;   ///< for the Fresnel polarization models
-  double specular = 0.0;           ///< share of specular reflection in the radiance (0..1)
-  double normal_roughness = 0.0;   ///< std of the micro-normal tilt [rad] (polarization texture)
-  double lidar_reflectivity = 0.5; ///< LiDAR intensity scale (0..1)
-  bool low_texture = false;        ///< counted as a "low-texture region" in the statistics
+  double albedo = 0.5;              ///< mean diffuse reflectance (0..1)
+  double texture_contrast = 0.0;    ///< relative albedo variation of the texture (0 = uniform)
+  double texture_scale_m = 0.5;     ///< feature size of the texture [m]
+  double refractive_index = 1.5;    ///< for the Fresnel polarization models
+  double specular = 0.0;            ///< share of specular reflection in the radiance (0..1)
+  double normal_roughness = 0.0;    ///< std of the micro-normal tilt [rad] (polarization texture)
+  double lidar_reflectivity = 0.5;  ///< LiDAR intensity scale (0..1)
+  bool low_texture = false;         ///< counted as a "low-texture region" in the statistics
 };
 
 /// A box, a vertical cylinder, or (kind kNone) the ground plane.
@@ -31,10 +31,10 @@ struct Primitive {
   Kind kind = Kind::kBox;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();       ///< [m] (at t = 0 if moving)
   Eigen::Vector3d half_extent = Eigen::Vector3d::Ones();  ///< box half sizes in its own axes [m]
-  double yaw_rad = 0.0;     ///< box rotation about z [rad]
-  double pitch_rad = 0.0;   ///< box rotation about its own y after yaw (ramps) [rad]
-  double radius_m = 0.5;    ///< cylinder radius [m]; half height is half_extent.z()
-  int material = 0;         ///< index into World::materials
+  double yaw_rad = 0.0;                                   ///< box rotation about z [rad]
+  double pitch_rad = 0.0;  ///< box rotation about its own y after yaw (ramps) [rad]
+  double radius_m = 0.5;   ///< cylinder radius [m]; half height is half_extent.z()
+  int material = 0;        ///< index into World::materials
   /// Moving primitives: center(t) = center + walk_dir·amplitude·sin(2π t/period + phase).
   bool moving = false;
   Eigen::Vector3d walk_dir = Eigen::Vector3d::UnitX();
@@ -55,11 +55,11 @@ struct MagneticDisturbance {
 
 /// The first surface a ray meets.
 struct RayHit {
-  double t = 0.0;                                    ///< distance along the unit ray [m]
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< hit point in w [m]
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< unit surface normal facing the ray
-  int material = 0;                                  ///< index into World::materials
-  int primitive = -1;                                ///< index into World::primitives; −1 ground
+  double t = 0.0;                                     ///< distance along the unit ray [m]
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< hit point in w [m]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit surface normal facing the ray
+  int material = 0;                                   ///< index into World::materials
+  int primitive = -1;                                 ///< index into World::primitives; −1 ground
 };
 
 class World {
