@@ -1,3 +1,6 @@
 add_executable(lpvimo_sim main.cpp scene_pictures.cpp scene_statistics.cpp)
 target_link_libraries(lpvimo_sim PRIVATE lpvimo::lpvimo CLI11::CLI11 ${OpenCV_LIBS})
 lpvimo_target_warnings(lpvimo_sim)
+add_executable(lpvimo_sim_plot plot_degeneracy.cpp)
+target_link_libraries(lpvimo_sim_plot PRIVATE lpvimo::lpvimo CLI11::CLI11 ${OpenCV_LIBS})
+lpvimo_target_warnings(lpvimo_sim_plot)
