@@ -30,16 +30,17 @@ int main(int argc, char** argv) {
     cv::rectangle(img, {L, T}, {W - R, H - B}, cv::Scalar(0, 0, 0), 1);
     cv::line(img, px(t0, threshold), px(t1, threshold), cv::Scalar(0, 0, 220), 1);
     for (double v : {0.0, 0.1, 0.2, 0.3}) {
-      cv::putText(img, cv::format("%.1f", v), px(t0, v) + cv::Point(-40, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                  cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, cv::format("%.1f", v), px(t0, v) + cv::Point(-40, 4),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
     for (int k = 0; k <= 4; ++k) {
       const double ts = t0 + k * (t1 - t0) / 4;
-      cv::putText(img, cv::format("%.0f s", ts - t0), px(ts, 0) + cv::Point(-12, 18), cv::FONT_HERSHEY_SIMPLEX,
-                  0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, cv::format("%.0f s", ts - t0), px(ts, 0) + cv::Point(-12, 18),
+                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
     std::vector<cv::Point> line;
-    for (std::size_t r = 0; r < t.rows(); ++r) line.push_back(px(lpvimo::ns_to_s(t.stamp(r)), t.number(r, 4)));
+    for (std::size_t r = 0; r < t.rows(); ++r)
+      line.push_back(px(lpvimo::ns_to_s(t.stamp(r)), t.number(r, 4)));
     cv::polylines(img, line, false, cv::Scalar(160, 80, 0), 1, cv::LINE_AA);
     cv::putText(img, "lambda_min of sum(n n^T)/N per scan (red: threshold)", {L + 5, T + 14},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);

@@ -16,6 +16,19 @@ std::mt19937_64 sensor_rng(std::uint64_t seed, std::uint64_t k) {
   return std::mt19937_64(seq);
 }
 
+// A trajectory cut at t_end (the IMU is simulated only as far as the run goes).
+class TruncatedTrajectory : public Trajectory {
+ public:
+  TruncatedTrajectory(const Trajectory& full, TimeNs t_end_ns) : full_(full), t_end_ns_(t_end_ns) {}
+  TimeNs t_begin_ns() const override { return full_.t_begin_ns(); }
+  TimeNs t_end_ns() const override { return t_end_ns_; }
+  Kinematics at(TimeNs t_ns) const override { return full_.at(t_ns); }
+
+ private:
+  const Trajectory& full_;
+  TimeNs t_end_ns_;
+};
+
 // The first event of a periodic stream at or after t0, and the following ones.
 struct Stream {
   double period_s;
@@ -136,7 +149,7 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
   // The IMU over the whole run first (with its true biases for the ground truth).
   ImuSimulatorConfig imu_cfg = c.imu_config;
   imu_cfg.seed = sensor_rng(c.seed, 1)();
-  const SimulatedImu imu = ImuSimulator(imu_cfg).simulate(traj);
+  const SimulatedImu imu = ImuSimulator(imu_cfg).simulate(TruncatedTrajectory(traj, t1));
   std::mt19937_64 rng_lidar = sensor_rng(c.seed, 2), rng_cam = sensor_rng(c.seed, 3),
                   rng_mag = sensor_rng(c.seed, 4), rng_flow = sensor_rng(c.seed, 5);
   const LidarSimulator lidar(c.lidar_config);

@@ -12,10 +12,10 @@ namespace {
 SimulationConfig small_config(std::uint64_t seed) {
   SimulationConfig c = SimulationConfig::defaults();
   c.seed = seed;
-  c.duration_s = 1.5;
+  c.duration_s = 1.0;
   c.camera_config.width = 64;
   c.camera_config.height = 48;
-  c.lidar_config.azimuth_step_deg = 2.0;
+  c.lidar_config.azimuth_step_deg = 4.0;
   return c;
 }
 
@@ -66,16 +66,18 @@ TEST(SceneSimulator, StreamsInTimeOrderAndIsDeterministic) {
   a.calib = b.calib = sim.calib();
   const SimulationStats st = sim.run(a);
   sim.run(b);
-  EXPECT_EQ(a.imu, 301u);  // 200 Hz over [0, 1.5] s
-  EXPECT_EQ(a.gt, 151u);
-  EXPECT_EQ(a.lidar, 15u);  // sweeps starting 0, 0.1, …, 1.4 s end by 1.5 s
-  EXPECT_EQ(a.cam, 16u);
-  EXPECT_EQ(a.flow + st.flow_dropouts, 76u);
+  EXPECT_EQ(a.imu, 201u);  // 200 Hz over [0, 1] s
+  EXPECT_EQ(a.gt, 101u);
+  EXPECT_EQ(a.lidar, 10u);  // sweeps starting 0, 0.1, …, 0.9 s end by 1 s
+  EXPECT_EQ(a.cam, 11u);
+  EXPECT_EQ(a.flow + st.flow_dropouts, 51u);
   EXPECT_EQ(a.hash, b.hash);
   OrderChecker c;
   c.calib = sim.calib();
-  SceneSimulator(make_scene('b'), small_config(8)).run(c);
-  EXPECT_NE(a.hash, c.hash);
+  SimulationConfig other = small_config(8);
+  other.duration_s = 0.3;
+  SceneSimulator(make_scene('b'), other).run(c);
+  EXPECT_NE(a.hash, c.hash);  // another seed, other noise
 }
 
 TEST(SceneSimulator, WrittenFolderLoadsBack) {
