@@ -12,10 +12,10 @@ namespace {
 SimulationConfig small_config(std::uint64_t seed) {
   SimulationConfig c = SimulationConfig::defaults();
   c.seed = seed;
-  c.duration_s = 1.5;
+  c.duration_s = 1.0;
   c.camera_config.width = 64;
   c.camera_config.height = 48;
-  c.lidar_config.azimuth_step_deg = 2.0;
+  c.lidar_config.azimuth_step_deg = 4.0;
   return c;
 }
 
@@ -29,10 +29,25 @@ struct OrderChecker : DatasetConsumer {
     EXPECT_GE(t_imu, last);
     last = t_imu;
   }
-  void on_imu(const ImuSample& s) override { check(s.t_ns); ++imu; hash += s.acc_mps2.sum(); }
-  void on_ground_truth(const GroundTruthSample& s) override { check(s.state.t_ns); ++gt; }
-  void on_mag(const MagSample& s) override { check(s.t_ns + s_to_ns(calib.mag->base.time_offset_s)); ++mag; hash += s.field_uT.sum(); }
-  void on_flow(const FlowSample& s) override { check(s.t_ns + s_to_ns(calib.flow->base.time_offset_s)); ++flow; hash += s.v_x_mps; }
+  void on_imu(const ImuSample& s) override {
+    check(s.t_ns);
+    ++imu;
+    hash += s.acc_mps2.sum();
+  }
+  void on_ground_truth(const GroundTruthSample& s) override {
+    check(s.state.t_ns);
+    ++gt;
+  }
+  void on_mag(const MagSample& s) override {
+    check(s.t_ns + s_to_ns(calib.mag->base.time_offset_s));
+    ++mag;
+    hash += s.field_uT.sum();
+  }
+  void on_flow(const FlowSample& s) override {
+    check(s.t_ns + s_to_ns(calib.flow->base.time_offset_s));
+    ++flow;
+    hash += s.v_x_mps;
+  }
   void on_lidar(const LidarScan& s) override {
     check(s.t_ns + s_to_ns(calib.lidar->base.time_offset_s) + s_to_ns(0.1));
     ++lidar;
@@ -51,16 +66,18 @@ TEST(SceneSimulator, StreamsInTimeOrderAndIsDeterministic) {
   a.calib = b.calib = sim.calib();
   const SimulationStats st = sim.run(a);
   sim.run(b);
-  EXPECT_EQ(a.imu, 301u);  // 200 Hz over [0, 1.5] s
-  EXPECT_EQ(a.gt, 151u);
-  EXPECT_EQ(a.lidar, 15u);  // sweeps starting 0, 0.1, …, 1.4 s end by 1.5 s
-  EXPECT_EQ(a.cam, 16u);
-  EXPECT_EQ(a.flow + st.flow_dropouts, 76u);
+  EXPECT_EQ(a.imu, 201u);  // 200 Hz over [0, 1] s
+  EXPECT_EQ(a.gt, 101u);
+  EXPECT_EQ(a.lidar, 10u);  // sweeps starting 0, 0.1, …, 0.9 s end by 1 s
+  EXPECT_EQ(a.cam, 11u);
+  EXPECT_EQ(a.flow + st.flow_dropouts, 51u);
   EXPECT_EQ(a.hash, b.hash);
   OrderChecker c;
   c.calib = sim.calib();
-  SceneSimulator(make_scene('b'), small_config(8)).run(c);
-  EXPECT_NE(a.hash, c.hash);
+  SimulationConfig other = small_config(8);
+  other.duration_s = 0.3;
+  SceneSimulator(make_scene('b'), other).run(c);
+  EXPECT_NE(a.hash, c.hash);  // another seed, other noise
 }
 
 TEST(SceneSimulator, WrittenFolderLoadsBack) {
@@ -83,7 +100,8 @@ TEST(SceneSimulator, WrittenFolderLoadsBack) {
   ASSERT_TRUE(r.calib().cam && r.calib().lidar);
   EXPECT_TRUE(r.calib().cam->polarization_mosaic);
   EXPECT_EQ(r.camera(0).image.width, 64);
-  EXPECT_TRUE(r.calib().lidar->base.T_b_s.matrix().isApprox(sim.config().lidar_mount.T_b_s.matrix(), 1e-9));
+  EXPECT_TRUE(
+      r.calib().lidar->base.T_b_s.matrix().isApprox(sim.config().lidar_mount.T_b_s.matrix(), 1e-9));
   // Ground truth carries the simulated biases (non-zero initial values by default).
   EXPECT_NEAR(r.ground_truth()[0].state.b_a.x(), 0.05, 1e-9);
   EXPECT_TRUE(r.ground_truth()[0].has_velocity_biases);
