@@ -28,10 +28,12 @@ include(LpvimoHelpers)
 # Public dependencies: the public headers use Eigen and ceres::Manifold.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
-# Private dependencies: used only inside src/ and examples/.
+# Private dependencies: used only inside src/, tests and examples.
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search filters)
+# PCL: headers only, for the optional adapter include/lpvimo/adapters/pcl_lidar.hpp and its test
+# (the library itself does not link PCL; see docs/lidar.md).
+find_package(PCL 1.10 REQUIRED COMPONENTS common)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d video calib3d)
 
 add_library(lpvimo)
