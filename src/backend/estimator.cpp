@@ -315,20 +315,30 @@ class Estimator::Impl {
     }
     const StaticInitResult init = static_initialize(window, cfg_.static_init);
     health_.init_report = init.report;
-    if (!init.is_static) {
+    NavState s0;
+    if (init.is_static) {
+      s0 = init.initial_state(t_ns);
+    } else if (cfg_.allow_moving_start &&
+               std::abs(init.acc_mean_mps2.norm() - cfg_.imu.gravity_mps2) <
+                   cfg_.static_init.max_gravity_error_mps2) {
+      // A gently moving start (a hovering drone): tilt from the mean specific force, gyro bias
+      // zero (its prior then carries the whole uncertainty), velocity zero within its prior.
+      s0.t_ns = t_ns;
+      s0.q_w_b = init.q_w_b;
+      health_.last_event = "initialized from a moving start (tilt from the mean specific force)";
+    } else {
       // Not a static start: keep waiting for a still moment (reported in health).
       health_.estimator = SubsystemStatus::kFailed;
       health_.last_event = "non-static start: static initialisation refused";
       return false;
     }
-    const NavState s0 = init.initial_state(t_ns);
     WindowState& w = window_.push(s0);
     add_state_priors(w, s0, 1.0);
     last_good_ = s0;
     initialized_ = true;
     health_.initialized = true;
     health_.estimator = SubsystemStatus::kOk;
-    health_.last_event = "initialized from a static window";
+    if (init.is_static) health_.last_event = "initialized from a static window";
     return true;
   }
 

@@ -79,6 +79,7 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   root.get("imu_noise_scale", c.imu_noise_scale);
   require_positive(root, "imu_noise_scale", c.imu_noise_scale);
   root.get("static_window_s", c.static_window_s);
+  root.get("allow_moving_start", c.allow_moving_start);
   if (root.has("initial_prior")) {
     c.initial_prior = InitialPriorConfig::load(root.section("initial_prior"));
   }

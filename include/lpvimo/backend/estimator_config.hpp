@@ -65,6 +65,9 @@ struct EstimatorConfig {
   double imu_noise_scale = 1.0;
   StaticInitParams static_init;
   double static_window_s = 1.0;  ///< IMU history used for static initialisation [s]
+  /// Initialise also from a start that is not static (tilt from the mean specific force, zero
+  /// gyro bias) instead of waiting for a still moment; for platforms that never stand still.
+  bool allow_moving_start = false;
   InitialPriorConfig initial_prior;
   DivergenceConfig divergence;
   WindowConfig window;
