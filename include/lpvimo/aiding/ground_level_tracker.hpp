@@ -1,0 +1,61 @@
+// Detects a change of ground level under a range sensor (step, kerb, ramp end) and re-anchors
+// the ground height instead of letting the height factor pull the state (docs/factors.md §7.2).
+// Input: the innovation e = (beam end z) − ground_z of each reading at the current state
+// (range_height_innovation). The state's own height drifts slowly, so e follows a smooth mean m
+// (exponential average of fused readings). A reading with |e − m| > jump_threshold_m is held
+// (not fused) as a candidate; persist_count consecutive candidates that agree within
+// consistency_m mean the ground moved: ground_z += median(candidates) − m. Candidates that do not
+// persist were outliers and are discarded. Every reading is counted.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace lpvimo {
+
+class ConfigReader;
+
+struct GroundLevelConfig {
+  double jump_threshold_m = 0.08;  ///< |e − m| above which a reading is a step candidate [m]
+  double consistency_m = 0.04;     ///< candidates must agree with the first within this [m]
+  int persist_count = 4;           ///< consecutive agreeing candidates to re-anchor
+  double mean_alpha = 0.2;         ///< weight of a new fused reading in the mean m (0, 1]
+  /// Reads the keys above (optional); ConfigError for values out of range.
+  static GroundLevelConfig load(const ConfigReader& section);
+};
+
+struct GroundLevelCounts {
+  std::size_t fused = 0;      ///< readings to fuse (including those that triggered a re-anchor)
+  std::size_t held = 0;       ///< readings held as candidates
+  std::size_t discarded = 0;  ///< held readings that did not persist (outliers)
+  std::size_t reanchors = 0;  ///< ground-level changes detected
+};
+
+class GroundLevelTracker {
+ public:
+  enum class Decision {
+    kFuse,        ///< fuse the reading against ground_z()
+    kHold,        ///< do not fuse (a possible step; decided by the next readings)
+    kReanchored,  ///< ground_z() just moved; fuse this reading against the new value
+  };
+
+  explicit GroundLevelTracker(const GroundLevelConfig& config, double ground_z = 0.0);
+
+  /// Feeds the innovation e [m] of one reading computed with the current ground_z().
+  Decision update(double innovation_m);
+
+  /// World z of the ground under the sensor [m].
+  double ground_z() const { return ground_z_; }
+  /// Last change of ground level applied [m] (0 before the first).
+  double last_step_m() const { return last_step_m_; }
+  const GroundLevelCounts& counts() const { return counts_; }
+
+ private:
+  GroundLevelConfig config_;
+  double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
+  bool has_mean_ = false;
+  std::vector<double> candidates_;
+  GroundLevelCounts counts_;
+};
+
+}  // namespace lpvimo

@@ -1,0 +1,113 @@
+#include "lpvimo/aiding/range_height.hpp"
+
+#include <ceres/cost_function.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cost_check.hpp"
+#include "lpvimo/aiding/ground_level_tracker.hpp"
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/pose_manifold.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/sim/world.hpp"
+
+namespace lpvimo {
+namespace {
+
+const SE3 kTbr(rotation_from_rpy(0.05, 0.02, 0.0), Eigen::Vector3d(0.03, 0.01, -0.04));
+
+void to_block(const SE3& T, double* x) {
+  const Eigen::Quaterniond& q = T.quaternion();
+  const Eigen::Vector3d& p = T.translation();
+  const double tmp[7] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
+  std::copy(tmp, tmp + 7, x);
+}
+
+TEST(RangeHeight, InnovationVanishesForATrueTiltedReading) {
+  World world;
+  world.finalize();
+  const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0, 0, -2));  // normalised
+  EXPECT_NEAR(beam.u_b.norm(), 1.0, 1e-12);
+  const SE3 T_w_b(rotation_from_rpy(0.3, -0.2, 1.1), Eigen::Vector3d(1, 2, 0.9));
+  const Eigen::Vector3d origin = T_w_b * beam.p_b_r, dir = T_w_b.rotation() * beam.u_b;
+  RayHit hit;
+  ASSERT_TRUE(world.cast(origin, dir, 10.0, 0.0, hit));
+  EXPECT_NEAR(range_height_innovation(beam, T_w_b.translation(), T_w_b.rotation(), hit.t, 0.0),
+              0.0, 1e-9);
+  // The state 5 cm too high shows as +5 cm.
+  EXPECT_NEAR(range_height_innovation(beam, T_w_b.translation() + Eigen::Vector3d(0, 0, 0.05),
+                                      T_w_b.rotation(), hit.t, 0.0),
+              0.05, 1e-9);
+  EXPECT_NEAR(beam_cos_to_down(beam, T_w_b.rotation()), -dir.z(), 1e-12);
+}
+
+TEST(RangeHeight, FactorJacobianMatchesNumericDifferentiation) {
+  const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0.1, 0, -1));
+  const PoseManifold pm;
+  const auto cost = make_range_height_factor(beam, 1.3, 0.2, 0.02);
+  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.5, 0.4, -2)}) {
+    double x[7];
+    to_block(SE3(rotation_from_rpy(rpy.x(), rpy.y(), rpy.z()), Eigen::Vector3d(1, 2, 1.4)), x);
+    test::expect_jacobians_match(*cost, {x}, {&pm}, 1e-6);
+  }
+  EXPECT_THROW(make_range_height_factor(beam, 1.0, 0.0, 0.0), InputError);
+  EXPECT_THROW(RangeBeam::from(kTbr, Eigen::Vector3d::Zero()), InputError);
+}
+
+// Flying at a constant 1 m over a 15 cm kerb (x ∈ [5, 8] m) while the state's height drifts by
+// 1 cm/s: the tracker re-anchors twice (up, then down), keeps the ground height within a couple
+// of centimetres of the truth, and discards a single spurious reading instead of re-anchoring.
+TEST(GroundLevelTracker, ReanchorsOnAKerbAndIgnoresASpike) {
+  World world;
+  Primitive kerb;
+  kerb.center = Eigen::Vector3d(6.5, 0, 0.075);
+  kerb.half_extent = Eigen::Vector3d(1.5, 5, 0.075);
+  world.primitives.push_back(kerb);
+  world.finalize(1.0);
+  const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0, 0, -1));
+  GroundLevelTracker tracker(GroundLevelConfig{}, 0.0);
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const double rate_hz = 25.0, speed_mps = 1.0;
+  int reanchored = 0, held_over_kerb_edges = 0;
+  double max_ground_error = 0.0;
+  for (int i = 0; i < 12 * 25; ++i) {
+    const double t = i / rate_hz;
+    const SE3 T_true(rotation_from_rpy(0.03 * std::sin(t), 0.02, 0.0),
+                     Eigen::Vector3d(speed_mps * t, 0, 1.0));
+    RayHit hit;
+    ASSERT_TRUE(world.cast(T_true * beam.p_b_r, T_true.rotation() * beam.u_b, 5.0, t, hit));
+    double range = hit.t + noise(rng);
+    if (i == 100) range -= 0.3;  // one spurious reading (an insect, a hand)
+    const Eigen::Vector3d p_est = T_true.translation() + Eigen::Vector3d(0, 0, 0.01 * t);
+    const double e =
+        range_height_innovation(beam, p_est, T_true.rotation(), range, tracker.ground_z());
+    const auto decision = tracker.update(e);
+    if (decision == GroundLevelTracker::Decision::kReanchored) ++reanchored;
+    const double x = T_true.translation().x();
+    const double true_ground = (x > 5.0 && x < 8.0) ? 0.15 : 0.0;
+    if (decision == GroundLevelTracker::Decision::kHold && (std::abs(x - 5) < 0.3 || std::abs(x - 8) < 0.3)) {
+      ++held_over_kerb_edges;
+    }
+    // Away from the edges (where a decision is pending) the anchored ground follows the kerb,
+    // up to the state's drift which the tracker rightly leaves to the height factor.
+    if (std::abs(x - 5.0) > 0.3 && std::abs(x - 8.0) > 0.3) {
+      max_ground_error =
+          std::max(max_ground_error, std::abs(tracker.ground_z() - true_ground));
+    }
+  }
+  const GroundLevelCounts& c = tracker.counts();
+  EXPECT_EQ(reanchored, 2);
+  EXPECT_EQ(c.reanchors, 2u);
+  EXPECT_LT(max_ground_error, 0.04);
+  EXPECT_GE(c.discarded, 1u);  // the spike
+  EXPECT_EQ(held_over_kerb_edges, 6);  // persist_count − 1 per edge
+  EXPECT_EQ(c.fused + c.held, 300u);
+  std::printf("ground tracker: fused %zu held %zu discarded %zu reanchors %zu, last step %.3f m, "
+              "max ground error %.3f m\n",
+              c.fused, c.held, c.discarded, c.reanchors, tracker.last_step_m(), max_ground_error);
+}
+
+}  // namespace
+}  // namespace lpvimo
