@@ -42,7 +42,10 @@ EllipsoidFit fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_uT, double fi
   EllipsoidFit fit;
   fit.samples = n;
   fit.condition = lmin > 0.0 ? lmax / lmin : INFINITY;
-  if (!(lmin > 1e-12 * lmax)) {
+  // A well-spread rotation sequence gives a condition of ~10–100 after the normalisation; a
+  // level yaw sweep (one circle) gives ~10⁹. 10⁶ separates them with a wide margin.
+  constexpr double kMaxCondition = 1e6;
+  if (!(lmin > 0.0) || fit.condition > kMaxCondition) {
     throw InputError("fit_ellipsoid: degenerate rotation sequence (condition " +
                      std::to_string(fit.condition) + "): rotate about all three axes");
   }

@@ -128,7 +128,9 @@ FlightStats flow_model_stats(const std::string& root) {
   return s;
 }
 
-void check_flight(const std::string& root, const char* name) {
+// `calib_rms` is the flight's own check (calib.yaml residual_rms_vs_mocap_model_rad_s), computed
+// by the data conversion independently of this code.
+void check_flight(const std::string& root, const char* name, const Eigen::Vector2d& calib_rms) {
   const FlightStats s = flow_model_stats(root);
   std::printf("%s: n %zu, rms x/y %.3f/%.3f rad/s (no gyro %.3f/%.3f, fitted scale %.3f/%.3f), "
               "flow scale %.3f; translational scale by speed <0.3/0.3-0.6/>0.6 m/s: %.3f (%zu) "
@@ -137,9 +139,10 @@ void check_flight(const std::string& root, const char* name) {
               s.rms_fitted.x(), s.rms_fitted.y(), s.scale, s.trans_scale[0], s.bin_n[0],
               s.trans_scale[1], s.bin_n[1], s.trans_scale[2], s.bin_n[2]);
   EXPECT_GT(s.n, 2500u);
-  // The calibration's own check gives 0.43/0.42 rad/s on traj17 (quantisation 0.2 rad/s plus
-  // the dropped frames).
-  EXPECT_LT(s.rms.maxCoeff(), 0.5);
+  // Same model, same data: the residual agrees with the conversion's check (quantisation
+  // 0.2 rad/s plus the dropped frames dominate it).
+  EXPECT_NEAR(s.rms.x(), calib_rms.x(), 0.01);
+  EXPECT_NEAR(s.rms.y(), calib_rms.y(), 0.01);
   // The rotation compensation (gyro) must help, and the scale is near but below 1.
   EXPECT_LT(s.rms.norm(), s.rms_no_gyro.norm());
   EXPECT_GT(s.scale, 0.8);
@@ -149,12 +152,12 @@ void check_flight(const std::string& root, const char* name) {
 
 TEST(CrazyflieFlow, ModelAgainstMocapTraj17) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj17");
-  check_flight(root, "traj17");
+  check_flight(root, "traj17", Eigen::Vector2d(0.4315, 0.4166));
 }
 
 TEST(CrazyflieFlow, ModelAgainstMocapTraj18) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj18");
-  check_flight(root, "traj18");
+  check_flight(root, "traj18", Eigen::Vector2d(0.4995, 0.468));
 }
 
 }  // namespace

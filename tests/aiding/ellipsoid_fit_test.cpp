@@ -67,7 +67,13 @@ TEST(EllipsoidFit, RejectsDegenerateSequences) {
     const SE3 T(rotation_from_rpy(0, 0, 0.0628 * i), Eigen::Vector3d::Zero());
     circle.push_back(simulate_magnetometer(sim, world, T, 0, rng).field_uT);
   }
-  EXPECT_THROW(fit_ellipsoid(circle, sim.field_uT), InputError);
+  try {
+    const EllipsoidFit f = fit_ellipsoid(circle, sim.field_uT);
+    ADD_FAILURE() << "no InputError; cond " << f.condition << " rms " << f.norm_rms_uT
+                  << " h " << f.hard_iron_uT.transpose();
+  } catch (const InputError& e) {
+    std::printf("degenerate: %s\n", e.what());
+  }
 }
 
 }  // namespace

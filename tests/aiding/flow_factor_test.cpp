@@ -104,8 +104,11 @@ TEST(FlowFactor, AngularJacobiansMatchForMeasuredAndStateDistance) {
   const PoseManifold pm;
   for (FlowViewAxis view : {FlowViewAxis::kPlusZ, FlowViewAxis::kMinusZ}) {
     // kMinusZ with a body-aligned sensor (the Crazyflie): f = b looks along −z_b.
-    const SE3 T_b_f = view == FlowViewAxis::kPlusZ ? s.T_b_f : SE3(Eigen::Matrix3d::Identity(),
-                                                                   Eigen::Vector3d(0.0, 0.0, -0.03));
+    // (slightly rotated: with R_b_u = I some Jacobian entries are exactly zero, which the
+    // gradient checker's relative error cannot compare with numeric noise).
+    const SE3 T_b_f = view == FlowViewAxis::kPlusZ
+                          ? s.T_b_f
+                          : SE3(rotation_from_rpy(0.02, -0.03, 0.05), Eigen::Vector3d(0, 0, -0.03));
     const FlowMount mount = FlowMount::from(T_b_f, view);
     for (bool from_state : {false, true}) {
       for (bool with_scale : {false, true}) {

@@ -138,7 +138,7 @@ TEST(MagnetometerGate, HeadingGateFollowsTheEstimatedHeading) {
   const Eigen::Vector3d B_b = model.calibrated_b(
       simulate_magnetometer(sim, world, SE3(R_true, {0, 0, 0}) * kTbm, 0, rng).field_uT);
   MagnetometerGate gate(model, MagnetometerGateConfig{});
-  const auto yawed = [&](double deg) {
+  const auto yawed = [&](double deg) -> Eigen::Matrix3d {
     return so3_exp(Eigen::Vector3d(0, 0, deg * kDeg)) * R_true;
   };
   EXPECT_TRUE(gate.evaluate(B_b, yawed(9.0)).accepted());

@@ -26,6 +26,7 @@ void to_block(const SE3& T, double* x) {
 
 TEST(RangeHeight, InnovationVanishesForATrueTiltedReading) {
   World world;
+  world.materials.emplace_back();
   world.finalize();
   const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0, 0, -2));  // normalised
   EXPECT_NEAR(beam.u_b.norm(), 1.0, 1e-12);
@@ -46,7 +47,7 @@ TEST(RangeHeight, FactorJacobianMatchesNumericDifferentiation) {
   const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0.1, 0, -1));
   const PoseManifold pm;
   const auto cost = make_range_height_factor(beam, 1.3, 0.2, 0.02);
-  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.5, 0.4, -2)}) {
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.5, 0.4, -2)}) {
     double x[7];
     to_block(SE3(rotation_from_rpy(rpy.x(), rpy.y(), rpy.z()), Eigen::Vector3d(1, 2, 1.4)), x);
     test::expect_jacobians_match(*cost, {x}, {&pm}, 1e-6);
@@ -60,6 +61,7 @@ TEST(RangeHeight, FactorJacobianMatchesNumericDifferentiation) {
 // of centimetres of the truth, and discards a single spurious reading instead of re-anchoring.
 TEST(GroundLevelTracker, ReanchorsOnAKerbAndIgnoresASpike) {
   World world;
+  world.materials.emplace_back();
   Primitive kerb;
   kerb.center = Eigen::Vector3d(6.5, 0, 0.075);
   kerb.half_extent = Eigen::Vector3d(1.5, 5, 0.075);

@@ -23,7 +23,8 @@ struct EllipsoidFit {
 
 /// Fits h and S to raw readings [µT]. `field_uT` > 0 fixes the scale (|B| = F); 0 keeps
 /// det(S) = 1 and reports F. Throws InputError for fewer than 9 readings, a non-ellipsoid quadric
-/// (readings too coplanar: rotate about more axes) or a degenerate sequence.
+/// (readings too coplanar: rotate about more axes) or a degenerate sequence (condition of the
+/// normalised normal equations above 10⁶).
 EllipsoidFit fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_uT, double field_uT = 0.0);
 
 }  // namespace lpvimo
