@@ -19,9 +19,9 @@ RobustLossConfig RobustLossConfig::load(const ConfigReader& s) {
   return c;
 }
 
-ceres::LossFunction* make_robust_loss(const RobustLossConfig& c) {
-  if (c.kind == "huber") return new ceres::HuberLoss(c.scale_sigma);
-  if (c.kind == "cauchy") return new ceres::CauchyLoss(c.scale_sigma);
+std::shared_ptr<ceres::LossFunction> make_robust_loss(const RobustLossConfig& c) {
+  if (c.kind == "huber") return std::make_shared<ceres::HuberLoss>(c.scale_sigma);
+  if (c.kind == "cauchy") return std::make_shared<ceres::CauchyLoss>(c.scale_sigma);
   if (c.kind == "none") return nullptr;
   throw ConfigError("robust loss: unknown kind '" + c.kind + "'");
 }

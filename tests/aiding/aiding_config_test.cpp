@@ -3,6 +3,7 @@
 #include <ceres/loss_function.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "lpvimo/core/error.hpp"
@@ -37,8 +38,14 @@ range:
   EXPECT_EQ(flow.gate.min_quality, 40);
   EXPECT_DOUBLE_EQ(range.offset_m, -0.037);
   EXPECT_EQ(range.ground.persist_count, 6);
-  std::unique_ptr<ceres::LossFunction> loss(make_robust_loss(mag.loss));
-  EXPECT_NE(loss, nullptr);
+  const auto loss = make_robust_loss(mag.loss);
+  ASSERT_NE(loss, nullptr);
+  double rho[3];
+  loss->Evaluate(100.0, rho);  // Cauchy at s = 2: ρ(100) = 4·log(1 + 25)
+  EXPECT_NEAR(rho[0], 4.0 * std::log(26.0), 1e-12);
+  RobustLossConfig none;
+  none.kind = "none";
+  EXPECT_EQ(make_robust_loss(none), nullptr);
 }
 
 TEST(AidingConfig, BadValuesNameTheKey) {

@@ -2,6 +2,7 @@
 // whitened (divided by σ), so the scale is in units of σ.
 #pragma once
 
+#include <memory>
 #include <string>
 
 namespace ceres {
@@ -19,7 +20,8 @@ struct RobustLossConfig {
   static RobustLossConfig load(const ConfigReader& section);
 };
 
-/// A new loss (nullptr for "none"); ownership passes to the ceres::Problem it is added to.
-ceres::LossFunction* make_robust_loss(const RobustLossConfig& config);
+/// A new loss (null for "none"), shared like the smoother's Factor::loss
+/// (backend/factor.hpp); add it to a ceres::Problem that does not take loss ownership.
+std::shared_ptr<ceres::LossFunction> make_robust_loss(const RobustLossConfig& config);
 
 }  // namespace lpvimo
