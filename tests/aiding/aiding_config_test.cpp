@@ -32,7 +32,7 @@ range:
   root.check_no_unknown_keys();
   EXPECT_DOUBLE_EQ(mag.heading_noise_deg, 2.0);
   EXPECT_DOUBLE_EQ(mag.gate.max_heading_deviation_deg, 15.0);
-  EXPECT_DOUBLE_EQ(mag.gate.max_norm_deviation_uT, 4.0);
+  EXPECT_DOUBLE_EQ(mag.gate.max_norm_deviation_uT, 2.0);
   EXPECT_EQ(mag.loss.kind, "cauchy");
   EXPECT_TRUE(flow.estimate_scale);
   EXPECT_EQ(flow.gate.min_quality, 40);

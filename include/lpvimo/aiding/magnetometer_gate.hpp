@@ -18,7 +18,7 @@ namespace lpvimo {
 class ConfigReader;
 
 struct MagnetometerGateConfig {
-  double max_norm_deviation_uT = 4.0;       ///< field-norm gate [µT]
+  double max_norm_deviation_uT = 2.0;       ///< field-norm gate [µT]
   double max_dip_deviation_deg = 4.0;       ///< inclination gate [deg]
   double max_heading_deviation_deg = 10.0;  ///< |measured − estimated heading| gate [deg]
   /// Reads the keys above (all optional); throws ConfigError for values ≤ 0.
