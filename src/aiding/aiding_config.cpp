@@ -1,7 +1,7 @@
 #include "lpvimo/aiding/aiding_config.hpp"
 
-#include "positive_key.hpp"
 #include "lpvimo/io/config_reader.hpp"
+#include "positive_key.hpp"
 
 namespace lpvimo {
 namespace {

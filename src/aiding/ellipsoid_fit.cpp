@@ -58,8 +58,9 @@ EllipsoidFit fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_uT, double fi
   const double k = 1.0 + u0.dot(M * u0);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es_m(M / k);
   if (!(k > 0.0) || !(es_m.eigenvalues().minCoeff() > 0.0)) {
-    throw InputError("fit_ellipsoid: the fitted quadric is not an ellipsoid (readings too "
-                     "coplanar or too noisy)");
+    throw InputError(
+        "fit_ellipsoid: the fitted quadric is not an ellipsoid (readings too "
+        "coplanar or too noisy)");
   }
   // In raw units: (m − h)ᵀ·A_1·(m − h) = 1 with A_1 = (M/k)/scale², h = mean + scale·u0.
   fit.hard_iron_uT = mean + scale * u0;

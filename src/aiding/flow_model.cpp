@@ -31,8 +31,8 @@ FlowMount FlowMount::from(const SE3& T_b_f, FlowViewAxis view) {
   m.R_b_f = T_b_f.rotation();
   m.p_b_f = T_b_f.translation();
   // u = (x_f, −y_f, −z_f) when the sensor looks along +z_f: a rotation by π about x_f.
-  const Eigen::Matrix3d R_f_u =
-      view == FlowViewAxis::kMinusZ ? Eigen::Matrix3d::Identity()
+  const Eigen::Matrix3d R_f_u = view == FlowViewAxis::kMinusZ
+                                    ? Eigen::Matrix3d::Identity()
                                     : Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix();
   m.R_b_u = m.R_b_f * R_f_u;
   return m;
@@ -41,8 +41,7 @@ FlowMount FlowMount::from(const SE3& T_b_f, FlowViewAxis view) {
 FlowPrediction predict_flow_velocity(const FlowMount& mount, const Eigen::Matrix3d& R_w_b,
                                      const Eigen::Vector3d& v_w, const Eigen::Vector3d& omega_meas,
                                      const Eigen::Vector3d& b_g, double scale) {
-  const SensorVelocity s =
-      sensor_velocity(mount.R_b_f, mount.p_b_f, R_w_b, v_w, omega_meas - b_g);
+  const SensorVelocity s = sensor_velocity(mount.R_b_f, mount.p_b_f, R_w_b, v_w, omega_meas - b_g);
   FlowPrediction p;
   p.z = scale * s.v_s.head<2>();
   p.d_pose.rightCols<3>() = scale * s.d_theta.topRows<2>();

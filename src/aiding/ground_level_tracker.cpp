@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "positive_key.hpp"
 #include "lpvimo/io/config_reader.hpp"
+#include "positive_key.hpp"
 
 namespace lpvimo {
 

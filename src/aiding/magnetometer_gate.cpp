@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "positive_key.hpp"
 #include "lpvimo/io/config_reader.hpp"
+#include "positive_key.hpp"
 
 namespace lpvimo {
 

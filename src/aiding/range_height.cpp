@@ -59,9 +59,8 @@ double beam_cos_to_down(const RangeBeam& beam, const Eigen::Matrix3d& R_w_b) {
   return -(R_w_b * beam.u_b).z();
 }
 
-std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& beam,
-                                                              double range_m, double ground_z,
-                                                              double sigma_m) {
+std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& beam, double range_m,
+                                                              double ground_z, double sigma_m) {
   if (!(sigma_m > 0.0)) throw InputError("make_range_height_factor: sigma_m must be > 0");
   if (!std::isfinite(range_m) || !std::isfinite(ground_z)) {
     throw InputError("make_range_height_factor: range or ground height not finite");

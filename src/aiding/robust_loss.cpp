@@ -2,9 +2,9 @@
 
 #include <ceres/loss_function.h>
 
-#include "positive_key.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/config_reader.hpp"
+#include "positive_key.hpp"
 
 namespace lpvimo {
 

@@ -58,8 +58,8 @@ TEST(AidingConfig, BadValuesNameTheKey) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("noise_m"), std::string::npos) << e.what();
   }
-  const auto range_order = ConfigReader::from_string("gate: {min_distance_m: 3, max_distance_m: 2}",
-                                                     "c.yaml");
+  const auto range_order =
+      ConfigReader::from_string("gate: {min_distance_m: 3, max_distance_m: 2}", "c.yaml");
   EXPECT_THROW(FlowAidingConfig::load(range_order), ConfigError);
 }
 

@@ -51,11 +51,11 @@ GtAt gt_at(const std::vector<GroundTruthSample>& gt, TimeNs t) {
 // One flow reading with the "true" state it is predicted from.
 struct Row {
   double t_s = 0.0;
-  Eigen::Vector2d z;          // measured flow [rad/s]
-  Eigen::Quaterniond q_w_b;   // mocap attitude
-  Eigen::Vector3d v_w;        // mocap velocity (central difference over ±50 ms)
-  Eigen::Vector3d omega;      // gyro averaged over the frame
-  double d_m = 0.0;           // ToF range
+  Eigen::Vector2d z;         // measured flow [rad/s]
+  Eigen::Quaterniond q_w_b;  // mocap attitude
+  Eigen::Vector3d v_w;       // mocap velocity (central difference over ±50 ms)
+  Eigen::Vector3d omega;     // gyro averaged over the frame
+  double d_m = 0.0;          // ToF range
 };
 
 struct Flight {
@@ -163,13 +163,13 @@ void check_model(const std::string& root, const char* name, const Eigen::Vector2
   }
   const double k = whole.slope();
   const Rms rms_k = residual_rms(f, [k](const Row&) { return k; });
-  std::printf("%s: n %zu, rms x/y %.4f/%.4f rad/s (0.1 s means %.4f); without gyro %.4f/%.4f "
-              "(%.4f); fitted whole-flow scale %.3f -> %.4f/%.4f (%.4f); translational scale by "
-              "speed <0.3 | 0.3-0.6 | >0.6 m/s: %.3f (%zu) | %.3f (%zu) | %.3f (%zu)\n",
-              name, f.rows.size(), rms.raw.x(), rms.raw.y(), rms.smoothed, rms_no_gyro.raw.x(),
-              rms_no_gyro.raw.y(), rms_no_gyro.smoothed, k, rms_k.raw.x(), rms_k.raw.y(),
-              rms_k.smoothed, bins[0].slope(), bin_n[0], bins[1].slope(), bin_n[1],
-              bins[2].slope(), bin_n[2]);
+  std::printf(
+      "%s: n %zu, rms x/y %.4f/%.4f rad/s (0.1 s means %.4f); without gyro %.4f/%.4f "
+      "(%.4f); fitted whole-flow scale %.3f -> %.4f/%.4f (%.4f); translational scale by "
+      "speed <0.3 | 0.3-0.6 | >0.6 m/s: %.3f (%zu) | %.3f (%zu) | %.3f (%zu)\n",
+      name, f.rows.size(), rms.raw.x(), rms.raw.y(), rms.smoothed, rms_no_gyro.raw.x(),
+      rms_no_gyro.raw.y(), rms_no_gyro.smoothed, k, rms_k.raw.x(), rms_k.raw.y(), rms_k.smoothed,
+      bins[0].slope(), bin_n[0], bins[1].slope(), bin_n[1], bins[2].slope(), bin_n[2]);
   // Same model, same data: the residual agrees with the conversion's check (quantisation
   // 0.2 rad/s plus the dropped frames dominate it).
   EXPECT_NEAR(rms.raw.x(), calib_rms.x(), 0.01);
@@ -206,7 +206,8 @@ std::vector<double> estimate_scale(const Flight& f, double sigma_rw) {
     dist.d_m = r.d_m;
     keep.push_back(make_angular_flow_factor(f.mount, r.z, r.omega, 0.45, dist, true));
     double* scale = &k[static_cast<std::size_t>(r.t_s)];
-    problem.AddResidualBlock(keep.back().get(), new ceres::HuberLoss(1.5), {s.pose, s.v, s.bg, scale});
+    problem.AddResidualBlock(keep.back().get(), new ceres::HuberLoss(1.5),
+                             {s.pose, s.v, s.bg, scale});
     for (double* block : {s.pose, s.v, s.bg}) problem.SetParameterBlockConstant(block);
   }
   for (std::size_t j = 0; j + 1 < k.size(); ++j) {
@@ -231,10 +232,11 @@ void check_scale_state(const std::string& root, const char* name) {
   const Rms with = residual_rms(f, scale_of);
   const Rms without = residual_rms(f, [](const Row&) { return 1.0; });
   const auto [lo, hi] = std::minmax_element(k.begin(), k.end());
-  std::printf("%s scale state (1/s, rw 0.02/sqrt(s)): k in [%.3f, %.3f] over %zu s; rms x/y "
-              "%.4f/%.4f (0.1 s means %.4f) vs k = 1: %.4f/%.4f (%.4f)\n",
-              name, *lo, *hi, k.size(), with.raw.x(), with.raw.y(), with.smoothed,
-              without.raw.x(), without.raw.y(), without.smoothed);
+  std::printf(
+      "%s scale state (1/s, rw 0.02/sqrt(s)): k in [%.3f, %.3f] over %zu s; rms x/y "
+      "%.4f/%.4f (0.1 s means %.4f) vs k = 1: %.4f/%.4f (%.4f)\n",
+      name, *lo, *hi, k.size(), with.raw.x(), with.raw.y(), with.smoothed, without.raw.x(),
+      without.raw.y(), without.smoothed);
   EXPECT_GT(*lo, 0.6);
   EXPECT_LT(*hi, 1.2);
   EXPECT_LT(with.smoothed, without.smoothed);

@@ -38,11 +38,11 @@ TEST(EllipsoidFit, RecoversHardAndSoftIronFromARotationSequence) {
   EXPECT_NEAR(fit.field_uT, sim.field_uT, 1e-12);
   EXPECT_LT(fit.norm_rms_uT, 0.15);  // the noise is 0.1 µT per axis
   EXPECT_GT(fit.norm_rms_uT, 0.03);
-  std::printf("ellipsoid fit: %zu readings, |Δh| %.4f µT, |ΔS| %.5f, rms %.4f µT, max %.4f µT, "
-              "cond %.1f\n",
-              fit.samples, (fit.hard_iron_uT - sim.hard_iron_uT).norm(),
-              (fit.soft_iron - sim.soft_iron).norm(), fit.norm_rms_uT, fit.norm_max_uT,
-              fit.condition);
+  std::printf(
+      "ellipsoid fit: %zu readings, |Δh| %.4f µT, |ΔS| %.5f, rms %.4f µT, max %.4f µT, "
+      "cond %.1f\n",
+      fit.samples, (fit.hard_iron_uT - sim.hard_iron_uT).norm(),
+      (fit.soft_iron - sim.soft_iron).norm(), fit.norm_rms_uT, fit.norm_max_uT, fit.condition);
 }
 
 TEST(EllipsoidFit, UnknownFieldKeepsUnitDeterminant) {
@@ -69,8 +69,8 @@ TEST(EllipsoidFit, RejectsDegenerateSequences) {
   }
   try {
     const EllipsoidFit f = fit_ellipsoid(circle, sim.field_uT);
-    ADD_FAILURE() << "no InputError; cond " << f.condition << " rms " << f.norm_rms_uT
-                  << " h " << f.hard_iron_uT.transpose();
+    ADD_FAILURE() << "no InputError; cond " << f.condition << " rms " << f.norm_rms_uT << " h "
+                  << f.hard_iron_uT.transpose();
   } catch (const InputError& e) {
     std::printf("degenerate: %s\n", e.what());
   }

@@ -116,9 +116,9 @@ TEST(FlowFactor, AngularJacobiansMatchForMeasuredAndStateDistance) {
         dist.from_state = from_state;
         dist.d_m = 1.3;
         dist.ground_z = 0.1;
-        const auto cost = make_angular_flow_factor(mount, Eigen::Vector2d(0.4, -0.9),
-                                                   Eigen::Vector3d(0.3, -0.2, 0.5), 0.3, dist,
-                                                   with_scale);
+        const auto cost =
+            make_angular_flow_factor(mount, Eigen::Vector2d(0.4, -0.9),
+                                     Eigen::Vector3d(0.3, -0.2, 0.5), 0.3, dist, with_scale);
         Blocks b(s.k, Eigen::Vector3d(0.01, 0.02, -0.03), 1.05);
         std::vector<const ceres::Manifold*> m{&pm, nullptr, nullptr};
         if (with_scale) m.push_back(nullptr);
@@ -153,10 +153,10 @@ TEST(FlowFactor, ScaleRandomWalkAndPrior) {
   const auto prior = make_flow_scale_prior_factor(1.0, 0.2);
   test::expect_jacobians_match(*prior, {ki}, {nullptr}, 1e-9);
   EXPECT_THROW(make_flow_scale_random_walk_factor(0.0, 1.0), InputError);
-  EXPECT_THROW(make_angular_flow_factor(FlowMount{}, Eigen::Vector2d::Zero(),
-                                        Eigen::Vector3d::Zero(), 0.3, FlowDistance{false, 0.0, 0},
-                                        false),
-               InputError);
+  EXPECT_THROW(
+      make_angular_flow_factor(FlowMount{}, Eigen::Vector2d::Zero(), Eigen::Vector3d::Zero(), 0.3,
+                               FlowDistance{false, 0.0, 0}, false),
+      InputError);
 }
 
 TEST(FlowGate, CountsEachRejectionReason) {

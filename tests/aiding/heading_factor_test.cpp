@@ -48,8 +48,9 @@ TEST(HeadingFactor, JacobianMatchesNumericDifferentiation) {
   MagnetometerSimConfig sim;
   const MagnetometerModel model(test::calib_of(sim, SE3()));
   const PoseManifold manifold;
-  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.2, -0.3, 1.0), Eigen::Vector3d(1.5, 0.1, -2.9),
-                                    Eigen::Vector3d(-0.4, 1.2, 0.3)}) {
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(0.2, -0.3, 1.0), Eigen::Vector3d(1.5, 0.1, -2.9),
+        Eigen::Vector3d(-0.4, 1.2, 0.3)}) {
     const Eigen::Matrix3d R = rotation_from_rpy(rpy.x(), rpy.y(), rpy.z());
     const Eigen::Vector3d B_b = rotation_from_rpy(0.1, 0.05, 0.3) * R.transpose() * model.field_w();
     const auto cost = make_heading_factor(B_b, model.reference_azimuth(), 0.05);

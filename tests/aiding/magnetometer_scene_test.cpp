@@ -62,20 +62,21 @@ TEST_P(MagnetometerSceneGates, RejectInsideZonesAcceptOutside) {
     if (dB > 8.0) strong.add(r, true_err);
     if (dB < 0.5) clean.add(r, true_err);
   }
-  std::printf("scene %c: inside zones (|dB| > 1 uT) %zu readings, accepted %zu, rejected by norm "
-              "%zu / dip %zu / heading %zu; outside %zu, accepted %zu, rejected by norm %zu / dip "
-              "%zu / heading %zu; |dB| > 8 uT: %zu of %zu rejected; max heading error of accepted "
-              "readings inside %.2f deg, outside %.2f deg\n",
-              GetParam(), inside.n, inside.accepted, inside.norm, inside.dip, inside.heading,
-              outside.n, outside.accepted, outside.norm, outside.dip, outside.heading,
-              strong.n - strong.accepted, strong.n, inside.max_true_yaw_error_deg,
-              outside.max_true_yaw_error_deg);
+  std::printf(
+      "scene %c: inside zones (|dB| > 1 uT) %zu readings, accepted %zu, rejected by norm "
+      "%zu / dip %zu / heading %zu; outside %zu, accepted %zu, rejected by norm %zu / dip "
+      "%zu / heading %zu; |dB| > 8 uT: %zu of %zu rejected; max heading error of accepted "
+      "readings inside %.2f deg, outside %.2f deg\n",
+      GetParam(), inside.n, inside.accepted, inside.norm, inside.dip, inside.heading, outside.n,
+      outside.accepted, outside.norm, outside.dip, outside.heading, strong.n - strong.accepted,
+      strong.n, inside.max_true_yaw_error_deg, outside.max_true_yaw_error_deg);
   ASSERT_GT(clean.n, 1000u);
   EXPECT_GE(clean.accepted, 0.99 * static_cast<double>(clean.n));
   EXPECT_LE(strong.accepted, 0.03 * static_cast<double>(strong.n));
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, MagnetometerSceneGates, ::testing::Values('a', 'b', 'c', 'd', 'e'));
+INSTANTIATE_TEST_SUITE_P(Scenes, MagnetometerSceneGates,
+                         ::testing::Values('a', 'b', 'c', 'd', 'e'));
 
 }  // namespace
 }  // namespace lpvimo

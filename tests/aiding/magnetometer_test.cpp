@@ -87,8 +87,8 @@ TEST(MagnetometerGate, RejectsDisturbanceZonesAndAcceptsCleanField) {
   MagnetometerSimConfig sim;
   const MagnetometerModel model(test::calib_of(sim, kTbm));
   World world;
-  world.disturbances.push_back({Eigen::Vector3d(10, 0, 1), 1.5,
-                                Eigen::Vector3d(0.6, -0.4, 1.0) * 40.0});
+  world.disturbances.push_back(
+      {Eigen::Vector3d(10, 0, 1), 1.5, Eigen::Vector3d(0.6, -0.4, 1.0) * 40.0});
   world.finalize();
   MagnetometerGate gate(model, MagnetometerGateConfig{});
   std::mt19937_64 rng(4);
@@ -121,10 +121,11 @@ TEST(MagnetometerGate, RejectsDisturbanceZonesAndAcceptsCleanField) {
   EXPECT_GT(c.rejected_norm, 0u);
   EXPECT_GT(c.rejected_dip, 0u);
   EXPECT_GT(c.rejected_heading, 0u);
-  std::printf("mag gates: inside %d (rejected %d), outside %d (accepted %d); rejections norm %zu "
-              "dip %zu heading %zu\n",
-              inside, inside_rejected, outside, outside_accepted, c.rejected_norm, c.rejected_dip,
-              c.rejected_heading);
+  std::printf(
+      "mag gates: inside %d (rejected %d), outside %d (accepted %d); rejections norm %zu "
+      "dip %zu heading %zu\n",
+      inside, inside_rejected, outside, outside_accepted, c.rejected_norm, c.rejected_dip,
+      c.rejected_heading);
 }
 
 TEST(MagnetometerGate, HeadingGateFollowsTheEstimatedHeading) {

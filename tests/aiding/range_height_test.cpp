@@ -34,8 +34,8 @@ TEST(RangeHeight, InnovationVanishesForATrueTiltedReading) {
   const Eigen::Vector3d origin = T_w_b * beam.p_b_r, dir = T_w_b.rotation() * beam.u_b;
   RayHit hit;
   ASSERT_TRUE(world.cast(origin, dir, 10.0, 0.0, hit));
-  EXPECT_NEAR(range_height_innovation(beam, T_w_b.translation(), T_w_b.rotation(), hit.t, 0.0),
-              0.0, 1e-9);
+  EXPECT_NEAR(range_height_innovation(beam, T_w_b.translation(), T_w_b.rotation(), hit.t, 0.0), 0.0,
+              1e-9);
   // The state 5 cm too high shows as +5 cm.
   EXPECT_NEAR(range_height_innovation(beam, T_w_b.translation() + Eigen::Vector3d(0, 0, 0.05),
                                       T_w_b.rotation(), hit.t, 0.0),
@@ -47,7 +47,8 @@ TEST(RangeHeight, FactorJacobianMatchesNumericDifferentiation) {
   const RangeBeam beam = RangeBeam::from(kTbr, Eigen::Vector3d(0.1, 0, -1));
   const PoseManifold pm;
   const auto cost = make_range_height_factor(beam, 1.3, 0.2, 0.02);
-  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.5, 0.4, -2)}) {
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.5, 0.4, -2)}) {
     double x[7];
     to_block(SE3(rotation_from_rpy(rpy.x(), rpy.y(), rpy.z()), Eigen::Vector3d(1, 2, 1.4)), x);
     test::expect_jacobians_match(*cost, {x}, {&pm}, 1e-6);
@@ -89,26 +90,27 @@ TEST(GroundLevelTracker, ReanchorsOnAKerbAndIgnoresASpike) {
     if (decision == GroundLevelTracker::Decision::kReanchored) ++reanchored;
     const double x = T_true.translation().x();
     const double true_ground = (x > 5.0 && x < 8.0) ? 0.15 : 0.0;
-    if (decision == GroundLevelTracker::Decision::kHold && (std::abs(x - 5) < 0.3 || std::abs(x - 8) < 0.3)) {
+    if (decision == GroundLevelTracker::Decision::kHold &&
+        (std::abs(x - 5) < 0.3 || std::abs(x - 8) < 0.3)) {
       ++held_over_kerb_edges;
     }
     // Away from the edges (where a decision is pending) the anchored ground follows the kerb,
     // up to the state's drift which the tracker rightly leaves to the height factor.
     if (std::abs(x - 5.0) > 0.3 && std::abs(x - 8.0) > 0.3) {
-      max_ground_error =
-          std::max(max_ground_error, std::abs(tracker.ground_z() - true_ground));
+      max_ground_error = std::max(max_ground_error, std::abs(tracker.ground_z() - true_ground));
     }
   }
   const GroundLevelCounts& c = tracker.counts();
   EXPECT_EQ(reanchored, 2);
   EXPECT_EQ(c.reanchors, 2u);
   EXPECT_LT(max_ground_error, 0.04);
-  EXPECT_GE(c.discarded, 1u);  // the spike
+  EXPECT_GE(c.discarded, 1u);          // the spike
   EXPECT_EQ(held_over_kerb_edges, 6);  // persist_count − 1 per edge
   EXPECT_EQ(c.fused + c.held, 300u);
-  std::printf("ground tracker: fused %zu held %zu discarded %zu reanchors %zu, last step %.3f m, "
-              "max ground error %.3f m\n",
-              c.fused, c.held, c.discarded, c.reanchors, tracker.last_step_m(), max_ground_error);
+  std::printf(
+      "ground tracker: fused %zu held %zu discarded %zu reanchors %zu, last step %.3f m, "
+      "max ground error %.3f m\n",
+      c.fused, c.held, c.discarded, c.reanchors, tracker.last_step_m(), max_ground_error);
 }
 
 }  // namespace

@@ -14,11 +14,11 @@ namespace lpvimo {
 struct EllipsoidFit {
   Eigen::Vector3d hard_iron_uT = Eigen::Vector3d::Zero();   ///< h [µT]
   Eigen::Matrix3d soft_iron = Eigen::Matrix3d::Identity();  ///< S, symmetric positive definite
-  double field_uT = 0.0;          ///< F: given, or the geometric mean radius when not given [µT]
-  double norm_rms_uT = 0.0;       ///< rms of |S⁻¹(m − h)| − F over the samples [µT]
-  double norm_max_uT = 0.0;       ///< max of that deviation [µT]
-  double condition = 0.0;         ///< condition number of the 9-parameter normal equations
-  std::size_t samples = 0;        ///< readings used
+  double field_uT = 0.0;     ///< F: given, or the geometric mean radius when not given [µT]
+  double norm_rms_uT = 0.0;  ///< rms of |S⁻¹(m − h)| − F over the samples [µT]
+  double norm_max_uT = 0.0;  ///< max of that deviation [µT]
+  double condition = 0.0;    ///< condition number of the 9-parameter normal equations
+  std::size_t samples = 0;   ///< readings used
 };
 
 /// Fits h and S to raw readings [µT]. `field_uT` > 0 fixes the scale (|B| = F); 0 keeps

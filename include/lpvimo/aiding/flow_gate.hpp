@@ -13,12 +13,12 @@ namespace lpvimo {
 class ConfigReader;
 
 struct FlowGateConfig {
-  int min_quality = 0;           ///< reject below this module quality (0–255)
-  double max_flow_radps = 6.0;   ///< reject |flow_x| or |flow_y| above [rad/s] (angular mode)
-  double max_speed_mps = 4.0;    ///< reject |v| above [m/s] (velocity mode)
-  double min_distance_m = 0.1;   ///< reject a distance to the ground below [m]
-  double max_distance_m = 4.0;   ///< … or above [m]
-  double max_tilt_deg = 35.0;    ///< reject when the view axis is further than this from down
+  int min_quality = 0;          ///< reject below this module quality (0–255)
+  double max_flow_radps = 6.0;  ///< reject |flow_x| or |flow_y| above [rad/s] (angular mode)
+  double max_speed_mps = 4.0;   ///< reject |v| above [m/s] (velocity mode)
+  double min_distance_m = 0.1;  ///< reject a distance to the ground below [m]
+  double max_distance_m = 4.0;  ///< … or above [m]
+  double max_tilt_deg = 35.0;   ///< reject when the view axis is further than this from down
   /// Reads the keys above (optional); ConfigError for out-of-range values.
   static FlowGateConfig load(const ConfigReader& section);
 };

@@ -27,9 +27,9 @@ struct MagnetometerGateConfig {
 
 /// What the three gates said about one reading.
 struct MagnetometerGateResult {
-  double norm_deviation_uT = 0.0;   ///< |B_b| − F [µT]
-  double dip_deviation_rad = 0.0;   ///< I_meas − I [rad]
-  double yaw_error_rad = 0.0;       ///< ψ_err [rad]
+  double norm_deviation_uT = 0.0;  ///< |B_b| − F [µT]
+  double dip_deviation_rad = 0.0;  ///< I_meas − I [rad]
+  double yaw_error_rad = 0.0;      ///< ψ_err [rad]
   bool norm_ok = false, dip_ok = false, heading_ok = false;
   bool accepted() const { return norm_ok && dip_ok && heading_ok; }
 };

@@ -20,8 +20,8 @@ namespace lpvimo {
 
 /// The range sensor's beam in the body frame.
 struct RangeBeam {
-  Eigen::Vector3d p_b_r = Eigen::Vector3d::Zero();       ///< beam origin [m]
-  Eigen::Vector3d u_b = Eigen::Vector3d(0, 0, -1);       ///< unit beam direction
+  Eigen::Vector3d p_b_r = Eigen::Vector3d::Zero();  ///< beam origin [m]
+  Eigen::Vector3d u_b = Eigen::Vector3d(0, 0, -1);  ///< unit beam direction
   /// From the extrinsic T_b_r and the direction in the sensor frame (normalised; InputError
   /// for a zero direction).
   static RangeBeam from(const SE3& T_b_r, const Eigen::Vector3d& direction_s);
@@ -35,8 +35,7 @@ double range_height_innovation(const RangeBeam& beam, const Eigen::Vector3d& p_w
 double beam_cos_to_down(const RangeBeam& beam, const Eigen::Matrix3d& R_w_b);
 
 /// 1 residual on a PoseManifold block. Throws InputError for σ ≤ 0 or a non-finite range.
-std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& beam,
-                                                              double range_m, double ground_z,
-                                                              double sigma_m);
+std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& beam, double range_m,
+                                                              double ground_z, double sigma_m);
 
 }  // namespace lpvimo
