@@ -63,4 +63,18 @@ Eigen::Matrix3d MagnetometerModel::initial_attitude(const Eigen::Vector3d& mean_
   return so3_exp(Eigen::Vector3d(0, 0, psi)) * R_tilt;
 }
 
+Eigen::Matrix3d MagnetometerModel::initial_attitude(const std::vector<MagSample>& window,
+                                                    const Eigen::Matrix3d& R_tilt) const {
+  if (window.empty()) throw InputError("magnetometer initial heading: empty static window");
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const MagSample& s : window) {
+    if (!s.field_uT.allFinite()) {
+      throw InputError("magnetometer initial heading: non-finite reading at t_ns " +
+                       std::to_string(s.t_ns));
+    }
+    sum += calibrated_b(s.field_uT);
+  }
+  return initial_attitude(Eigen::Vector3d(sum / static_cast<double>(window.size())), R_tilt);
+}
+
 }  // namespace lpvimo

@@ -7,6 +7,7 @@
 
 #include "cost_check.hpp"
 #include "lpvimo/aiding/flow_gate.hpp"
+#include "lpvimo/aiding/range_height.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/pose_manifold.hpp"
 #include "lpvimo/core/so3.hpp"
@@ -72,6 +73,10 @@ TEST(FlowModel, AgreesWithTheSimulatorInBothModes) {
   EXPECT_NEAR(pv.z.x(), vel->v_x_mps, 1e-12);
   EXPECT_NEAR(pv.z.y(), vel->v_y_mps, 1e-12);
   EXPECT_NEAR(vel->height_m, d, 1e-12);
+  // The module's height is a range along its view axis (+z_f here): the height factor's beam.
+  const RangeBeam beam = RangeBeam::from(s.T_b_f, Eigen::Vector3d(0, 0, 1));
+  EXPECT_NEAR(range_height_innovation(beam, s.k.T_w_b.translation(), R, vel->height_m, 0.0), 0.0,
+              1e-9);
   // The state-derived distance equals the ray cast's.
   double d_state = 0.0;
   ASSERT_TRUE(distance_to_ground(mount, s.k.T_w_b.translation(), R, 0.0, d_state));

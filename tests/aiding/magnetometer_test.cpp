@@ -60,10 +60,11 @@ TEST(MagnetometerModel, InitialHeadingFromANoisyStaticWindow) {
   std::mt19937_64 rng(3);
   const Eigen::Matrix3d R_true = rotation_from_rpy(0.05, -0.03, 1.2);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::vector<MagSample> window;
   const int n = 50;  // 1 s at 50 Hz
   for (int i = 0; i < n; ++i) {
-    mean += model.calibrated_b(
-        simulate_magnetometer(sim, world, SE3(R_true, {0, 0, 0}) * kTbm, i, rng).field_uT);
+    window.push_back(simulate_magnetometer(sim, world, SE3(R_true, {0, 0, 0}) * kTbm, i, rng));
+    mean += model.calibrated_b(window.back().field_uT);
   }
   mean /= n;
   // Tilt from gravity only: the true attitude with the yaw removed.
@@ -71,6 +72,10 @@ TEST(MagnetometerModel, InitialHeadingFromANoisyStaticWindow) {
   const Eigen::Matrix3d R0 = model.initial_attitude(mean, R_tilt);
   EXPECT_NEAR(wrap_angle(yaw_of(R0) - 1.2), 0.0, 0.2 * kDeg);
   EXPECT_NEAR(model.measured_yaw(mean, R_tilt), yaw_of(R_true), 0.2 * kDeg);
+  EXPECT_LT((model.initial_attitude(window, R_tilt) - R0).norm(), 1e-12);
+  EXPECT_THROW(model.initial_attitude(std::vector<MagSample>{}, R_tilt), InputError);
+  window[3].field_uT.x() = NAN;
+  EXPECT_THROW(model.initial_attitude(window, R_tilt), InputError);
 }
 
 TEST(MagnetometerModel, RejectsABadCalibration) {

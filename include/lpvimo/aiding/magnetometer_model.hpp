@@ -11,7 +11,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
+#include "lpvimo/io/dataset.hpp"
 #include "lpvimo/io/dataset_calib.hpp"
 
 namespace lpvimo {
@@ -45,6 +47,11 @@ class MagnetometerModel {
   /// Initial attitude from a static window: Rz(ψ_err)·R_tilt with B_b the mean calibrated field
   /// over the window and R_tilt any attitude with the right gravity direction (yaw free).
   Eigen::Matrix3d initial_attitude(const Eigen::Vector3d& mean_B_b_uT,
+                                   const Eigen::Matrix3d& R_tilt) const;
+
+  /// The same from the raw readings of a static window (calibrated, then averaged). Throws
+  /// InputError for an empty window or a non-finite reading (naming its stamp).
+  Eigen::Matrix3d initial_attitude(const std::vector<MagSample>& static_window,
                                    const Eigen::Matrix3d& R_tilt) const;
 
   const MagCalib& calib() const { return calib_; }
