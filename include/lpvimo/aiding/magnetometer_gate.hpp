@@ -42,6 +42,7 @@ struct MagnetometerGateCounts {
 
 class MagnetometerGate {
  public:
+  /// `model` is referenced, not copied: it must outlive the gate.
   MagnetometerGate(const MagnetometerModel& model, const MagnetometerGateConfig& config);
 
   /// Evaluates the gates for a calibrated body field B_b [µT] at the estimated attitude R_w_b
