@@ -38,20 +38,16 @@ class Feeder final : public lpvimo::DatasetConsumer {
     if (progress_ && (imu_ % 2000 == 0 || imu_ == total_imu_)) print_progress();
   }
   void on_lidar(const lpvimo::LidarScan& scan) override { est_.add_lidar_scan(scan); }
-  void on_mag(const lpvimo::MagSample&) override { ++unused_mag_; }
-  void on_flow(const lpvimo::FlowSample&) override { ++unused_flow_; }
-  void on_range(const lpvimo::RangeSample&) override { ++unused_range_; }
+  void on_mag(const lpvimo::MagSample& m) override { est_.add_magnetometer(m); }
+  void on_flow(const lpvimo::FlowSample& f) override { est_.add_optical_flow(f); }
+  void on_range(const lpvimo::RangeSample& r) override { est_.add_range(r); }
   void on_camera(const lpvimo::CameraFrame&) override { ++unused_camera_; }
 
   double data_duration_s() const { return lpvimo::ns_to_s(last_ns_ - first_ns_); }
   void report_unused(std::ostream& os) const {
-    const auto line = [&os](const char* name, std::size_t n) {
-      if (n) os << "  " << name << ": " << n << " messages not fused (not in this configuration)\n";
-    };
-    line("mag0", unused_mag_);
-    line("flow0", unused_flow_);
-    line("range0", unused_range_);
-    line("cam0", unused_camera_);
+    if (unused_camera_) {
+      os << "  cam0: " << unused_camera_ << " frames not fused (no visual factors yet)\n";
+    }
   }
 
  private:
@@ -72,7 +68,7 @@ class Feeder final : public lpvimo::DatasetConsumer {
   Clock::time_point t0_;
   std::size_t imu_ = 0;
   lpvimo::TimeNs first_ns_ = -1, last_ns_ = 0;
-  std::size_t unused_mag_ = 0, unused_flow_ = 0, unused_range_ = 0, unused_camera_ = 0;
+  std::size_t unused_camera_ = 0;
 };
 
 double median(std::vector<double> v) {

@@ -48,7 +48,8 @@ std::string health_summary(const Health& h) {
     s << "  " << name << ": status " << to_string(x.status) << ", received " << x.received
       << ", used " << x.used << ", invalid " << x.rejected_invalid << ", out of order "
       << x.rejected_order << ", late " << x.rejected_late << ", before init " << x.skipped
-      << ", unprocessed " << x.unprocessed;
+      << ", unprocessed " << x.unprocessed << ", not configured " << x.ignored << ", superseded "
+      << x.superseded;
     if (!x.last_error.empty()) s << " (last: " << x.last_error << ")";
     s << '\n';
   };
@@ -63,6 +64,20 @@ std::string health_summary(const Health& h) {
   s << "  lidar registrations: ok " << l.registrations_ok << ", failed " << l.registrations_failed
     << ", degenerate " << l.degenerate_scans << ", points dropped " << l.points_dropped
     << ", scans without time " << l.scans_without_time << '\n';
+  sensor("mag", h.mag);
+  const MagnetometerGateCounts& m = h.mag_gates;
+  s << "  magnetometer gates: evaluated " << m.evaluated << ", accepted " << m.accepted
+    << ", rejected by norm " << m.rejected_norm << ", dip " << m.rejected_dip << ", heading "
+    << m.rejected_heading << '\n';
+  sensor("flow", h.flow);
+  const FlowGateCounts& f = h.flow_gates;
+  s << "  flow gates: evaluated " << f.evaluated << ", accepted " << f.accepted << ", quality "
+    << f.quality << ", magnitude " << f.magnitude << ", distance " << f.distance << ", tilt "
+    << f.tilt << '\n';
+  sensor("range", h.range);
+  const GroundLevelCounts& g = h.ground;
+  s << "  height: fused " << g.fused << ", held " << g.held << ", discarded " << g.discarded
+    << ", ground-level changes " << g.reanchors << '\n';
   return s.str();
 }
 

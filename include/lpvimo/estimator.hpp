@@ -23,6 +23,7 @@
 #include "lpvimo/core/nav_state.hpp"
 #include "lpvimo/core/se3.hpp"
 #include "lpvimo/imu/imu_sample.hpp"
+#include "lpvimo/io/dataset.hpp"
 #include "lpvimo/io/dataset_calib.hpp"
 #include "lpvimo/lidar/lidar_point.hpp"
 
@@ -34,6 +35,7 @@ enum class MessageStatus {
   kRejectedInvalid,  ///< non-finite values or empty content
   kRejectedOrder,    ///< stamp not after the previous one of the same sensor
   kRejectedLate,     ///< older than what the estimator has already processed
+  kIgnored,          ///< valid, but this configuration does not fuse the sensor (counted)
 };
 
 /// A state with its 15×15 covariance in [δp, δθ, δv, δb_a, δb_g].
@@ -81,6 +83,12 @@ class Estimator {
   MessageStatus add_imu(const ImuSample& sample);
   /// One LiDAR sweep on the LiDAR clock (the calibrated time offset is applied here).
   MessageStatus add_lidar_scan(const LidarScan& scan);
+  /// One magnetometer reading [µT] in the magnetometer frame, on its own clock.
+  MessageStatus add_magnetometer(const MagSample& sample);
+  /// One optical-flow module reading (velocity + height, or raw angular flow).
+  MessageStatus add_optical_flow(const FlowSample& sample);
+  /// One range (ToF) reading along the sensor's beam.
+  MessageStatus add_range(const RangeSample& sample);
   /// Processes everything still buffered (end of data); what no IMU data covers is counted as
   /// unprocessed in health().
   void flush();

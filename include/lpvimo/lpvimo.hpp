@@ -2,7 +2,6 @@
 // (the optional converters in lpvimo/adapters/ are included by choice).
 #pragma once
 
-#include "lpvimo/estimator.hpp"
 #include "lpvimo/backend/estimator_config.hpp"
 #include "lpvimo/backend/factor.hpp"
 #include "lpvimo/backend/health.hpp"
@@ -18,6 +17,7 @@
 #include "lpvimo/core/se3.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "lpvimo/core/time.hpp"
+#include "lpvimo/estimator.hpp"
 #include "lpvimo/eval/align.hpp"
 #include "lpvimo/eval/associate.hpp"
 #include "lpvimo/eval/metrics.hpp"
@@ -67,7 +67,7 @@
 #include "lpvimo/sim/smooth_random_trajectory.hpp"
 #include "lpvimo/sim/trajectory.hpp"
 #include "lpvimo/sim/world.hpp"
+#include "lpvimo/version.hpp"
 #include "lpvimo/vision/feature_tracker.hpp"
 #include "lpvimo/vision/feature_tracker_config.hpp"
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
-#include "lpvimo/version.hpp"

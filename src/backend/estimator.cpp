@@ -9,8 +9,11 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
+#include <string>
 #include <utility>
 
+#include "aiding_fusion.hpp"
 #include "lidar_frontend.hpp"
 #include "lpvimo/backend/lidar_measurement.hpp"
 #include "lpvimo/backend/pose_prior_factor.hpp"
@@ -48,7 +51,10 @@ Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
 class Estimator::Impl {
  public:
   Impl(EstimatorConfig config, DatasetCalib calib)
-      : cfg_(std::move(config)), calib_(std::move(calib)), window_(window_options(cfg_)) {
+      : cfg_(std::move(config)),
+        calib_(std::move(calib)),
+        aiding_(cfg_, calib_),
+        window_(window_options(cfg_)) {
     // The IMU's noise comes from its calibration (datasheet or identified values) when given,
     // scaled by imu_noise_scale to absorb vibration and unmodelled effects (docs/imu.md).
     if (calib_.imu && calib_.imu->gyroscope_noise_density > 0.0 &&
@@ -136,11 +142,40 @@ class Estimator::Impl {
     return MessageStatus::kAccepted;
   }
 
+  MessageStatus add_magnetometer(const MagSample& m) {
+    return buffer_aiding(m, m.field_uT.allFinite(), aiding_.uses_magnetometer(),
+                         calib_.mag ? std::optional<SensorCalib>(calib_.mag->base) : std::nullopt,
+                         mag_, health_.mag, "magnetometer");
+  }
+  MessageStatus add_optical_flow(const FlowSample& f) {
+    const bool finite = std::isfinite(f.v_x_mps) && std::isfinite(f.v_y_mps) &&
+                        std::isfinite(f.height_m) && std::isfinite(f.flow_x_radps) &&
+                        std::isfinite(f.flow_y_radps);
+    return buffer_aiding(f, finite, aiding_.uses_flow(),
+                         calib_.flow ? std::optional<SensorCalib>(calib_.flow->base) : std::nullopt,
+                         flow_, health_.flow, "flow");
+  }
+  MessageStatus add_range(const RangeSample& r) {
+    return buffer_aiding(
+        r, std::isfinite(r.range_m), aiding_.uses_range() && calib_.range.has_value(),
+        calib_.range ? std::optional<SensorCalib>(calib_.range->base) : std::nullopt, range_,
+        health_.range, "range");
+  }
+
   void flush() {
     process(true);
     health_.lidar.unprocessed += scans_.size();
     health_.lidar.pending -= scans_.size();
     scans_.clear();
+    for (auto [buf_size, h] : {std::pair{mag_.size(), &health_.mag},
+                               {flow_.size(), &health_.flow},
+                               {range_.size(), &health_.range}}) {
+      h->unprocessed += buf_size;
+      h->pending -= buf_size;
+    }
+    mag_.clear();
+    flow_.clear();
+    range_.clear();
   }
 
   bool initialized() const { return initialized_; }
@@ -194,10 +229,55 @@ class Estimator::Impl {
     PointCloud3f points_l;  // edge + plane features in the LiDAR frame (for the global map)
   };
 
-  static SlidingWindow::Options window_options(const EstimatorConfig& c) {
+  SlidingWindow::Options window_options(const EstimatorConfig& c) const {
     SlidingWindow::Options o;
     o.max_iterations = c.window.max_iterations;
+    o.with_flow_scale = aiding_.estimates_flow_scale();
     return o;
+  }
+
+  // Validation shared by the aiding streams: finite values, strictly increasing stamps; the
+  // sensor's time offset is applied; an unconfigured sensor is counted, not silently dropped.
+  template <typename Sample>
+  MessageStatus buffer_aiding(Sample sample, bool finite_values, bool used,
+                              const std::optional<SensorCalib>& calib, std::deque<Sample>& buffer,
+                              SensorHealth& h, const char* name) {
+    ++h.received;
+    if (!used) {
+      ++h.ignored;
+      return MessageStatus::kIgnored;
+    }
+    if (!finite_values) {
+      return reject(h, MessageStatus::kRejectedInvalid, std::string("non-finite ") + name,
+                    sample.t_ns);
+    }
+    if (calib) sample.t_ns += s_to_ns(calib->time_offset_s);
+    const TimeNs newest = buffer.empty() ? last_aiding_ns_[name] : buffer.back().t_ns;
+    if (sample.t_ns <= newest) {
+      return reject(
+          h, MessageStatus::kRejectedOrder,
+          std::string(name) + (sample.t_ns == newest ? " duplicate stamp" : " stamp going back"),
+          sample.t_ns);
+    }
+    if (h.status == SubsystemStatus::kUnused) h.status = SubsystemStatus::kOk;
+    buffer.push_back(sample);
+    ++h.pending;
+    process(false);
+    return MessageStatus::kAccepted;
+  }
+
+  // Pops the buffered messages up to t_end: they belong to the state being added.
+  template <typename Sample>
+  std::vector<Sample> take_until(std::deque<Sample>& buffer, TimeNs t_end, SensorHealth& h,
+                                 const char* name) {
+    std::vector<Sample> out;
+    while (!buffer.empty() && buffer.front().t_ns <= t_end) {
+      out.push_back(buffer.front());
+      buffer.pop_front();
+      --h.pending;
+    }
+    if (!out.empty()) last_aiding_ns_[name] = out.back().t_ns;
+    return out;
   }
 
   MessageStatus reject(SensorHealth& h, MessageStatus status, const std::string& why, TimeNs t_ns) {
@@ -332,8 +412,19 @@ class Estimator::Impl {
       health_.last_event = "non-static start: static initialisation refused";
       return false;
     }
+    // Aiding messages up to the first state: the magnetometer's give the initial ENU heading;
+    // the rest predate the estimate.
+    std::vector<MagSample> mag_window;
+    for (const auto& m : take_until(mag_, t_ns, health_.mag, "magnetometer")) {
+      if (m.t_ns >= window_start) mag_window.push_back(m);
+      ++health_.mag.skipped;
+    }
+    for (const auto& f : take_until(flow_, t_ns, health_.flow, "flow")) ++health_.flow.skipped;
+    for (const auto& r : take_until(range_, t_ns, health_.range, "range")) ++health_.range.skipped;
+    const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
-    add_state_priors(w, s0, 1.0);
+    add_state_priors(w, s0, 1.0, yaw_sigma);
+    aiding_.add_first_state_factors(window_, w);
     last_good_ = s0;
     initialized_ = true;
     health_.initialized = true;
@@ -345,14 +436,16 @@ class Estimator::Impl {
   // Gauge and initial uncertainty: position and yaw tight (they define the world frame), tilt,
   // velocity and biases as configured. The rotation prior is expressed in the body tangent:
   // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
-  void add_state_priors(WindowState& w, const NavState& s, double inflation) {
+  void add_state_priors(WindowState& w, const NavState& s, double inflation,
+                        std::optional<double> yaw_sigma_rad = std::nullopt) {
     const InitialPriorConfig& p = cfg_.initial_prior;
+    const double yaw_sigma = yaw_sigma_rad.value_or(p.yaw_sigma_rad);
     Matrix6d info = Matrix6d::Zero();
     info.topLeftCorner<3, 3>() =
         Eigen::Matrix3d::Identity() / std::pow(inflation * p.position_sigma_m, 2);
     const Eigen::Vector3d rot_var(std::pow(inflation * p.tilt_sigma_rad, 2),
                                   std::pow(inflation * p.tilt_sigma_rad, 2),
-                                  std::pow(inflation * p.yaw_sigma_rad, 2));
+                                  std::pow(inflation * yaw_sigma, 2));
     const Eigen::Matrix3d R = s.R_w_b();
     info.bottomRightCorner<3, 3>() = R.transpose() * rot_var.cwiseInverse().asDiagonal() * R;
     window_.add_factor(
@@ -404,6 +497,7 @@ class Estimator::Impl {
                            prev_state.b_g.data(), state->pose.data(), state->v_w.data(),
                            state->b_a.data(), state->b_g.data()}});
       if (lidar && lidar->reg) record_registration(*lidar->reg, update);
+      add_aiding(prev_state, *state, predicted);
       if (registered) {
         const BodyPoseMeasurement m =
             body_pose_from_lidar(lidar->reg->T_m_l, lidar->reg->information, T_b_l_);
@@ -450,6 +544,25 @@ class Estimator::Impl {
     newest_covariance_ = window_.newest_covariance();
     timing.marginalization_ms = ms_since(t);
     return true;
+  }
+
+  // The aiding messages nearest to the new state: up to half-way to the next one (estimated
+  // from the last spacing, at most the reorder tolerance ahead).
+  void add_aiding(WindowState& prev, WindowState& state, const NavState& predicted) {
+    const TimeNs half = std::min((state.t_ns - prev.t_ns) / 2, s_to_ns(cfg_.reorder_tolerance_s));
+    const TimeNs t_end = state.t_ns + half;
+    AidingBatch batch;
+    batch.mag = take_until(mag_, t_end, health_.mag, "magnetometer");
+    batch.flow = take_until(flow_, t_end, health_.flow, "flow");
+    batch.range = take_until(range_, t_end, health_.range, "range");
+    if (batch.mag.empty() && batch.flow.empty() && batch.range.empty() &&
+        !aiding_.estimates_flow_scale()) {
+      return;
+    }
+    TimeNs t_first = state.t_ns;
+    for (const auto& f : batch.flow) t_first = std::min(t_first, f.t_ns);
+    const std::vector<ImuSample> imu = imu_between(std::min(t_first, prev.t_ns), t_end);
+    aiding_.add_factors(window_, prev, state, predicted, batch, imu, health_);
   }
 
   void record_registration(const RegistrationResult& reg, StateUpdate* result) {
@@ -521,6 +634,7 @@ class Estimator::Impl {
 
   EstimatorConfig cfg_;
   DatasetCalib calib_;
+  AidingFusion aiding_;
   SE3 T_b_l_;
   TimeNs lidar_offset_ns_ = 0;
   PropagationParams propagation_;
@@ -528,6 +642,10 @@ class Estimator::Impl {
   std::optional<LidarFrontend> lidar_;
   std::deque<ImuSample> imu_;
   std::deque<LidarScan> scans_;
+  std::deque<MagSample> mag_;
+  std::deque<FlowSample> flow_;
+  std::deque<RangeSample> range_;
+  std::map<std::string, TimeNs> last_aiding_ns_;  // newest stamp taken per aiding stream
   TimeNs last_scan_ns_ = std::numeric_limits<TimeNs>::min();
   TimeNs last_state_ns_ = std::numeric_limits<TimeNs>::min();  // state clock without LiDAR
   bool initialized_ = false;
@@ -544,6 +662,13 @@ MessageStatus Estimator::add_imu(const ImuSample& sample) { return impl_->add_im
 MessageStatus Estimator::add_lidar_scan(const LidarScan& scan) {
   return impl_->add_lidar_scan(scan);
 }
+MessageStatus Estimator::add_magnetometer(const MagSample& sample) {
+  return impl_->add_magnetometer(sample);
+}
+MessageStatus Estimator::add_optical_flow(const FlowSample& sample) {
+  return impl_->add_optical_flow(sample);
+}
+MessageStatus Estimator::add_range(const RangeSample& sample) { return impl_->add_range(sample); }
 void Estimator::flush() { impl_->flush(); }
 bool Estimator::initialized() const { return impl_->initialized(); }
 std::optional<StateEstimate> Estimator::latest_state() const { return impl_->latest_state(); }

@@ -88,6 +88,14 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   root.get("use_lidar", c.use_lidar);
   if (root.has("lidar")) c.lidar = LidarFrontendConfig::load(root.section("lidar"));
   root.get("state_rate_hz", c.state_rate_hz);
+  root.get("use_magnetometer", c.use_magnetometer);
+  if (root.has("magnetometer")) {
+    c.magnetometer = MagnetometerAidingConfig::load(root.section("magnetometer"));
+  }
+  root.get("use_flow", c.use_flow);
+  if (root.has("flow")) c.flow = FlowAidingConfig::load(root.section("flow"));
+  root.get("use_range", c.use_range);
+  if (root.has("range")) c.range = RangeAidingConfig::load(root.section("range"));
   require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);

@@ -45,10 +45,12 @@ WindowState& SlidingWindow::push(const NavState& initial) {
 
 std::vector<ParameterBlock> SlidingWindow::blocks_of(const WindowState& s) const {
   auto& m = const_cast<WindowState&>(s);  // blocks are handed to Ceres as mutable pointers
-  return {{m.pose.data(), 7, &pose_manifold_},
-          {m.v_w.data(), 3, nullptr},
-          {m.b_a.data(), 3, nullptr},
-          {m.b_g.data(), 3, nullptr}};
+  std::vector<ParameterBlock> b = {{m.pose.data(), 7, &pose_manifold_},
+                                   {m.v_w.data(), 3, nullptr},
+                                   {m.b_a.data(), 3, nullptr},
+                                   {m.b_g.data(), 3, nullptr}};
+  if (options_.with_flow_scale) b.push_back({m.flow_scale.data(), 1, nullptr});
+  return b;
 }
 
 std::vector<ParameterBlock> SlidingWindow::all_blocks() const {
@@ -137,13 +139,15 @@ Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
   for (const auto& f : factors) ptrs.push_back(&f);
   const LinearSystem sys = build_linear_system(ptrs, order);
   const int n = static_cast<int>(sys.H.rows());
+  // The newest state's blocks are the last columns; its 15 navigation dimensions come first.
+  const int first = n - (options_.with_flow_scale ? 16 : 15);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 15);
-  rhs.bottomRows(15).setIdentity();
+  rhs.middleRows(first, 15).setIdentity();
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(sys.H);
   if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
     const Eigen::MatrixXd X = ldlt.solve(rhs);
-    if (X.allFinite() && X.bottomRows(15).diagonal().minCoeff() > 0.0) {
-      Eigen::Matrix<double, 15, 15> P = X.bottomRows(15);
+    if (X.allFinite() && X.middleRows(first, 15).diagonal().minCoeff() > 0.0) {
+      Eigen::Matrix<double, 15, 15> P = X.middleRows(first, 15);
       return 0.5 * (P + P.transpose());
     }
   }
@@ -151,7 +155,8 @@ Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
   // directions without information get a huge, finite variance instead of a misleading zero.
   Eigen::MatrixXd H;
   Eigen::VectorXd g;
-  schur_complement(sys.H, sys.g, n - 15, options_.rank_threshold, &H, &g);
+  schur_complement(sys.H, sys.g, first, options_.rank_threshold, &H, &g);
+  H = H.topLeftCorner(15, 15).eval();  // the flow scale, if any, is left out (conditioning only)
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(H);
   const double max_s = std::max(es.eigenvalues().maxCoeff(), 0.0);
   const double floor = std::max(options_.rank_threshold * max_s, 1e-300);

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "lpvimo/aiding/aiding_config.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
@@ -75,6 +76,13 @@ struct EstimatorConfig {
   LidarFrontendConfig lidar;
   /// Without LiDAR, window states are created at this rate [Hz] (with LiDAR: one per scan).
   double state_rate_hz = 20.0;
+  /// Aiding sensors (docs/factors.md); each needs its calibration in the dataset.
+  bool use_magnetometer = false;  ///< heading factors; the world frame becomes ENU
+  MagnetometerAidingConfig magnetometer;
+  bool use_flow = false;  ///< optical-flow velocity factors
+  FlowAidingConfig flow;
+  bool use_range = false;  ///< range (ToF) height factors
+  RangeAidingConfig range;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
   /// IMU history kept behind the oldest window state [s].

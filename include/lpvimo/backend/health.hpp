@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <string>
 
+#include "lpvimo/aiding/flow_gate.hpp"
+#include "lpvimo/aiding/ground_level_tracker.hpp"
+#include "lpvimo/aiding/magnetometer_gate.hpp"
 #include "lpvimo/core/time.hpp"
 
 namespace lpvimo {
@@ -31,6 +34,8 @@ struct SensorHealth {
   std::uint64_t pending = 0;           ///< buffered, waiting for data to cover it
   std::uint64_t skipped = 0;           ///< before initialisation (waiting for a static start)
   std::uint64_t unprocessed = 0;       ///< left over at flush() (no IMU data covered it)
+  std::uint64_t ignored = 0;           ///< not fused: the sensor is off in this configuration
+  std::uint64_t superseded = 0;        ///< not fused: a reading nearer the state stood for it
   std::string last_error;              ///< why the last message was rejected
 };
 
@@ -58,6 +63,12 @@ struct Health {
   SensorHealth lidar;
   std::uint64_t imu_gaps = 0;  ///< gaps longer than imu.max_sample_gap_s
   LidarHealth lidar_frontend;
+  SensorHealth mag;
+  SensorHealth flow;
+  SensorHealth range;
+  MagnetometerGateCounts mag_gates;  ///< norm / dip / heading gates (docs/factors.md)
+  FlowGateCounts flow_gates;         ///< quality / magnitude / distance / tilt gates
+  GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
 };
 
 }  // namespace lpvimo

@@ -29,6 +29,7 @@ struct WindowState {
   std::array<double, 3> v_w{0, 0, 0};               ///< [m/s]
   std::array<double, 3> b_a{0, 0, 0};               ///< [m/s²]
   std::array<double, 3> b_g{0, 0, 0};               ///< [rad/s]
+  std::array<double, 1> flow_scale{1.0};            ///< optical-flow scale (when estimated)
   bool keyframe = false;                            ///< inserted into the map
 
   NavState nav_state() const;
@@ -50,6 +51,7 @@ class SlidingWindow {
     int max_iterations = 10;  ///< Ceres iterations per optimize() (effort bound)
     double function_tolerance = 1e-8;
     double rank_threshold = 1e-12;  ///< relative eigenvalue cut for the prior
+    bool with_flow_scale = false;   ///< each state also has a flow-scale block
   };
 
   explicit SlidingWindow(Options options);
@@ -85,7 +87,7 @@ class SlidingWindow {
   /// Drops every state, factor and the prior (after a reinitialization).
   void clear();
 
-  /// The four parameter blocks of a state, with their manifolds.
+  /// The parameter blocks of a state (pose, v_w, b_a, b_g[, flow_scale]) with their manifolds.
   std::vector<ParameterBlock> blocks_of(const WindowState& s) const;
 
  private:

@@ -1,0 +1,213 @@
+#include "aiding_fusion.hpp"
+
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+#include <cmath>
+
+#include "lpvimo/aiding/flow_factor.hpp"
+#include "lpvimo/aiding/heading_factor.hpp"
+#include "lpvimo/aiding/robust_loss.hpp"
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/imu/preintegration.hpp"
+
+namespace lpvimo {
+namespace {
+constexpr double kDegToRad = M_PI / 180.0;
+}  // namespace
+
+AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& calib)
+    : cfg_(config) {
+  if (cfg_.use_magnetometer && cfg_.magnetometer.enabled) {
+    if (!calib.mag) throw ConfigError("Estimator: use_magnetometer but no mag0 calibration");
+    mag_.emplace(*calib.mag);
+    mag_gate_.emplace(*mag_, cfg_.magnetometer.gate);
+    mag_loss_ = make_robust_loss(cfg_.magnetometer.loss);
+  }
+  if (cfg_.use_flow && cfg_.flow.enabled) {
+    if (!calib.flow) throw ConfigError("Estimator: use_flow but no flow0 calibration");
+    flow_ = *calib.flow;
+    flow_gate_.emplace(cfg_.flow.gate);
+    flow_loss_ = make_robust_loss(cfg_.flow.loss);
+  }
+  if (cfg_.use_range && cfg_.range.enabled) {
+    // Height from a range sensor (range0), or else from the flow module's own height output.
+    if (calib.range) {
+      range_ = *calib.range;
+      range_beam_ = RangeBeam::from(range_->base.T_b_s, range_->direction_s);
+    } else if (!flow_ || flow_->angular) {
+      throw ConfigError("Estimator: use_range but neither range0 nor a height-reporting flow0");
+    }
+    ground_.emplace(cfg_.range.ground, 0.0);
+    range_loss_ = make_robust_loss(cfg_.range.loss);
+  }
+  if (flow_ && flow_->angular && !range_ && !cfg_.flow.distance_from_state) {
+    throw ConfigError("Estimator: raw angular flow needs use_range or flow.distance_from_state");
+  }
+}
+
+bool AidingFusion::estimates_flow_scale() const { return flow_ && cfg_.flow.estimate_scale; }
+
+std::optional<double> AidingFusion::initialize(NavState& s0,
+                                               const std::vector<MagSample>& static_window) {
+  const Eigen::Matrix3d R_tilt = s0.R_w_b();
+  if (flow_) {
+    // The flow sensor looks along its −z or +z axis: whichever points down now.
+    const Eigen::Vector3d z_w = R_tilt * flow_->base.T_b_s.rotation().col(2);
+    flow_mount_ = FlowMount::from(flow_->base.T_b_s,
+                                  z_w.z() < 0.0 ? FlowViewAxis::kPlusZ : FlowViewAxis::kMinusZ);
+  }
+  if (!mag_ || static_window.empty()) return std::nullopt;
+  s0.q_w_b = Eigen::Quaterniond(mag_->initial_attitude(static_window, R_tilt)).normalized();
+  heading_initialized_ = true;
+  return cfg_.magnetometer.heading_noise_deg * kDegToRad;
+}
+
+void AidingFusion::add_first_state_factors(SlidingWindow& window, WindowState& state) {
+  if (!estimates_flow_scale()) return;
+  state.flow_scale[0] = cfg_.flow.initial_scale;
+  window.add_factor(
+      {make_flow_scale_prior_factor(cfg_.flow.initial_scale, cfg_.flow.scale_prior_sigma),
+       nullptr,
+       {state.flow_scale.data()}});
+}
+
+void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowState& state,
+                               const NavState& predicted, const AidingBatch& batch,
+                               const std::vector<ImuSample>& imu, Health& health) {
+  if (estimates_flow_scale()) {
+    state.flow_scale = prev.flow_scale;
+    window.add_factor({make_flow_scale_random_walk_factor(cfg_.flow.scale_random_walk_per_sqrt_s,
+                                                          ns_to_s(state.t_ns - prev.t_ns)),
+                       nullptr,
+                       {prev.flow_scale.data(), state.flow_scale.data()}});
+  }
+  if (mag_) add_mag(window, state, predicted, batch.mag, health);
+  if (range_) {
+    for (const auto& r : batch.range) {
+      last_range_ = r;
+      add_height(window, state, predicted, range_beam_, r.range_m, r.t_ns, health);
+    }
+  } else if (ground_) {
+    // The flow module's height, measured along its view axis.
+    const RangeBeam view_beam{flow_mount_.p_b_f, flow_mount_.view_b()};
+    for (const auto& f : batch.flow) {
+      if (!f.angular && f.quality >= cfg_.flow.gate.min_quality) {
+        add_height(window, state, predicted, view_beam, f.height_m, f.t_ns, health);
+      }
+    }
+  }
+  if (flow_) add_flow(window, state, predicted, batch, imu, health);
+}
+
+// One heading factor per state, from the reading nearest to its stamp: successive readings of
+// a 50 Hz magnetometer share their disturbances, so more factors would overstate the
+// information.
+void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavState& predicted,
+                           const std::vector<MagSample>& mags, Health& health) {
+  const MagSample* nearest = nullptr;
+  for (const auto& m : mags) {
+    if (!nearest || std::llabs(m.t_ns - state.t_ns) < std::llabs(nearest->t_ns - state.t_ns)) {
+      nearest = &m;
+    }
+  }
+  health.mag.superseded += nearest ? mags.size() - 1 : 0;  // the nearest one stands for them
+  if (!nearest) return;
+  const Eigen::Vector3d B_b = mag_->calibrated_b(nearest->field_uT);
+  const MagnetometerGateResult gate =
+      mag_gate_->evaluate(B_b, predicted.R_w_b(), heading_initialized_);
+  health.mag_gates = mag_gate_->counts();
+  if (!gate.accepted()) {
+    health.mag.status = SubsystemStatus::kDegraded;
+    health.mag.last_error = "magnetometer reading rejected by the " +
+                            std::string(!gate.norm_ok  ? "field-norm"
+                                        : !gate.dip_ok ? "dip"
+                                                       : "heading") +
+                            " gate (t = " + std::to_string(nearest->t_ns) + " ns)";
+    return;
+  }
+  ++health.mag.used;
+  health.mag.status = SubsystemStatus::kOk;
+  window.add_factor({make_heading_factor(B_b, mag_->reference_azimuth(),
+                                         cfg_.magnetometer.heading_noise_deg * kDegToRad),
+                     mag_loss_,
+                     {state.pose.data()}});
+}
+
+// A height reading: gated, then checked against the ground level; a persistent jump of the
+// innovation re-anchors the ground (step, kerb, ramp end) instead of pulling the state.
+void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const NavState& predicted,
+                              const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health) {
+  const RangeAidingConfig& c = cfg_.range;
+  const double rho = range_m + c.offset_m;
+  const bool tilt_ok =
+      beam_cos_to_down(beam, predicted.R_w_b()) >= std::cos(c.max_tilt_deg * kDegToRad);
+  if (!std::isfinite(range_m) || range_m < c.min_range_m || range_m > c.max_range_m || !tilt_ok) {
+    ++health.range.rejected_invalid;
+    health.range.last_error =
+        "height reading outside its gates (t = " + std::to_string(t_ns) + " ns)";
+    return;
+  }
+  const double e =
+      range_height_innovation(beam, predicted.p_w_b, predicted.R_w_b(), rho, ground_->ground_z());
+  const GroundLevelTracker::Decision d = ground_->update(e);
+  health.ground = ground_->counts();
+  if (d == GroundLevelTracker::Decision::kHold) return;  // a possible step: decided later
+  ++health.range.used;
+  health.range.status = SubsystemStatus::kOk;
+  window.add_factor({make_range_height_factor(beam, rho, ground_->ground_z(), c.noise_m),
+                     range_loss_,
+                     {state.pose.data()}});
+}
+
+void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const NavState& predicted,
+                            const AidingBatch& batch, const std::vector<ImuSample>& imu,
+                            Health& health) {
+  const FlowAidingConfig& c = cfg_.flow;
+  const bool scale = estimates_flow_scale();
+  std::vector<double*> blocks = {state.pose.data(), state.v_w.data(), state.b_g.data()};
+  if (scale) blocks.push_back(state.flow_scale.data());
+  const RangeBeam view_beam{flow_mount_.p_b_f, flow_mount_.view_b()};
+  const double cos_down = beam_cos_to_down(view_beam, predicted.R_w_b());
+  for (const auto& f : batch.flow) {
+    // Distance to the ground along the view axis: the module's own height, the range sensor
+    // (the latest reading), or the state.
+    double d_m = f.height_m;
+    if (f.angular && !c.distance_from_state) {
+      if (!last_range_ || std::llabs(last_range_->t_ns - f.t_ns) > s_to_ns(0.2)) {
+        ++health.flow.rejected_invalid;
+        health.flow.last_error =
+            "angular flow without a recent range (t = " + std::to_string(f.t_ns) + " ns)";
+        continue;
+      }
+      d_m = last_range_->range_m + cfg_.range.offset_m;
+    } else if (f.angular) {
+      d_m = 1.0;  // checked by the factor itself from the state
+    }
+    const FlowGateReason gate = flow_gate_->evaluate(f, d_m, cos_down);
+    health.flow_gates = flow_gate_->counts();
+    if (gate != FlowGateReason::kAccepted) {
+      health.flow.status = SubsystemStatus::kDegraded;
+      continue;
+    }
+    const Eigen::Vector3d omega = sample_at(imu, f.t_ns).gyro_radps;
+    std::shared_ptr<ceres::CostFunction> cost;
+    if (f.angular) {
+      FlowDistance dist;
+      dist.from_state = c.distance_from_state;
+      dist.d_m = d_m;
+      dist.ground_z = ground_ ? ground_->ground_z() : 0.0;
+      cost = make_angular_flow_factor(flow_mount_, {f.flow_x_radps, f.flow_y_radps}, omega,
+                                      c.angular_noise_radps, dist, scale);
+    } else {
+      const double sigma =
+          std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps);
+      cost = make_flow_velocity_factor(flow_mount_, {f.v_x_mps, f.v_y_mps}, omega, sigma, scale);
+    }
+    ++health.flow.used;
+    health.flow.status = SubsystemStatus::kOk;
+    window.add_factor({cost, flow_loss_, blocks});
+  }
+}
+
+}  // namespace lpvimo
