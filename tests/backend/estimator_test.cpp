@@ -26,6 +26,9 @@ class Harness final : public DatasetConsumer {
   }
   void on_imu(const ImuSample& s) override { est_.add_imu(s); }
   void on_lidar(const LidarScan& s) override { est_.add_lidar_scan(s); }
+  void on_mag(const MagSample& m) override { est_.add_magnetometer(m); }
+  void on_flow(const FlowSample& f) override { est_.add_optical_flow(f); }
+  void on_range(const RangeSample& r) override { est_.add_range(r); }
   void on_ground_truth(const GroundTruthSample& g) override { truth.push_back(g.state); }
 
   // Position error after aligning the first estimated pose with the ground truth at its stamp
@@ -83,6 +86,47 @@ TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
   EXPECT_FALSE(est.keyframes().empty());
   EXPECT_FALSE(est.map_points().empty());
+}
+
+// LIOMO: the magnetometer makes the world frame ENU, so the estimate must agree with the
+// simulator's (ENU) ground truth in yaw without any yaw alignment; flow and height factors are
+// fused and every gate is exercised.
+TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 10.0;
+  sim.camera = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/liomo.yaml"), simulator.calib());
+  Harness h(est, simulator.calib());
+  simulator.run(h);
+  est.flush();
+  ASSERT_TRUE(est.initialized()) << est.health().init_report;
+  const Health& health = est.health();
+  EXPECT_EQ(health.reinitializations, 0u) << health.last_event;
+  EXPECT_GT(health.mag_gates.accepted, 50u);
+  EXPECT_GT(health.flow.used, 200u);
+  EXPECT_GT(health.ground.fused, 200u);
+  // Every magnetometer message ends in exactly one counter.
+  const SensorHealth& m = health.mag;
+  EXPECT_EQ(m.received, m.used + m.superseded + m.skipped + m.pending + m.unprocessed +
+                            m.rejected_invalid + m.rejected_order + m.rejected_late + m.ignored +
+                            (health.mag_gates.evaluated - health.mag_gates.accepted))
+      << "used " << m.used << " superseded " << m.superseded << " skipped " << m.skipped
+      << " order " << m.rejected_order << " " << m.last_error;
+  // Yaw of the last estimate against the truth at the same stamp (no alignment).
+  const StateUpdate& last = h.results.back();
+  const NavState* truth = &h.truth.front();
+  for (const auto& s : h.truth) {
+    if (std::llabs(s.t_ns - last.t_ns) < std::llabs(truth->t_ns - last.t_ns)) truth = &s;
+  }
+  const double yaw_error = wrap_angle(yaw_of(last.T_w_b.rotation()) - yaw_of(truth->R_w_b()));
+  std::printf(
+      "LIOMO on 10 s of scene a: ATE %.4f m, final ENU yaw error %.3f deg, mag accepted "
+      "%zu of %zu\n",
+      h.first_pose_aligned_rmse(), yaw_error * 180.0 / M_PI, health.mag_gates.accepted,
+      health.mag_gates.evaluated);
+  EXPECT_LT(std::abs(yaw_error), 2.0 * M_PI / 180.0);
+  EXPECT_LT(h.first_pose_aligned_rmse(), 0.05);
 }
 
 TEST(Estimator, RejectsInvalidInputWithReasonsAndCounts) {
