@@ -374,7 +374,7 @@ class Estimator::Impl {
     } catch (const InputError& e) {
       // Typically an IMU gap inside the interval: restart from the last good state.
       driving_sensor().last_error = e.what();
-      reinitialize(std::string("input error while adding a state: ") + e.what());
+      reinitialize(t_ns, std::string("input error while adding a state: ") + e.what());
       return;
     }
     update.timing.total_ms = ms_since(t0);
@@ -467,8 +467,17 @@ class Estimator::Impl {
     NavState predicted = prev;
     std::optional<ImuPreintegration> pim;
     if (!first) {
+      const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
+      // Interpolating across an IMU outage would invent the motion: restart instead.
+      for (std::size_t i = 1; i < samples.size(); ++i) {
+        if (ns_to_s(samples[i].t_ns - samples[i - 1].t_ns) > cfg_.imu.max_sample_gap_s) {
+          throw InputError("IMU gap of " +
+                           std::to_string(ns_to_s(samples[i].t_ns - samples[i - 1].t_ns)) +
+                           " s before t = " + std::to_string(samples[i].t_ns) + " ns");
+        }
+      }
       pim.emplace(cfg_.imu, prev.b_a, prev.b_g);
-      pim->add_range(imu_between(prev.t_ns, t_ns), prev.t_ns, t_ns);
+      pim->add_range(samples, prev.t_ns, t_ns);
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
     }
@@ -513,7 +522,7 @@ class Estimator::Impl {
     timing.optimization_ms = ms_since(t);
     const NavState estimate = state->nav_state();
     if (const std::string why = divergence_reason(solve, estimate); !why.empty()) {
-      reinitialize(why);
+      reinitialize(t_ns, why);
       return false;
     }
     health_.last_update_ns = estimate.t_ns;
@@ -599,7 +608,10 @@ class Estimator::Impl {
 
   // Restart the window from the last good state (the newest state that passed the checks),
   // with inflated priors, keeping the local map.
-  void reinitialize(const std::string& why) {
+  // Restart the window at t_ns from the last good state (the newest one that passed the
+  // checks): carried to t_ns through the IMU when the gap is short (≤ 1 s), otherwise held in
+  // place and at rest; priors inflated by initial_prior.reinit_inflation; the map is kept.
+  void reinitialize(TimeNs t_ns, const std::string& why) {
     ++health_.reinitializations;
     health_.estimator = SubsystemStatus::kReinit;
     health_.last_event = "reinitialized: " + why;
@@ -610,11 +622,29 @@ class Estimator::Impl {
       health_.initialized = false;
       return;
     }
-    good.b_a =
-        good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2 ? Eigen::Vector3d::Zero() : good.b_a;
+    if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) good.b_a.setZero();
+    if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) good.b_g.setZero();
+    if (t_ns > good.t_ns) {
+      bool carried = false;
+      if (ns_to_s(t_ns - good.t_ns) <= 1.0) {
+        try {
+          ImuPreintegration pim(cfg_.imu, good.b_a, good.b_g);
+          pim.add_range(imu_between(good.t_ns, t_ns), good.t_ns, t_ns);
+          const NavState next = pim.predict(good);
+          carried = next.is_valid() && next.v_w.norm() <= cfg_.divergence.max_speed_mps;
+          if (carried) good = next;
+        } catch (const InputError&) {
+          carried = false;
+        }
+      }
+      if (!carried) good.v_w.setZero();
+      good.t_ns = t_ns;
+    }
     WindowState& w = window_.push(good);
     add_state_priors(w, good, cfg_.initial_prior.reinit_inflation);
+    aiding_.add_first_state_factors(window_, w);
     newest_covariance_ = window_.newest_covariance();
+    last_good_ = good;
   }
 
   void update_keyframe_poses() {

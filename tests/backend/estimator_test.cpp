@@ -129,6 +129,46 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
   EXPECT_LT(h.first_pose_aligned_rmse(), 0.05);
 }
 
+// An IMU outage in mid-run: the estimator reports it, restarts from the last good state and
+// keeps tracking instead of diverging or stalling.
+class GapHarness final : public DatasetConsumer {
+ public:
+  GapHarness(Estimator& est, TimeNs gap_begin, TimeNs gap_end)
+      : est_(est), begin_(gap_begin), end_(gap_end) {
+    est_.set_update_callback([this](const StateUpdate& u) { updates.push_back(u); });
+  }
+  void on_imu(const ImuSample& s) override {
+    if (s.t_ns < begin_ || s.t_ns > end_) est_.add_imu(s);
+  }
+  void on_lidar(const LidarScan& s) override { est_.add_lidar_scan(s); }
+  std::vector<StateUpdate> updates;
+
+ private:
+  Estimator& est_;
+  TimeNs begin_, end_;
+};
+
+TEST(Estimator, RecoversFromAnImuOutage) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 9.0;
+  sim.camera = sim.mag = sim.flow = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(lio_config(), simulator.calib());
+  const TimeNs t0 = simulator.path().t_begin_ns();
+  GapHarness h(est, t0 + s_to_ns(5.0), t0 + s_to_ns(5.4));
+  simulator.run(h);
+  est.flush();
+  const Health& health = est.health();
+  EXPECT_GE(health.imu_gaps, 1u);
+  EXPECT_GE(health.reinitializations, 1u);
+  EXPECT_NE(health.last_event.find("reinitialized"), std::string::npos) << health.last_event;
+  ASSERT_FALSE(h.updates.empty());
+  // Still producing states after the outage, up to the end of the data, with a sane speed.
+  EXPECT_GT(h.updates.back().t_ns, t0 + s_to_ns(8.5));
+  EXPECT_LT(h.updates.back().state.v_w.norm(), 5.0);
+  EXPECT_EQ(health.estimator, SubsystemStatus::kOk);
+}
+
 TEST(Estimator, RejectsInvalidInputWithReasonsAndCounts) {
   SimulationConfig sim = SimulationConfig::defaults();
   const SceneSimulator simulator(make_scene('a'), sim);
