@@ -15,6 +15,7 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
   read_positive(s, "persist_count", c.persist_count);
   read_positive(s, "mean_alpha", c.mean_alpha);
   if (c.mean_alpha > 1.0) throw ConfigError(s.where("mean_alpha") + ": must be ≤ 1");
+  read_non_negative(s, "max_mean_offset_m", c.max_mean_offset_m);
   return c;
 }
 
@@ -31,6 +32,14 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e) {
     candidates_.clear();
     mean_ += config_.mean_alpha * (e - mean_);
     ++counts_.fused;
+    if (config_.max_mean_offset_m > 0.0 && std::abs(mean_) > config_.max_mean_offset_m) {
+      // A slow change of ground level (ramp): move the ground, not the state.
+      last_step_m_ = mean_;
+      ground_z_ += mean_;
+      mean_ = 0.0;
+      ++counts_.reanchors;
+      return Decision::kReanchored;
+    }
     return Decision::kFuse;
   }
   if (!candidates_.empty() && std::abs(e - candidates_.front()) > config_.consistency_m) {

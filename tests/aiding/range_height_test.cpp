@@ -3,6 +3,7 @@
 #include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "cost_check.hpp"
@@ -111,6 +112,40 @@ TEST(GroundLevelTracker, ReanchorsOnAKerbAndIgnoresASpike) {
       "ground tracker: fused %zu held %zu discarded %zu reanchors %zu, last step %.3f m, "
       "max ground error %.3f m\n",
       c.fused, c.held, c.discarded, c.reanchors, tracker.last_step_m(), max_ground_error);
+}
+
+// Up a 3 m ramp rising 0.3 m while the height is held by another sensor (the state follows the
+// truth): without `max_mean_offset_m` the innovation's mean reaches the ramp's height (the height
+// factor would pull the state up); with 0.1 m the ground is re-anchored as it rises.
+TEST(GroundLevelTracker, RampNeedsTheMeanOffsetReanchor) {
+  const auto ramp_ground = [](double x) { return std::clamp(0.1 * (x - 2.0), 0.0, 0.3); };
+  for (double max_offset : {0.0, 0.1}) {
+    GroundLevelConfig cfg;
+    cfg.max_mean_offset_m = max_offset;
+    GroundLevelTracker tracker(cfg, 0.0);
+    double max_abs_e = 0.0;
+    for (int i = 0; i < 8 * 25; ++i) {
+      const double x = i / 25.0;  // 1 m/s
+      // Level body 1 m above z = 0, straight-down beam: e = ground under the beam − ground_z.
+      const double e = ramp_ground(x) - tracker.ground_z();
+      max_abs_e = std::max(max_abs_e, std::abs(e));
+      tracker.update(e);
+    }
+    const double final_error = std::abs(tracker.ground_z() - 0.3);
+    std::printf(
+        "ramp, max_mean_offset_m %.1f: reanchors %zu, max |e| %.3f m, final ground error "
+        "%.3f m\n",
+        max_offset, tracker.counts().reanchors, max_abs_e, final_error);
+    if (max_offset == 0.0) {
+      EXPECT_EQ(tracker.counts().reanchors, 0u);
+      EXPECT_GT(max_abs_e, 0.29);
+    } else {
+      EXPECT_GE(tracker.counts().reanchors, 2u);
+      EXPECT_LT(max_abs_e, 0.13);
+      EXPECT_LT(final_error, 0.1);
+    }
+    EXPECT_EQ(tracker.counts().held, 0u);
+  }
 }
 
 }  // namespace

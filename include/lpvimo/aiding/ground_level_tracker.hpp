@@ -6,6 +6,10 @@
 // (not fused) as a candidate; persist_count consecutive candidates that agree within
 // consistency_m mean the ground moved: ground_z += median(candidates) − m. Candidates that do not
 // persist were outliers and are discarded. Every reading is counted.
+// A ramp changes e gradually, so the mean follows it and no step is seen. Where another sensor
+// holds the height (LiDAR), `max_mean_offset_m` > 0 also re-anchors when |m| exceeds it (the
+// offset is then the ground's, not the state's). With the range as the only height reference
+// (imu_flow) leave it 0: the ground is then assumed flat between steps.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +24,7 @@ struct GroundLevelConfig {
   double consistency_m = 0.04;     ///< candidates must agree with the first within this [m]
   int persist_count = 4;           ///< consecutive agreeing candidates to re-anchor
   double mean_alpha = 0.2;         ///< weight of a new fused reading in the mean m (0, 1]
+  double max_mean_offset_m = 0.0;  ///< > 0: re-anchor when |m| exceeds it (ramps) [m]; 0 = off
   /// Reads the keys above (optional); ConfigError for values out of range.
   static GroundLevelConfig load(const ConfigReader& section);
 };
