@@ -14,6 +14,10 @@ function(lpvimo_target_sanitize target)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+    # Eigen switches to its own aligned allocator under ASan, while the uninstrumented
+    # libceres allocates Eigen objects with plain malloc: memory crossing the boundary would be
+    # freed by the other allocator. glibc's malloc on x86_64 is 16-byte aligned, so tell Eigen.
+    target_compile_definitions(${target} PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endfunction()
 

@@ -16,7 +16,7 @@ window:
   size: 20                     # 1 s at 20 Hz
   max_iterations: 10
 use_flow: true
-flow:
+optical_flow:
   angular_noise_radps: 0.45    # PMW3901 per-reading σ [rad/s] (docs/factors.md §10)
   estimate_scale: false        # flow scale state (measured in docs/results.md)
 use_range: true

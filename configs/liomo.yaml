@@ -22,3 +22,5 @@ use_flow: true                 # module output: velocity in the sensor frame + h
 use_range: true                # height factors (from the flow module's height)
 range:
   noise_m: 0.02                # [m]
+  ground:
+    max_mean_offset_m: 0.1     # LiDAR holds the height: a slow ramp re-anchors the ground [m]

@@ -419,8 +419,8 @@ class Estimator::Impl {
       if (m.t_ns >= window_start) mag_window.push_back(m);
       ++health_.mag.skipped;
     }
-    for (const auto& f : take_until(flow_, t_ns, health_.flow, "flow")) ++health_.flow.skipped;
-    for (const auto& r : take_until(range_, t_ns, health_.range, "range")) ++health_.range.skipped;
+    health_.flow.skipped += take_until(flow_, t_ns, health_.flow, "flow").size();
+    health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
     const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
     add_state_priors(w, s0, 1.0, yaw_sigma);

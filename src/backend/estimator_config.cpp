@@ -93,7 +93,7 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
     c.magnetometer = MagnetometerAidingConfig::load(root.section("magnetometer"));
   }
   root.get("use_flow", c.use_flow);
-  if (root.has("flow")) c.flow = FlowAidingConfig::load(root.section("flow"));
+  if (root.has("optical_flow")) c.flow = FlowAidingConfig::load(root.section("optical_flow"));
   root.get("use_range", c.use_range);
   if (root.has("range")) c.range = RangeAidingConfig::load(root.section("range"));
   require_positive(root, "state_rate_hz", c.state_rate_hz);
