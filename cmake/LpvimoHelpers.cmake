@@ -1,7 +1,7 @@
 # Small helpers shared by the library, tests, examples and benchmarks.
 include(GNUInstallDirs)
 
-# Warnings for our own targets only; never -Werror or -march=native for consumers.
+# Warnings for our own targets only; never -Werror or machine-specific -m flags for consumers.
 function(lpvimo_target_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
