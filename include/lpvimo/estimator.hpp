@@ -7,9 +7,8 @@
 //   est.flush();                  // at the end of the data
 //
 // Synchronous: no threads of its own; every call processes what has become processable. Results
-// never depend on the wall clock (it is read for the timing report only). Further sensors plug
-// in through add_magnetometer, add_optical_flow, add_range and add_polarization_image
-// (docs/architecture.md).
+// never depend on the wall clock (it is read for the timing report only). The polarization
+// camera will plug in as add_polarization_image (docs/architecture.md).
 #pragma once
 
 #include <Eigen/Core>
