@@ -5,7 +5,6 @@
 #include <ceres/normal_prior.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -26,15 +25,10 @@
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
+#include "stage_clock.hpp"
 
 namespace lpvimo {
 namespace {
-
-using Clock = std::chrono::steady_clock;  // timing reports only, never control flow
-
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 bool finite(const ImuSample& s) { return s.acc_mps2.allFinite() && s.gyro_radps.allFinite(); }
 
@@ -361,7 +355,7 @@ class Estimator::Impl {
   SensorHealth& driving_sensor() { return cfg_.use_lidar ? health_.lidar : health_.imu; }
 
   void handle_update(TimeNs t_ns, const LidarScan* scan) {
-    const auto t0 = Clock::now();
+    const auto t0 = StageClock::now();
     StateUpdate update;
     update.t_ns = t_ns;
     update.has_scan = scan != nullptr;
@@ -516,7 +510,7 @@ class Estimator::Impl {
       }
     }
 
-    auto t = Clock::now();
+    auto t = StageClock::now();
     const SolveReport solve = window_.optimize();
     update->solver_iterations = solve.iterations;
     timing.optimization_ms = ms_since(t);
@@ -532,7 +526,7 @@ class Estimator::Impl {
     update_keyframe_poses();
 
     // Keyframe: the scan's features enter the local map at the optimized pose.
-    t = Clock::now();
+    t = StageClock::now();
     if (lidar) {
       const bool time_due = keyframes_.empty() ||
                             ns_to_s(t_ns - keyframes_.back().t_ns) >= cfg_.window.keyframe_time_s;
@@ -548,7 +542,7 @@ class Estimator::Impl {
     }
     timing.map_update_ms = ms_since(t);
 
-    t = Clock::now();
+    t = StageClock::now();
     while (static_cast<int>(window_.size()) > cfg_.window.size) window_.marginalize_oldest();
     newest_covariance_ = window_.newest_covariance();
     timing.marginalization_ms = ms_since(t);

@@ -1,18 +1,11 @@
 #include "lidar_frontend.hpp"
 
-#include <chrono>
-
 #include "imu_scan_motion.hpp"
 #include "lpvimo/lidar/deskew.hpp"
 #include "lpvimo/lidar/scan_preprocess.hpp"
+#include "stage_clock.hpp"
 
 namespace lpvimo {
-namespace {
-using Clock = std::chrono::steady_clock;  // timing reports only
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-}  // namespace
 
 LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l,
                              const PropagationParams& propagation)
@@ -21,13 +14,13 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
 LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
                                  const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
                                  ScanTiming& timing) const {
-  auto t = Clock::now();
+  auto t = StageClock::now();
   ScanHealth scan_health;
   LidarScan clean = preprocess_scan(scan, config_.preprocess, &scan_health);
   health.points_dropped += scan_health.input_points - scan_health.kept_points;
   timing.preprocess_ms = ms_since(t);
 
-  t = Clock::now();
+  t = StageClock::now();
   if (clean.has_time) {
     const ImuScanMotion motion(predicted, sweep_imu, sweep_s, config_.deskew_knots, propagation_);
     deskew_scan(clean, motion, T_b_l_);
@@ -36,13 +29,13 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   }
   timing.deskew_ms = ms_since(t);
 
-  t = Clock::now();
+  t = StageClock::now();
   LidarStep step;
   step.features = extract_features(clean, config_.preprocess.num_rings, config_.features);
   timing.features_ms = ms_since(t);
 
   // The map frame is the world frame: register from the IMU-predicted LiDAR pose.
-  t = Clock::now();
+  t = StageClock::now();
   if (!map_empty()) {
     step.reg = register_scan(step.features, map_, predicted.T_w_b() * T_b_l_, config_.registration);
   }
