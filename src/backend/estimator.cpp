@@ -459,6 +459,7 @@ class Estimator::Impl {
 
     // IMU prediction to the new stamp, and the preintegration for the IMU factor.
     NavState predicted = prev;
+    Matrix15d P_predicted = newest_covariance_;
     std::optional<ImuPreintegration> pim;
     if (!first) {
       const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
@@ -474,13 +475,15 @@ class Estimator::Impl {
       pim->add_range(samples, prev.t_ns, t_ns);
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
+      P_predicted = propagate_covariance(prev, newest_covariance_, *pim);
     }
 
     std::optional<LidarStep> lidar;
     if (scan) {
       const double sweep_s = sweep_duration(*scan);
-      lidar = lidar_->process(*scan, sweep_s, predicted, imu_between(t_ns, t_ns + s_to_ns(sweep_s)),
-                              health_.lidar_frontend, timing);
+      lidar = lidar_->process(*scan, sweep_s, predicted, P_predicted.topLeftCorner<6, 6>(),
+                              imu_between(t_ns, t_ns + s_to_ns(sweep_s)), health_.lidar_frontend,
+                              timing);
     }
 
     WindowState* state = &window_.newest();
@@ -503,7 +506,7 @@ class Estimator::Impl {
       add_aiding(prev_state, *state, predicted);
       if (registered) {
         const BodyPoseMeasurement m =
-            body_pose_from_lidar(lidar->reg->T_m_l, lidar->reg->information, T_b_l_);
+            body_pose_from_lidar(lidar->reg->measurement_T_m_l, lidar->reg->information, T_b_l_);
         window_.add_factor({make_pose_prior_factor(m.T_w_b, sqrt_information_from(m.information)),
                             std::make_shared<ceres::HuberLoss>(cfg_.window.lidar_huber_scale),
                             {state->pose.data()}});

@@ -64,6 +64,7 @@ LidarFrontendConfig LidarFrontendConfig::load(const ConfigReader& r) {
   r.get("deskew_knots", c.deskew_knots);
   r.get("sweep_duration_s", c.sweep_duration_s);
   r.get("global_map_voxel_m", c.global_map_voxel_m);
+  r.get("use_prediction_prior", c.use_prediction_prior);
   if (c.deskew_knots < 2) throw ConfigError(r.where("deskew_knots") + " must be ≥ 2");
   require_positive(r, "sweep_duration_s", c.sweep_duration_s);
   require_positive(r, "global_map_voxel_m", c.global_map_voxel_m);

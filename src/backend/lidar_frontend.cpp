@@ -1,6 +1,7 @@
 #include "lidar_frontend.hpp"
 
 #include "imu_scan_motion.hpp"
+#include "lpvimo/backend/lidar_measurement.hpp"
 #include "lpvimo/lidar/deskew.hpp"
 #include "lpvimo/lidar/scan_preprocess.hpp"
 #include "stage_clock.hpp"
@@ -12,6 +13,7 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
     : config_(config), T_b_l_(T_b_l), propagation_(propagation), map_(config.map) {}
 
 LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
+                                 const Matrix6d& P_pose_b,
                                  const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
                                  ScanTiming& timing) const {
   auto t = StageClock::now();
@@ -34,10 +36,20 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   step.features = extract_features(clean, config_.preprocess.num_rings, config_.features);
   timing.features_ms = ms_since(t);
 
-  // The map frame is the world frame: register from the IMU-predicted LiDAR pose.
+  // The map frame is the world frame: register from the IMU-predicted LiDAR pose. Its covariance
+  // in the LiDAR tangent is A·P_b·Aᵀ with A = ∂δ_l/∂δ_b (lidar_measurement.hpp).
   t = StageClock::now();
   if (!map_empty()) {
-    step.reg = register_scan(step.features, map_, predicted.T_w_b() * T_b_l_, config_.registration);
+    const SE3 T_w_l = predicted.T_w_b() * T_b_l_;
+    std::optional<RegistrationPrior> prior;
+    if (config_.use_prediction_prior) {
+      const Matrix6d A = lidar_from_body_tangent(T_w_l, T_b_l_);
+      Matrix6d P_l = A * P_pose_b * A.transpose();
+      P_l = 0.5 * (P_l + P_l.transpose());
+      prior = RegistrationPrior{T_w_l, P_l.ldlt().solve(Matrix6d::Identity())};
+    }
+    step.reg = register_scan(step.features, map_, T_w_l, config_.registration,
+                             prior ? &*prior : nullptr);
   }
   timing.registration_ms = ms_since(t);
   return step;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 
 #include "config_check.hpp"
 
@@ -10,6 +11,7 @@ namespace lpvimo {
 DegeneracyConfig DegeneracyConfig::load(const ConfigReader& reader) {
   DegeneracyConfig c;
   reader.get("min_normalized_eigenvalue", c.min_normalized_eigenvalue);
+  reader.get("min_information_ratio", c.min_information_ratio);
   detail::validate_loaded(reader, c);
   return c;
 }
@@ -18,6 +20,7 @@ void DegeneracyConfig::validate() const {
   if (!(min_normalized_eigenvalue > 0.0)) {
     throw ConfigError("min_normalized_eigenvalue must be > 0");
   }
+  if (!(min_information_ratio >= 0.0)) throw ConfigError("min_information_ratio must be >= 0");
 }
 
 namespace {
@@ -32,7 +35,8 @@ Vector6d scaling_diagonal(double length_scale_m) {
 }  // namespace
 
 DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum, double length_scale_m,
-                                      const DegeneracyConfig& config) {
+                                      const DegeneracyConfig& config,
+                                      const SpuriousInformation& spurious) {
   DegeneracyAnalysis a;
   a.length_scale_m = length_scale_m > 1e-3 ? length_scale_m : 1.0;
   const Vector6d s = scaling_diagonal(a.length_scale_m);
@@ -44,13 +48,29 @@ DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum, doub
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(H_hat);
   a.normalized_eigenvalues = eig.eigenvalues();
   const Matrix6d U = eig.eigenvectors();
+  if (spurious) {
+    // The eigenvectors back in the tangent δ = S·ε; both parts of the ratio are quadratic in v.
+    const Matrix6d V = s.asDiagonal() * U;
+    const Vector6d noise = spurious(V);
+    for (int i = 0; i < 6; ++i) {
+      const double info = V.col(i).dot(H * V.col(i));
+      a.information_ratio[i] =
+          noise[i] > 0.0 ? info / noise[i] : std::numeric_limits<double>::infinity();
+    }
+  }
   Matrix6d P_eps = Matrix6d::Zero();
   for (int i = 0; i < 6; ++i) {
     const double lambda = std::max(a.normalized_eigenvalues[i], 0.0);
-    a.degenerate[i] = lambda < config.min_normalized_eigenvalue;
+    // The worse of the two rules decides, and scales the information continuously to the
+    // threshold (no jump when a direction crosses it).
+    const double ratio =
+        std::min(lambda / config.min_normalized_eigenvalue,
+                 config.min_information_ratio > 0.0
+                     ? a.information_ratio[i] / config.min_information_ratio
+                     : std::numeric_limits<double>::infinity());
+    a.degenerate[i] = ratio < 1.0;
     if (a.degenerate[i]) {
       ++a.num_degenerate;
-      const double ratio = lambda / config.min_normalized_eigenvalue;
       a.information_scale[i] = ratio * ratio;
     } else {
       P_eps += U.col(i) * U.col(i).transpose();

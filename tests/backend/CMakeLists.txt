@@ -2,3 +2,5 @@ lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_
                 sliding_window_test.cpp lidar_measurement_test.cpp
                 state_propagation_covariance_test.cpp)
 lpvimo_add_test(lpvimo_estimator_test SOURCES estimator_test.cpp)
+# 100 s of scene c in LIO mode (about a minute in Release): covered by the release run only.
+lpvimo_add_test(lpvimo_estimator_degenerate_test SOURCES estimator_degenerate_test.cpp LABELS slow)

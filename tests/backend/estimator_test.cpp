@@ -13,51 +13,14 @@
 #include "lpvimo/io/dataset.hpp"
 #include "lpvimo/sim/scene_simulator.hpp"
 #include "lpvimo/sim/scenes.hpp"
+#include "estimator_harness.hpp"
 
 namespace lpvimo {
 namespace {
 
-// Streams the simulator into the estimator (no disk) and records the estimate at every scan
-// next to the ground truth at the same stamp.
-class Harness final : public DatasetConsumer {
- public:
-  Harness(Estimator& est, const DatasetCalib& calib) : est_(est), calib_(calib) {
-    est_.set_update_callback([this](const StateUpdate& r) { results.push_back(r); });
-  }
-  void on_imu(const ImuSample& s) override { est_.add_imu(s); }
-  void on_lidar(const LidarScan& s) override { est_.add_lidar_scan(s); }
-  void on_mag(const MagSample& m) override { est_.add_magnetometer(m); }
-  void on_flow(const FlowSample& f) override { est_.add_optical_flow(f); }
-  void on_range(const RangeSample& r) override { est_.add_range(r); }
-  void on_ground_truth(const GroundTruthSample& g) override { truth.push_back(g.state); }
+using test::Harness;
+using test::lio_config;
 
-  // Position error after aligning the first estimated pose with the ground truth at its stamp
-  // (the paper's first-pose alignment): RMSE over all scans [m].
-  double first_pose_aligned_rmse() const {
-    const auto truth_at = [this](TimeNs t) {
-      const NavState* best = &truth.front();
-      for (const auto& s : truth) {
-        if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
-      }
-      return best->T_w_b();
-    };
-    const SE3 align = truth_at(results.front().t_ns) * results.front().T_w_b.inverse();
-    double sum = 0.0;
-    for (const auto& r : results) {
-      sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).translation()).squaredNorm();
-    }
-    return std::sqrt(sum / results.size());
-  }
-
-  std::vector<StateUpdate> results;
-  std::vector<NavState> truth;
-
- private:
-  Estimator& est_;
-  DatasetCalib calib_;
-};
-
-EstimatorConfig lio_config() { return EstimatorConfig::load_file("configs/lio.yaml"); }
 
 TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   SimulationConfig sim = SimulationConfig::defaults();

@@ -5,6 +5,7 @@ lpvimo_add_test(lpvimo_lidar_test SOURCES
   feature_extractor_test.cpp
   local_map_test.cpp
   real_scan_test.cpp
+  registration_prior_test.cpp
   residuals_test.cpp
   scan_preprocess_test.cpp
   scan_registration_test.cpp)

@@ -56,6 +56,10 @@ struct LidarFrontendConfig {
   int deskew_knots = 10;            ///< IMU-propagated poses per sweep for deskew interpolation
   double sweep_duration_s = 0.1;    ///< used when a scan has no per-point time [s]
   double global_map_voxel_m = 0.4;  ///< leaf of the map returned by Estimator::map_points() [m]
+  /// Register with the IMU prediction and its covariance as a prior (MAP registration, degenerate
+  /// directions left to the prior) instead of LiDAR-only with solution remapping. Off: measured
+  /// worse on the simulated scenes (docs/results.md).
+  bool use_prediction_prior = false;
   static LidarFrontendConfig load(const ConfigReader& reader);
 };
 

@@ -59,12 +59,25 @@ enum class RegistrationStatus {
 /// Human-readable name of a status.
 const char* to_string(RegistrationStatus status);
 
+/// A Gaussian prior on the LiDAR pose (e.g. the IMU prediction with its propagated covariance).
+/// With it the registration solves the maximum a posteriori problem: weakly observed directions
+/// are regularised by the prior instead of being cut off by solution remapping.
+struct RegistrationPrior {
+  SE3 T_m_l;                                ///< prior mean
+  Matrix6d information = Matrix6d::Zero();  ///< of T_m_l in [δp, δθ] (positive definite)
+};
+
 /// Output of one registration.
 struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::kEmptyMap;
   std::string message;  ///< why it failed (empty on success)
   SE3 T_m_l;            ///< LiDAR pose in the local-map frame (the guess if matching failed)
-  /// Information of T_m_l in [δp, δθ] order, H/σ², reduced along degenerate directions.
+  /// The LiDAR-only measurement for a pose factor: equals T_m_l without a prior; with one, it is
+  /// T_m_l ⊞ (−H⁺·g), the minimum of the LiDAR cost's quadratic model at T_m_l, so that a factor
+  /// (measurement_T_m_l, information) next to the prior does not count the prior twice.
+  SE3 measurement_T_m_l;
+  /// Information of the measurement in [δp, δθ] order, H/σ², reduced along degenerate
+  /// directions.
   Matrix6d information = Matrix6d::Zero();
   Matrix6d information_unreduced = Matrix6d::Zero();  ///< H/σ² before the reduction
   DegeneracyAnalysis degeneracy;          ///< eigenvalues, directions, what is degenerate
@@ -80,8 +93,9 @@ struct RegistrationResult {
   bool degenerate() const { return degeneracy.num_degenerate > 0; }
 };
 
-/// Aligns `features` (frame l) to `map` starting from `T_m_l_guess`.
+/// Aligns `features` (frame l) to `map` starting from `T_m_l_guess`, optionally with a prior.
 RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& map,
-                                 const SE3& T_m_l_guess, const RegistrationConfig& config);
+                                 const SE3& T_m_l_guess, const RegistrationConfig& config,
+                                 const RegistrationPrior* prior = nullptr);
 
 }  // namespace lpvimo
