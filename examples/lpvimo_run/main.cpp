@@ -100,11 +100,13 @@ int main(int argc, char** argv) {
     std::vector<double> scan_ms;
     lpvimo::run::TimingCsv timing(out_dir + "/timing.csv");
     lpvimo::run::HealthCsv health_csv(out_dir + "/health.csv");
+    lpvimo::run::MagnetometerCsv mag_csv(out_dir + "/magnetometer.csv");
     est.set_update_callback([&](const lpvimo::StateUpdate& r) {
       trajectory.push_back(r.t_ns, r.T_w_b);
       scan_ms.push_back(r.timing.total_ms);
       timing.write(r);
       health_csv.write(r, est.health());
+      if (r.magnetometer) mag_csv.write(*r.magnetometer);
     });
 
     Feeder feeder(est, reader.imu().size(), !quiet);

@@ -1,5 +1,6 @@
 #include "run_outputs.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -40,6 +41,19 @@ void HealthCsv::write(const StateUpdate& r, const Health& h) {
        << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','
        << h.lidar_frontend.last_min_normalized_eigenvalue << ',' << h.reinitializations << ','
        << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << '\n';
+}
+
+MagnetometerCsv::MagnetometerCsv(const std::string& path) : out_(open_or_throw(path)) {
+  out_ << "#timestamp [ns],accepted,norm_ok,dip_ok,heading_ok,norm_deviation [uT],"
+          "dip_deviation [deg],yaw_error [deg]\n";
+}
+
+void MagnetometerCsv::write(const MagnetometerDecision& d) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const MagnetometerGateResult& g = d.result;
+  out_ << d.t_ns << ',' << g.accepted() << ',' << g.norm_ok << ',' << g.dip_ok << ','
+       << g.heading_ok << ',' << g.norm_deviation_uT << ',' << g.dip_deviation_rad * kDeg << ','
+       << g.yaw_error_rad * kDeg << '\n';
 }
 
 std::string health_summary(const Health& h) {

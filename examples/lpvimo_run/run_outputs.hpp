@@ -1,4 +1,4 @@
-// Output files of lpvimo_run: timing.csv, health.csv and the summary.
+// Output files of lpvimo_run: timing.csv, health.csv, magnetometer.csv and the summary.
 #pragma once
 
 #include <fstream>
@@ -23,6 +23,17 @@ class HealthCsv {
  public:
   explicit HealthCsv(const std::string& path);
   void write(const StateUpdate& r, const Health& h);
+
+ private:
+  std::ofstream out_;
+};
+
+/// One row per magnetometer reading the estimator's gates evaluated (magnetometer.csv), so the
+/// verdicts can be compared with where the disturbances are (lpvimo_magzones).
+class MagnetometerCsv {
+ public:
+  explicit MagnetometerCsv(const std::string& path);
+  void write(const MagnetometerDecision& d);
 
  private:
   std::ofstream out_;

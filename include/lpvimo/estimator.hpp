@@ -51,6 +51,12 @@ struct ScanTiming {
 
 /// The outcome of one new window state: at a LiDAR scan's stamp, or at the state clock
 /// (`state_rate_hz`) when no LiDAR is configured.
+/// The magnetometer gates' verdict on the reading that stood for a state (docs/factors.md §3).
+struct MagnetometerDecision {
+  TimeNs t_ns = 0;                ///< the reading's stamp on the IMU clock
+  MagnetometerGateResult result;  ///< deviations and per-gate verdicts; fused iff accepted()
+};
+
 struct StateUpdate {
   TimeNs t_ns = 0;          ///< the state's stamp on the IMU clock
   NavState state;           ///< optimized state at the stamp
@@ -61,6 +67,8 @@ struct StateUpdate {
   bool keyframe = false;    ///< inserted into the local map
   int solver_iterations = 0;
   ScanTiming timing;
+  /// The magnetometer reading evaluated for this state, when one was.
+  std::optional<MagnetometerDecision> magnetometer;
 };
 
 /// A keyframe's pose (updated while it is inside the window, fixed afterwards).

@@ -117,6 +117,7 @@ void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavS
   const MagnetometerGateResult gate =
       mag_gate_->evaluate(B_b, predicted.R_w_b(), heading_initialized_);
   health.mag_gates = mag_gate_->counts();
+  mag_decision_ = MagnetometerDecision{nearest->t_ns, gate};
   if (!gate.accepted()) {
     health.mag.status = SubsystemStatus::kDegraded;
     health.mag.last_error = "magnetometer reading rejected by the " +

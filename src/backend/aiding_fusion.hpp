@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "lpvimo/aiding/flow_gate.hpp"
@@ -15,6 +16,7 @@
 #include "lpvimo/backend/estimator_config.hpp"
 #include "lpvimo/backend/health.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
+#include "lpvimo/estimator.hpp"
 #include "lpvimo/imu/imu_sample.hpp"
 #include "lpvimo/io/dataset.hpp"
 #include "lpvimo/io/dataset_calib.hpp"
@@ -55,6 +57,9 @@ class AidingFusion {
   /// The prior on the first state's flow scale (when estimated).
   void add_first_state_factors(SlidingWindow& window, WindowState& state);
 
+  /// The magnetometer decision of the last add_factors call, if a reading was evaluated (once).
+  std::optional<MagnetometerDecision> take_mag_decision() { return std::exchange(mag_decision_, {}); }
+
  private:
   void add_mag(SlidingWindow& window, WindowState& state, const NavState& predicted,
                const std::vector<MagSample>& mags, Health& health);
@@ -68,6 +73,7 @@ class AidingFusion {
   std::optional<MagnetometerModel> mag_;
   std::optional<MagnetometerGate> mag_gate_;
   bool heading_initialized_ = false;
+  std::optional<MagnetometerDecision> mag_decision_;
   std::optional<FlowCalib> flow_;
   FlowMount flow_mount_;
   std::optional<FlowGate> flow_gate_;

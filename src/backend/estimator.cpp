@@ -504,6 +504,7 @@ class Estimator::Impl {
                            state->b_a.data(), state->b_g.data()}});
       if (lidar && lidar->reg) record_registration(*lidar->reg, update);
       add_aiding(prev_state, *state, predicted);
+      update->magnetometer = aiding_.take_mag_decision();
       if (registered) {
         const BodyPoseMeasurement m =
             body_pose_from_lidar(lidar->reg->measurement_T_m_l, lidar->reg->information, T_b_l_);

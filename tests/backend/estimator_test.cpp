@@ -76,6 +76,17 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
                             (health.mag_gates.evaluated - health.mag_gates.accepted))
       << "used " << m.used << " superseded " << m.superseded << " skipped " << m.skipped
       << " order " << m.rejected_order << " " << m.last_error;
+  // The per-state decisions add up to the gate counters, and only accepted readings are fused.
+  std::size_t decisions = 0, accepted = 0;
+  for (const StateUpdate& u : h.results) {
+    if (!u.magnetometer) continue;
+    ++decisions;
+    accepted += u.magnetometer->result.accepted();
+    EXPECT_LE(std::llabs(u.magnetometer->t_ns - u.t_ns), 50'000'000);  // nearest reading
+  }
+  EXPECT_EQ(decisions, health.mag_gates.evaluated);
+  EXPECT_EQ(accepted, health.mag_gates.accepted);
+  EXPECT_EQ(accepted, m.used);
   // Yaw of the last estimate against the truth at the same stamp (no alignment).
   const StateUpdate& last = h.results.back();
   const NavState* truth = &h.truth.front();
