@@ -3,7 +3,8 @@
 // Rebuilds the scene's world from DIR/scene_stats.yaml, takes the magnetometer's position at
 // each evaluated reading from the ground truth and the calibration's extrinsic, and splits the
 // verdicts of lpvimo_run's magnetometer.csv into readings inside a disturbance zone (the zones'
-// extra field |ΔB| at the sensor above --inside-uT) and outside.
+// extra field |ΔB| at the sensor above --inside-uT) and outside, and the strongly disturbed ones
+// (above --strong-uT) among the inside ones.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -49,10 +50,12 @@ std::size_t nearest(const lpvimo::PoseTrajectory& gt, lpvimo::TimeNs t) {
 int main(int argc, char** argv) {
   CLI::App app{"Magnetometer gate verdicts inside and outside the simulator's disturbance zones"};
   std::string dataset, decisions;
-  double inside_uT = 1.0;
+  double inside_uT = 1.0, strong_uT = 8.0;
   app.add_option("--dataset", dataset, "simulated dataset folder (lpvimo_sim --out)")->required();
   app.add_option("--decisions", decisions, "magnetometer.csv written by lpvimo_run")->required();
   app.add_option("--inside-uT", inside_uT, "|dB| at the sensor above which a reading is inside")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--strong-uT", strong_uT, "|dB| above which an inside reading is strongly disturbed")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
@@ -72,20 +75,23 @@ int main(int argc, char** argv) {
     const lpvimo::CsvTable t = lpvimo::CsvTable::read(decisions);
     t.require_cols({8});
     t.require_increasing_stamps();
-    Counts inside, outside;
+    Counts inside, outside, strong;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       const lpvimo::TimeNs stamp = t.stamp(r);
       const std::size_t i = nearest(gt, stamp);
       const Eigen::Vector3d p_w_m =
           gt.rotation(i) * calib.mag->base.T_b_s.translation() + gt.position(i);
       const double dB_uT = world_scene.world.disturbance_uT(p_w_m).norm();
-      Counts& c = dB_uT > inside_uT ? inside : outside;
-      c.add(t.number(r, 1) != 0, t.number(r, 2) != 0, t.number(r, 3) != 0, t.number(r, 4) != 0);
+      const bool ok[4] = {t.number(r, 1) != 0, t.number(r, 2) != 0, t.number(r, 3) != 0,
+                          t.number(r, 4) != 0};
+      (dB_uT > inside_uT ? inside : outside).add(ok[0], ok[1], ok[2], ok[3]);
+      if (dB_uT > strong_uT) strong.add(ok[0], ok[1], ok[2], ok[3]);
     }
     std::printf("scene %s, %zu evaluated readings, inside = |dB| > %.2f uT at the sensor\n",
                 scene.c_str(), t.rows(), inside_uT);
     inside.print("inside");
     outside.print("outside");
+    strong.print("strong");
   } catch (const lpvimo::Error& e) {
     std::fprintf(stderr, "lpvimo_magzones: %s\n", e.what());
     return 1;
