@@ -31,8 +31,9 @@ struct Counts {
     heading += !heading_ok;
   }
   void print(const char* name) const {
-    std::printf("%-8s readings %6zu  accepted %6zu  rejected by norm %6zu  dip %6zu  heading %6zu\n",
-                name, readings, accepted, norm, dip, heading);
+    std::printf(
+        "%-8s readings %6zu  accepted %6zu  rejected by norm %6zu  dip %6zu  heading %6zu\n", name,
+        readings, accepted, norm, dip, heading);
   }
 };
 
@@ -55,7 +56,8 @@ int main(int argc, char** argv) {
   app.add_option("--decisions", decisions, "magnetometer.csv written by lpvimo_run")->required();
   app.add_option("--inside-uT", inside_uT, "|dB| at the sensor above which a reading is inside")
       ->check(CLI::PositiveNumber);
-  app.add_option("--strong-uT", strong_uT, "|dB| above which an inside reading is strongly disturbed")
+  app.add_option("--strong-uT", strong_uT,
+                 "|dB| above which an inside reading is strongly disturbed")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {

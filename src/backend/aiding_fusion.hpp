@@ -58,7 +58,9 @@ class AidingFusion {
   void add_first_state_factors(SlidingWindow& window, WindowState& state);
 
   /// The magnetometer decision of the last add_factors call, if a reading was evaluated (once).
-  std::optional<MagnetometerDecision> take_mag_decision() { return std::exchange(mag_decision_, {}); }
+  std::optional<MagnetometerDecision> take_mag_decision() {
+    return std::exchange(mag_decision_, {});
+  }
 
  private:
   void add_mag(SlidingWindow& window, WindowState& state, const NavState& predicted,

@@ -13,9 +13,8 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
     : config_(config), T_b_l_(T_b_l), propagation_(propagation), map_(config.map) {}
 
 LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
-                                 const Matrix6d& P_pose_b,
-                                 const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
-                                 ScanTiming& timing) const {
+                                 const Matrix6d& P_pose_b, const std::vector<ImuSample>& sweep_imu,
+                                 LidarHealth& health, ScanTiming& timing) const {
   auto t = StageClock::now();
   ScanHealth scan_health;
   LidarScan clean = preprocess_scan(scan, config_.preprocess, &scan_health);
@@ -48,8 +47,8 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
       P_l = 0.5 * (P_l + P_l.transpose());
       prior = RegistrationPrior{T_w_l, P_l.ldlt().solve(Matrix6d::Identity())};
     }
-    step.reg = register_scan(step.features, map_, T_w_l, config_.registration,
-                             prior ? &*prior : nullptr);
+    step.reg =
+        register_scan(step.features, map_, T_w_l, config_.registration, prior ? &*prior : nullptr);
   }
   timing.registration_ms = ms_since(t);
   return step;

@@ -63,11 +63,10 @@ DegeneracyAnalysis analyze_degeneracy(const Matrix6d& H, double weight_sum, doub
     const double lambda = std::max(a.normalized_eigenvalues[i], 0.0);
     // The worse of the two rules decides, and scales the information continuously to the
     // threshold (no jump when a direction crosses it).
-    const double ratio =
-        std::min(lambda / config.min_normalized_eigenvalue,
-                 config.min_information_ratio > 0.0
-                     ? a.information_ratio[i] / config.min_information_ratio
-                     : std::numeric_limits<double>::infinity());
+    const double ratio = std::min(lambda / config.min_normalized_eigenvalue,
+                                  config.min_information_ratio > 0.0
+                                      ? a.information_ratio[i] / config.min_information_ratio
+                                      : std::numeric_limits<double>::infinity());
     a.degenerate[i] = ratio < 1.0;
     if (a.degenerate[i]) {
       ++a.num_degenerate;

@@ -281,8 +281,8 @@ Vector6d spurious_information(const Correspondences& corr, const NormalEquations
   return out;
 }
 
-DegeneracyAnalysis analyze(const Correspondences& corr, const NormalEquations& ne,
-                           const SE3& T_m_l, const DegeneracyConfig& config) {
+DegeneracyAnalysis analyze(const Correspondences& corr, const NormalEquations& ne, const SE3& T_m_l,
+                           const DegeneracyConfig& config) {
   const double length_scale_m = std::sqrt(ne.weighted_range2 / std::max(ne.weight_sum, 1e-12));
   return analyze_degeneracy(ne.H, ne.weight_sum, length_scale_m, config, [&](const Matrix6d& V) {
     return spurious_information(corr, ne, T_m_l, V);

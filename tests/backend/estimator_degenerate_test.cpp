@@ -30,10 +30,11 @@ TEST(Estimator, LioThroughTheWeaklyConstrainedCourtOfSceneC) {
   ASSERT_TRUE(est.initialized()) << est.health().init_report;
   EXPECT_EQ(est.health().reinitializations, 0u) << est.health().last_event;
   const double rmse = h.first_pose_aligned_rmse(), path = h.truth_path_length_m();
-  std::printf("LIO on 100 s of scene c: %zu scans, path %.1f m, ATE RMSE %.3f m (%.2f %%), "
-              "%llu scans with a degenerate direction\n",
-              h.results.size(), path, rmse, 100.0 * rmse / path,
-              static_cast<unsigned long long>(est.health().lidar_frontend.degenerate_scans));
+  std::printf(
+      "LIO on 100 s of scene c: %zu scans, path %.1f m, ATE RMSE %.3f m (%.2f %%), "
+      "%llu scans with a degenerate direction\n",
+      h.results.size(), path, rmse, 100.0 * rmse / path,
+      static_cast<unsigned long long>(est.health().lidar_frontend.degenerate_scans));
   EXPECT_GT(path, 80.0);
   EXPECT_LT(rmse, 0.005 * path);
 }

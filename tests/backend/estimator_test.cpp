@@ -7,20 +7,19 @@
 #include <cmath>
 #include <limits>
 
+#include "estimator_harness.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "lpvimo/io/config_reader.hpp"
 #include "lpvimo/io/dataset.hpp"
 #include "lpvimo/sim/scene_simulator.hpp"
 #include "lpvimo/sim/scenes.hpp"
-#include "estimator_harness.hpp"
 
 namespace lpvimo {
 namespace {
 
 using test::Harness;
 using test::lio_config;
-
 
 TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   SimulationConfig sim = SimulationConfig::defaults();

@@ -38,8 +38,7 @@ TEST(ScanRegistration, RecoversThePoseInARoom) {
       f, map, perturbed(kScanPose, 0.3, -0.2, 0.1, 0.03, -0.02, 0.08), RegistrationConfig());
   ASSERT_TRUE(r.ok()) << r.message;
   std::cout << "normalized eigenvalues: " << r.degeneracy.normalized_eigenvalues.transpose()
-            << "\ninformation ratio: " << r.degeneracy.information_ratio.transpose()
-            << "\n";
+            << "\ninformation ratio: " << r.degeneracy.information_ratio.transpose() << "\n";
   EXPECT_TRUE(r.converged);
   EXPECT_LT((r.T_m_l.translation() - kScanPose.translation()).norm(), 0.02);
   EXPECT_LT(angle_deg(r.T_m_l, kScanPose), 0.2);
