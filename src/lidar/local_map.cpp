@@ -1,5 +1,7 @@
 #include "lpvimo/lidar/local_map.hpp"
 
+#include <algorithm>
+
 #include "config_check.hpp"
 #include "lpvimo/core/so3.hpp"
 
@@ -8,6 +10,8 @@ namespace lpvimo {
 LocalMapConfig LocalMapConfig::load(const ConfigReader& reader) {
   LocalMapConfig c;
   reader.get("max_keyframes", c.max_keyframes);
+  reader.get("recent_keyframes", c.recent_keyframes);
+  reader.get("max_stored_keyframes", c.max_stored_keyframes);
   reader.get("radius_m", c.radius_m);
   reader.get("edge_voxel_m", c.edge_voxel_m);
   reader.get("plane_voxel_m", c.plane_voxel_m);
@@ -19,6 +23,10 @@ LocalMapConfig LocalMapConfig::load(const ConfigReader& reader) {
 
 void LocalMapConfig::validate() const {
   if (max_keyframes < 1) throw ConfigError("max_keyframes must be >= 1");
+  if (recent_keyframes < 1) throw ConfigError("recent_keyframes must be >= 1");
+  if (max_stored_keyframes < max_keyframes) {
+    throw ConfigError("max_stored_keyframes must be >= max_keyframes");
+  }
   if (!(radius_m > 0.0) || !(edge_voxel_m > 0.0) || !(plane_voxel_m > 0.0)) {
     throw ConfigError("radius_m, edge_voxel_m and plane_voxel_m must be > 0");
   }
@@ -38,27 +46,55 @@ bool LocalMap::is_new_keyframe(const SE3& T_m_l) const {
 
 void LocalMap::add_keyframe(const SE3& T_m_l, const ScanFeatures& features) {
   keyframes_.push_back({T_m_l, features});
-  // Bounds: the newest keyframe always stays; distant and surplus old ones are forgotten.
-  const Eigen::Vector3d p_newest = T_m_l.translation();
-  std::deque<Keyframe> kept;
-  for (Keyframe& kf : keyframes_) {
-    if ((kf.T_m_l.translation() - p_newest).norm() <= config_.radius_m) {
-      kept.push_back(std::move(kf));
-    } else {
-      ++forgotten_;
-    }
-  }
-  while (static_cast<int>(kept.size()) > config_.max_keyframes) {
-    kept.pop_front();
+  while (static_cast<int>(keyframes_.size()) > config_.max_stored_keyframes) {
+    keyframes_.pop_front();
     ++forgotten_;
   }
-  keyframes_ = std::move(kept);
   rebuild();
 }
 
+std::size_t LocalMap::recent_count() const {
+  return std::min<std::size_t>(
+      {keyframes_.size(), static_cast<std::size_t>(config_.max_keyframes),
+       static_cast<std::size_t>(config_.recent_keyframes)});
+}
+
+std::vector<std::size_t> LocalMap::select_keyframes() const {
+  const Eigen::Vector3d p_newest = keyframes_.back().T_m_l.translation();
+  const auto distance = [&](std::size_t i) {
+    return (keyframes_[i].T_m_l.translation() - p_newest).norm();
+  };
+  const std::size_t n = keyframes_.size(), recent = recent_count();
+  const std::size_t max_map = static_cast<std::size_t>(config_.max_keyframes);
+  std::vector<std::size_t> selected;
+  for (std::size_t i = n - recent; i < n; ++i) {
+    if (distance(i) <= config_.radius_m) selected.push_back(i);
+  }
+  // The older ones, nearest first (ties: the newer first), within the radius.
+  std::vector<std::size_t> older;
+  for (std::size_t i = 0; i < n - recent; ++i) {
+    if (distance(i) <= config_.radius_m) older.push_back(i);
+  }
+  std::stable_sort(older.begin(), older.end(), [&](std::size_t a, std::size_t b) {
+    const double da = distance(a), db = distance(b);
+    return da < db || (da == db && a > b);
+  });
+  for (std::size_t i : older) {
+    if (selected.size() >= max_map) break;
+    selected.push_back(i);
+  }
+  return selected;
+}
+
 void LocalMap::rebuild() {
+  const std::vector<std::size_t> selected = select_keyframes();
+  const std::size_t first_recent = keyframes_.size() - recent_count();
+  num_in_map_ = selected.size();
+  revisited_ = 0;
   PointCloud3f edges, planes;
-  for (const Keyframe& kf : keyframes_) {
+  for (std::size_t i : selected) {
+    revisited_ += i < first_recent;
+    const Keyframe& kf = keyframes_[i];
     const Eigen::Matrix3f R = kf.T_m_l.rotation().cast<float>();
     const Eigen::Vector3f t = kf.T_m_l.translation().cast<float>();
     for (const Eigen::Vector3f& p : kf.features.edges) edges.push_back(R * p + t);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 
@@ -25,7 +27,8 @@ TEST(LocalMap, KeepsAtMostMaxKeyframes) {
   LocalMap map(cfg);
   for (int k = 0; k < 10; ++k) map.add_keyframe(at_x(0.5 * k), grid_features());
   EXPECT_EQ(map.num_keyframes(), 3u);
-  EXPECT_EQ(map.forgotten_keyframes(), 7u);
+  EXPECT_EQ(map.num_stored_keyframes(), 10u);  // kept for revisits
+  EXPECT_EQ(map.forgotten_keyframes(), 0u);
   // The map holds only the last three keyframes' points (x from 3.5 m on).
   for (const Eigen::Vector3f& p : map.planes_m()) EXPECT_GE(p.x(), 3.5f - 0.3f);
   EXPECT_EQ(map.plane_tree().size(), map.planes_m().size());
@@ -40,7 +43,40 @@ TEST(LocalMap, ForgetsKeyframesOutsideTheRadius) {
   map.add_keyframe(at_x(5), grid_features());
   map.add_keyframe(at_x(12), grid_features());
   EXPECT_EQ(map.num_keyframes(), 2u);
-  EXPECT_EQ(map.forgotten_keyframes(), 1u);
+  EXPECT_EQ(map.num_stored_keyframes(), 3u);
+}
+
+TEST(LocalMap, StorageIsBounded) {
+  LocalMapConfig cfg;
+  cfg.max_keyframes = 3;
+  cfg.max_stored_keyframes = 5;
+  LocalMap map(cfg);
+  for (int k = 0; k < 12; ++k) map.add_keyframe(at_x(0.5 * k), grid_features());
+  EXPECT_EQ(map.num_stored_keyframes(), 5u);
+  EXPECT_EQ(map.forgotten_keyframes(), 7u);
+  EXPECT_EQ(map.num_keyframes(), 3u);
+}
+
+TEST(LocalMap, ARevisitUsesTheKeyframesMappedThereBefore) {
+  // Out along x to 20 m and back to 0.5 m: with 4 recent keyframes and room for 8, the map at
+  // the end also holds the first pass's keyframes nearest to the newest (x = 0, 1, ...).
+  LocalMapConfig cfg;
+  cfg.max_keyframes = 8;
+  cfg.recent_keyframes = 4;
+  LocalMap map(cfg);
+  for (int k = 0; k <= 20; ++k) map.add_keyframe(at_x(k), grid_features());
+  for (int k = 19; k >= 0; --k) map.add_keyframe(at_x(k + 0.5), grid_features());
+  EXPECT_EQ(map.num_keyframes(), 8u);
+  EXPECT_EQ(map.revisited_keyframes(), 4u);
+  float min_x = 1e9f;
+  for (const Eigen::Vector3f& p : map.planes_m()) min_x = std::min(min_x, p.x());
+  EXPECT_LT(min_x, 0.3f);  // the first keyframe's grid (x from 0) is in the map again
+  // A purely recent map (recent = max) holds only the last 8 keyframes of the way back.
+  cfg.recent_keyframes = cfg.max_keyframes;
+  LocalMap recent(cfg);
+  for (int k = 0; k <= 20; ++k) recent.add_keyframe(at_x(k), grid_features());
+  for (int k = 19; k >= 0; --k) recent.add_keyframe(at_x(k + 0.5), grid_features());
+  EXPECT_EQ(recent.revisited_keyframes(), 0u);
 }
 
 TEST(LocalMap, VoxelGridBoundsTheMapSize) {
