@@ -2,6 +2,10 @@
 # (PMW3901 raw angular flow + VL53L1x ToF). Keys, units and defaults: docs/configuration.md and
 # docs/factors.md.
 imu_noise_scale: 10.0          # real vibration and unmodelled effects far above the datasheet
+# Accelerometer white noise in flight, measured against the mocap on the clean flight traj17
+# (velocity increments over 0.1–1 s: 0.06–0.08 m/s²/√Hz, docs/factors.md §10): 4.4 × 10 × the
+# BMI088 datasheet 1.7e-3 = 0.076 m/s²/√Hz. The gyro keeps imu_noise_scale alone.
+acc_noise_scale: 4.4
 static_window_s: 1.0           # [s]
 allow_moving_start: true       # a Crazyflie log starts with the rotors already spinning
 use_lidar: false
@@ -9,16 +13,28 @@ state_rate_hz: 20.0            # window states without LiDAR [Hz]
 initial_prior:
   velocity_sigma_mps: 0.2      # [m/s]
   acc_bias_sigma_mps2: 0.5     # [m/s²]: in-flight accelerometer offsets exist (traj1, traj13)
-  gyro_bias_sigma_radps: 0.02  # [rad/s]: the firmware removes the bias; not static here
+  # [rad/s]: the firmware calibrates the gyro bias at start-up (residual ≈ 0.1°/s). Without a
+  # heading source the yaw-rate bias is unobservable; a loose prior lets it absorb velocity
+  # errors and turns the yaw (0.02 rad/s: 44° of yaw error on traj17, 0.002: 5°).
+  gyro_bias_sigma_radps: 0.002
 divergence:
-  max_acc_bias_mps2: 5.0       # survive the 1–3 m/s² vibration offsets [m/s²]
+  max_acc_bias_mps2: 8.0       # the vibration offsets reach 3–5 m/s² (traj1) [m/s²]
 window:
   size: 20                     # 1 s at 20 Hz
   max_iterations: 10
 use_flow: true
 optical_flow:
   angular_noise_radps: 0.45    # PMW3901 per-reading σ [rad/s] (docs/factors.md §10)
-  estimate_scale: false        # flow scale state (measured in docs/results.md)
+  # Flow scale state: helps on the clean flights, diverges with a faulty accelerometer (the
+  # scale is observable only through it); measured in docs/results.md.
+  estimate_scale: false
+accelerometer_fault:           # IMU-vs-flow mean-shift test (docs/factors.md §6.4)
+  enabled: true
+  window_s: 1.0                # [s]
+  false_alarm_probability: 0.001
+  clear_probability: 0.1
+  # [m/s³/√Hz] while faulty: on traj1 the offset's spread grows ≈ 1 m/s² per √s (§10)
+  fault_acc_bias_random_walk: 1.0
 use_range: true
 range:
   noise_m: 0.03                # [m]

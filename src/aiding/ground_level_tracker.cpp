@@ -22,12 +22,12 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double ground_z)
     : config_(config), ground_z_(ground_z) {}
 
-GroundLevelTracker::Decision GroundLevelTracker::update(double e) {
+GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanchor) {
   if (!has_mean_) {
     mean_ = e;
     has_mean_ = true;
   }
-  if (std::abs(e - mean_) <= config_.jump_threshold_m) {
+  if (!may_reanchor || std::abs(e - mean_) <= config_.jump_threshold_m) {
     counts_.discarded += candidates_.size();
     candidates_.clear();
     mean_ += config_.mean_alpha * (e - mean_);

@@ -14,6 +14,8 @@
 namespace lpvimo {
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
+// Random walk [1/√s] of a held flow scale: numerically an equality between consecutive states.
+constexpr double kHeldScaleRandomWalk = 1e-6;
 }  // namespace
 
 AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& calib)
@@ -41,12 +43,25 @@ AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& ca
     ground_.emplace(cfg_.range.ground, 0.0);
     range_loss_ = make_robust_loss(cfg_.range.loss);
   }
+  if (cfg_.acc_fault.enabled) {
+    if (!flow_) throw ConfigError("Estimator: accelerometer_fault.enabled needs use_flow");
+    acc_fault_.emplace(cfg_.acc_fault);
+  }
   if (flow_ && flow_->angular && !range_ && !cfg_.flow.distance_from_state) {
     throw ConfigError("Estimator: raw angular flow needs use_range or flow.distance_from_state");
   }
 }
 
 bool AidingFusion::estimates_flow_scale() const { return flow_ && cfg_.flow.estimate_scale; }
+
+PreintegrationParams AidingFusion::imu_params(const PreintegrationParams& nominal) const {
+  PreintegrationParams p = nominal;
+  if (acc_fault_ && acc_fault_->fault()) {
+    p.noise.acc_bias_random_walk =
+        std::max(p.noise.acc_bias_random_walk, cfg_.acc_fault.fault_acc_bias_random_walk);
+  }
+  return p;
+}
 
 std::optional<double> AidingFusion::initialize(NavState& s0,
                                                const std::vector<MagSample>& static_window) {
@@ -73,12 +88,18 @@ void AidingFusion::add_first_state_factors(SlidingWindow& window, WindowState& s
 }
 
 void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowState& state,
-                               const NavState& predicted, const AidingBatch& batch,
-                               const std::vector<ImuSample>& imu, Health& health) {
+                               const NavState& predicted, const Eigen::Matrix3d& P_v_pred,
+                               const AidingBatch& batch, const std::vector<ImuSample>& imu,
+                               Health& health) {
   if (estimates_flow_scale()) {
     state.flow_scale = prev.flow_scale;
-    window.add_factor({make_flow_scale_random_walk_factor(cfg_.flow.scale_random_walk_per_sqrt_s,
-                                                          ns_to_s(state.t_ns - prev.t_ns)),
+    // The scale is observable only through the accelerometer (k·v/d is what the flow sees):
+    // unless the IMU-vs-flow test verifies the accelerometer, the scale is held (random walk
+    // switched off).
+    const double scale_rw = acc_fault_ && !acc_fault_->verified()
+                                ? kHeldScaleRandomWalk
+                                : cfg_.flow.scale_random_walk_per_sqrt_s;
+    window.add_factor({make_flow_scale_random_walk_factor(scale_rw, ns_to_s(state.t_ns - prev.t_ns)),
                        nullptr,
                        {prev.flow_scale.data(), state.flow_scale.data()}});
   }
@@ -97,7 +118,7 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
       }
     }
   }
-  if (flow_) add_flow(window, state, predicted, batch, imu, health);
+  if (flow_) add_flow(window, state, predicted, P_v_pred, batch, imu, health);
 }
 
 // One heading factor per state, from the reading nearest to its stamp: successive readings of
@@ -150,7 +171,12 @@ void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const N
   }
   const double e =
       range_height_innovation(beam, predicted.p_w_b, predicted.R_w_b(), rho, ground_->ground_z());
-  const GroundLevelTracker::Decision d = ground_->update(e);
+  // No ground-level change can be concluded while the accelerometer is faulty (the height
+  // innovation is then the IMU's error) or below the flow sensor's minimum distance (standing
+  // on, or taking off from, the ground being measured).
+  const bool on_ground = flow_ && rho < cfg_.flow.gate.min_distance_m;
+  const bool may_reanchor = !(acc_fault_ && acc_fault_->fault()) && !on_ground;
+  const GroundLevelTracker::Decision d = ground_->update(e, may_reanchor);
   health.ground = ground_->counts();
   if (d == GroundLevelTracker::Decision::kHold) return;  // a possible step: decided later
   ++health.range.used;
@@ -161,14 +187,19 @@ void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const N
 }
 
 void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const NavState& predicted,
-                            const AidingBatch& batch, const std::vector<ImuSample>& imu,
-                            Health& health) {
+                            const Eigen::Matrix3d& P_v_pred, const AidingBatch& batch,
+                            const std::vector<ImuSample>& imu, Health& health) {
   const FlowAidingConfig& c = cfg_.flow;
   const bool scale = estimates_flow_scale();
   std::vector<double*> blocks = {state.pose.data(), state.v_w.data(), state.b_g.data()};
   if (scale) blocks.push_back(state.flow_scale.data());
   const RangeBeam view_beam{flow_mount_.p_b_f, flow_mount_.view_b()};
   const double cos_down = beam_cos_to_down(view_beam, predicted.R_w_b());
+  // Innovations of the fused readings at the IMU prediction, as horizontal body velocity
+  // [m/s], and their reading variance, for the accelerometer fault test (§6.4).
+  Eigen::Vector2d innovation_sum = Eigen::Vector2d::Zero();
+  double reading_var_sum = 0.0;
+  int innovations = 0;
   for (const auto& f : batch.flow) {
     // Distance to the ground along the view axis: the module's own height, the range sensor
     // (the latest reading), or the state.
@@ -191,6 +222,23 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
       continue;
     }
     const Eigen::Vector3d omega = sample_at(imu, f.t_ns).gyro_radps;
+    const double k = scale ? state.flow_scale[0] : 1.0;
+    if (f.angular && !c.distance_from_state) {
+      // ν_v = d·(z − ẑ)/k: the translational part of the angular flow scaled back to m/s.
+      const FlowPrediction pred = predict_angular_flow(
+          flow_mount_, predicted.R_w_b(), predicted.v_w, omega, predicted.b_g, d_m, k);
+      innovation_sum += d_m / k * (Eigen::Vector2d(f.flow_x_radps, f.flow_y_radps) - pred.z);
+      reading_var_sum += std::pow(d_m / k * c.angular_noise_radps, 2);
+      ++innovations;
+    } else if (!f.angular) {
+      const FlowPrediction pred =
+          predict_flow_velocity(flow_mount_, predicted.R_w_b(), predicted.v_w, omega,
+                                predicted.b_g, k);
+      innovation_sum += (Eigen::Vector2d(f.v_x_mps, f.v_y_mps) - pred.z) / k;
+      reading_var_sum += std::pow(
+          std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps) / k, 2);
+      ++innovations;
+    }
     std::shared_ptr<ceres::CostFunction> cost;
     if (f.angular) {
       FlowDistance dist;
@@ -207,6 +255,24 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     ++health.flow.used;
     health.flow.status = SubsystemStatus::kOk;
     window.add_factor({cost, flow_loss_, blocks});
+  }
+  if (acc_fault_ && innovations > 0) {
+    // Per axis: the mean of n readings has variance Σσ²/n²; the predicted velocity adds its own
+    // (horizontal body axes of P_v, averaged over the two axes).
+    const Eigen::Matrix3d R_bw = predicted.R_w_b().transpose();
+    const Eigen::Matrix3d P_v_b = R_bw * P_v_pred * R_bw.transpose();
+    const double var = reading_var_sum / (innovations * innovations) +
+                       0.5 * (P_v_b(0, 0) + P_v_b(1, 1));
+    const bool was = acc_fault_->fault();
+    const bool now = acc_fault_->add(state.t_ns, innovation_sum / innovations, var);
+    health.acc_fault = acc_fault_->counts();
+    health.acc_fault_active = now;
+    if (now != was) {
+      health.last_event = std::string(now ? "accelerometer fault declared" : "accelerometer fault cleared") +
+                          " (IMU-vs-flow mean-shift test T = " +
+                          std::to_string(acc_fault_->statistic()) + ", t = " +
+                          std::to_string(state.t_ns) + " ns)";
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/flow_gate.hpp"
 #include "lpvimo/aiding/flow_model.hpp"
 #include "lpvimo/aiding/ground_level_tracker.hpp"
@@ -49,9 +50,14 @@ class AidingFusion {
 
   /// Adds the factors of `batch` to the window: on `state` (just pushed, at `predicted`), and
   /// the flow-scale random walk from `prev`. `imu` covers the batch's stamps (gyro rate).
+  /// `P_v_pred` [m²/s², world] is the predicted velocity's covariance, for the accelerometer
+  /// fault test (docs/factors.md §6.4).
   void add_factors(SlidingWindow& window, WindowState& prev, WindowState& state,
-                   const NavState& predicted, const AidingBatch& batch,
-                   const std::vector<ImuSample>& imu, Health& health);
+                   const NavState& predicted, const Eigen::Matrix3d& P_v_pred,
+                   const AidingBatch& batch, const std::vector<ImuSample>& imu, Health& health);
+  /// The IMU preintegration settings for the next interval: `nominal`, with the accelerometer
+  /// bias random walk of accelerometer_fault while the fault is declared.
+  PreintegrationParams imu_params(const PreintegrationParams& nominal) const;
   /// The prior on the first state's flow scale (when estimated).
   void add_first_state_factors(SlidingWindow& window, WindowState& state);
 
@@ -59,7 +65,8 @@ class AidingFusion {
   void add_mag(SlidingWindow& window, WindowState& state, const NavState& predicted,
                const std::vector<MagSample>& mags, Health& health);
   void add_flow(SlidingWindow& window, WindowState& state, const NavState& predicted,
-                const AidingBatch& batch, const std::vector<ImuSample>& imu, Health& health);
+                const Eigen::Matrix3d& P_v_pred, const AidingBatch& batch,
+                const std::vector<ImuSample>& imu, Health& health);
   void add_height(SlidingWindow& window, WindowState& state, const NavState& predicted,
                   const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health);
   std::shared_ptr<ceres::LossFunction> flow_loss_, range_loss_, mag_loss_;
@@ -75,6 +82,7 @@ class AidingFusion {
   RangeBeam range_beam_;
   std::optional<GroundLevelTracker> ground_;
   std::optional<RangeSample> last_range_;  // for the distance of raw angular flow
+  std::optional<AccelerometerFaultMonitor> acc_fault_;
 };
 
 }  // namespace lpvimo

@@ -60,6 +60,7 @@ class Estimator::Impl {
       n.acc_bias_random_walk = calib_.imu->accelerometer_random_walk;
       cfg_.imu.noise = n.scaled(cfg_.imu_noise_scale);
     }
+    cfg_.imu.noise.acc_noise_density *= cfg_.acc_noise_scale;
     propagation_.gravity_mps2 = cfg_.imu.gravity_mps2;
     propagation_.max_sample_gap_s = cfg_.imu.max_sample_gap_s;
     if (cfg_.use_lidar) {
@@ -470,7 +471,8 @@ class Estimator::Impl {
                            " s before t = " + std::to_string(samples[i].t_ns) + " ns");
         }
       }
-      pim.emplace(cfg_.imu, prev.b_a, prev.b_g);
+      // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
+      pim.emplace(aiding_.imu_params(cfg_.imu), prev.b_a, prev.b_g);
       pim->add_range(samples, prev.t_ns, t_ns);
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
@@ -500,7 +502,8 @@ class Estimator::Impl {
                            prev_state.b_g.data(), state->pose.data(), state->v_w.data(),
                            state->b_a.data(), state->b_g.data()}});
       if (lidar && lidar->reg) record_registration(*lidar->reg, update);
-      add_aiding(prev_state, *state, predicted);
+      add_aiding(prev_state, *state, predicted,
+                 propagate_covariance(prev, newest_covariance_, *pim).block<3, 3>(6, 6));
       if (registered) {
         const BodyPoseMeasurement m =
             body_pose_from_lidar(lidar->reg->T_m_l, lidar->reg->information, T_b_l_);
@@ -551,7 +554,9 @@ class Estimator::Impl {
 
   // The aiding messages nearest to the new state: up to half-way to the next one (estimated
   // from the last spacing, at most the reorder tolerance ahead).
-  void add_aiding(WindowState& prev, WindowState& state, const NavState& predicted) {
+  // `P_v_pred` is the predicted velocity's covariance [m²/s², world] for the fault test.
+  void add_aiding(WindowState& prev, WindowState& state, const NavState& predicted,
+                  const Eigen::Matrix3d& P_v_pred) {
     const TimeNs half = std::min((state.t_ns - prev.t_ns) / 2, s_to_ns(cfg_.reorder_tolerance_s));
     const TimeNs t_end = state.t_ns + half;
     AidingBatch batch;
@@ -565,7 +570,7 @@ class Estimator::Impl {
     TimeNs t_first = state.t_ns;
     for (const auto& f : batch.flow) t_first = std::min(t_first, f.t_ns);
     const std::vector<ImuSample> imu = imu_between(std::min(t_first, prev.t_ns), t_end);
-    aiding_.add_factors(window_, prev, state, predicted, batch, imu, health_);
+    aiding_.add_factors(window_, prev, state, predicted, P_v_pred, batch, imu, health_);
   }
 
   void record_registration(const RegistrationResult& reg, StateUpdate* result) {

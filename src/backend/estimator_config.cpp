@@ -78,6 +78,8 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   c.static_init.gravity_mps2 = c.imu.gravity_mps2;
   root.get("imu_noise_scale", c.imu_noise_scale);
   require_positive(root, "imu_noise_scale", c.imu_noise_scale);
+  root.get("acc_noise_scale", c.acc_noise_scale);
+  require_positive(root, "acc_noise_scale", c.acc_noise_scale);
   root.get("static_window_s", c.static_window_s);
   root.get("allow_moving_start", c.allow_moving_start);
   if (root.has("initial_prior")) {
@@ -96,6 +98,9 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   if (root.has("optical_flow")) c.flow = FlowAidingConfig::load(root.section("optical_flow"));
   root.get("use_range", c.use_range);
   if (root.has("range")) c.range = RangeAidingConfig::load(root.section("range"));
+  if (root.has("accelerometer_fault")) {
+    c.acc_fault = AccFaultConfig::load(root.section("accelerometer_fault"));
+  }
   require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);

@@ -2,3 +2,14 @@ lpvimo_add_test(lpvimo_aiding_test SOURCES magnetometer_test.cpp ellipsoid_fit_t
                 magnetometer_scene_test.cpp heading_factor_test.cpp
                 flow_factor_test.cpp range_height_test.cpp
                 aiding_config_test.cpp crazyflie_flow_test.cpp LIBS Ceres::ceres)
+
+# The Crazyflie flight runner, dead-reckoning baseline and ATE (shared by the fusion test and
+# the development probe).
+add_library(lpvimo_crazyflie_run STATIC crazyflie_run.cpp)
+target_link_libraries(lpvimo_crazyflie_run PUBLIC lpvimo::lpvimo)
+lpvimo_target_warnings(lpvimo_crazyflie_run)
+lpvimo_target_sanitize(lpvimo_crazyflie_run)
+
+add_executable(crazyflie_probe crazyflie_probe.cpp)
+target_link_libraries(crazyflie_probe PRIVATE lpvimo_crazyflie_run)
+lpvimo_target_warnings(crazyflie_probe)

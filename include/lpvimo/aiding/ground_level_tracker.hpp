@@ -47,7 +47,10 @@ class GroundLevelTracker {
   explicit GroundLevelTracker(const GroundLevelConfig& config, double ground_z = 0.0);
 
   /// Feeds the innovation e [m] of one reading computed with the current ground_z().
-  Decision update(double innovation_m);
+  /// `may_reanchor` = false (the caller knows the state's height is not trustworthy, e.g. an
+  /// accelerometer fault, or the vehicle stands on the ground it measures): a jump is the
+  /// state's own error, so the reading is fused and any candidates are discarded.
+  Decision update(double innovation_m, bool may_reanchor = true);
 
   /// World z of the ground under the sensor [m].
   double ground_z() const { return ground_z_; }

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/aiding_config.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
 #include "lpvimo/imu/preintegration.hpp"
@@ -64,6 +65,9 @@ struct EstimatorConfig {
   /// Factor on the calibration's IMU noise densities (used instead of imu.* noise keys when the
   /// calibration has them).
   double imu_noise_scale = 1.0;
+  /// Extra factor on the accelerometer white-noise density alone (after imu_noise_scale):
+  /// rotor vibration raises the accelerometer's in-flight noise far more than the gyro's.
+  double acc_noise_scale = 1.0;
   StaticInitParams static_init;
   double static_window_s = 1.0;  ///< IMU history used for static initialisation [s]
   /// Initialise also from a start that is not static (tilt from the mean specific force, zero
@@ -83,6 +87,9 @@ struct EstimatorConfig {
   FlowAidingConfig flow;
   bool use_range = false;  ///< range (ToF) height factors
   RangeAidingConfig range;
+  /// IMU-vs-flow consistency test and the response to an accelerometer fault (section
+  /// `accelerometer_fault`, docs/factors.md §6.4); needs use_flow.
+  AccFaultConfig acc_fault;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
   /// IMU history kept behind the oldest window state [s].

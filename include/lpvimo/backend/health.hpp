@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/flow_gate.hpp"
 #include "lpvimo/aiding/ground_level_tracker.hpp"
 #include "lpvimo/aiding/magnetometer_gate.hpp"
@@ -69,6 +70,8 @@ struct Health {
   MagnetometerGateCounts mag_gates;  ///< norm / dip / heading gates (docs/factors.md)
   FlowGateCounts flow_gates;         ///< quality / magnitude / distance / tilt gates
   GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
+  AccFaultCounts acc_fault;          ///< IMU-vs-flow consistency test (accelerometer fault)
+  bool acc_fault_active = false;     ///< the accelerometer fault is declared now
 };
 
 }  // namespace lpvimo
