@@ -1,7 +1,8 @@
 lpvimo_add_test(lpvimo_aiding_test SOURCES magnetometer_test.cpp ellipsoid_fit_test.cpp
                 magnetometer_scene_test.cpp heading_factor_test.cpp
                 flow_factor_test.cpp range_height_test.cpp
-                aiding_config_test.cpp crazyflie_flow_test.cpp LIBS Ceres::ceres)
+                aiding_config_test.cpp crazyflie_flow_test.cpp acc_fault_monitor_test.cpp
+                LIBS Ceres::ceres)
 
 # The Crazyflie flight runner, dead-reckoning baseline and ATE (shared by the fusion test and
 # the development probe).
@@ -10,6 +11,11 @@ target_link_libraries(lpvimo_crazyflie_run PUBLIC lpvimo::lpvimo)
 lpvimo_target_warnings(lpvimo_crazyflie_run)
 lpvimo_target_sanitize(lpvimo_crazyflie_run)
 
+# Runs the estimator over real flights: ~1 min, labelled as the other end-to-end tests.
+lpvimo_add_test(lpvimo_crazyflie_fusion_test SOURCES crazyflie_fusion_test.cpp
+                LIBS lpvimo_crazyflie_run LABELS integration)
+
+# Development probe: crazyflie_probe FLIGHT CONFIG [STATES.csv] (ATE, baselines, per-state CSV).
 add_executable(crazyflie_probe crazyflie_probe.cpp)
 target_link_libraries(crazyflie_probe PRIVATE lpvimo_crazyflie_run)
 lpvimo_target_warnings(crazyflie_probe)

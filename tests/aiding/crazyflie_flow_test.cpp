@@ -242,6 +242,64 @@ void check_scale_state(const std::string& root, const char* name) {
   EXPECT_LT(with.smoothed, without.smoothed);
 }
 
+// The accelerometer's in-flight error as the IMU factor sees it: over windows of T seconds in
+// flight (ToF > 0.3 m), Δv_imu = Σ(R_mocap·a − g)·δt against the mocap's Δv (±50 ms central
+// differences). Prints per axis the mean (the offset, m/s²) and the spread of the difference
+// as a white-noise density std/√T [m/s²/√Hz]; a density that grows with T is a wandering bias.
+void accelerometer_statistics(const std::string& root, const char* name) {
+  const DatasetReader reader(root);
+  const auto& gt = reader.ground_truth();
+  const auto& imu = reader.imu();
+  const auto& range = reader.range();
+  const Eigen::Vector3d g(0, 0, -9.81);
+  for (const double T : {0.1, 0.5, 1.0}) {
+    std::vector<Eigen::Vector3d> diff;
+    const TimeNs step = static_cast<TimeNs>(T * 1e9);
+    for (TimeNs t = imu.front().t_ns + 2000 * kMs; t + step < imu.back().t_ns - 2000 * kMs;
+         t += step) {
+      const std::size_t r = lower(range, t, [](const RangeSample& s) { return s.t_ns; });
+      if (r == 0 || r >= range.size() || range[r - 1].range_m < 0.3) continue;
+      const GtAt a0 = gt_at(gt, t - 50 * kMs), a1 = gt_at(gt, t + 50 * kMs);
+      const GtAt b0 = gt_at(gt, t + step - 50 * kMs), b1 = gt_at(gt, t + step + 50 * kMs);
+      if (!a0.ok || !a1.ok || !b0.ok || !b1.ok) continue;
+      const Eigen::Vector3d dv_mocap = (b1.p - b0.p) / 0.1 - (a1.p - a0.p) / 0.1;
+      Eigen::Vector3d dv_imu = Eigen::Vector3d::Zero();
+      bool ok = true;
+      const std::size_t i0 = lower(imu, t, [](const ImuSample& s) { return s.t_ns; });
+      for (std::size_t i = i0; i + 1 < imu.size() && imu[i].t_ns < t + step; ++i) {
+        const GtAt q = gt_at(gt, imu[i].t_ns);
+        if (!q.ok) {
+          ok = false;
+          break;
+        }
+        dv_imu += (q.q * imu[i].acc_mps2 + g) * 1e-9 * static_cast<double>(imu[i + 1].t_ns - imu[i].t_ns);
+      }
+      if (ok) diff.push_back(dv_imu - dv_mocap);
+    }
+    ASSERT_GT(diff.size(), 20u);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero(), var = Eigen::Vector3d::Zero();
+    for (const auto& d : diff) mean += d;
+    mean /= static_cast<double>(diff.size());
+    for (const auto& d : diff) var += (d - mean).cwiseAbs2();
+    var /= static_cast<double>(diff.size());
+    const Eigen::Vector3d density = var.cwiseSqrt() / std::sqrt(T);
+    std::printf("%s accelerometer vs mocap, T = %.1f s (n %zu): offset %.3f/%.3f/%.3f m/s2, "
+                "density %.4f/%.4f/%.4f m/s2/sqrt(Hz)\n",
+                name, T, diff.size(), mean.x() / T, mean.y() / T, mean.z() / T, density.x(),
+                density.y(), density.z());
+  }
+}
+
+TEST(CrazyflieFlow, AccelerometerInFlightTraj17) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj17");
+  accelerometer_statistics(root, "traj17");
+}
+
+TEST(CrazyflieFlow, AccelerometerInFlightTraj1) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
+  accelerometer_statistics(root, "traj1");
+}
+
 TEST(CrazyflieFlow, ModelAgainstMocapTraj17) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj17");
   check_model(root, "traj17", Eigen::Vector2d(0.4315, 0.4166));
