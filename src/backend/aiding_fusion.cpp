@@ -99,9 +99,10 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
     const double scale_rw = acc_fault_ && !acc_fault_->verified()
                                 ? kHeldScaleRandomWalk
                                 : cfg_.flow.scale_random_walk_per_sqrt_s;
-    window.add_factor({make_flow_scale_random_walk_factor(scale_rw, ns_to_s(state.t_ns - prev.t_ns)),
-                       nullptr,
-                       {prev.flow_scale.data(), state.flow_scale.data()}});
+    window.add_factor(
+        {make_flow_scale_random_walk_factor(scale_rw, ns_to_s(state.t_ns - prev.t_ns)),
+         nullptr,
+         {prev.flow_scale.data(), state.flow_scale.data()}});
   }
   if (mag_) add_mag(window, state, predicted, batch.mag, health);
   if (range_) {
@@ -225,15 +226,14 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     const double k = scale ? state.flow_scale[0] : 1.0;
     if (f.angular && !c.distance_from_state) {
       // ν_v = d·(z − ẑ)/k: the translational part of the angular flow scaled back to m/s.
-      const FlowPrediction pred = predict_angular_flow(
-          flow_mount_, predicted.R_w_b(), predicted.v_w, omega, predicted.b_g, d_m, k);
+      const FlowPrediction pred = predict_angular_flow(flow_mount_, predicted.R_w_b(),
+                                                       predicted.v_w, omega, predicted.b_g, d_m, k);
       innovation_sum += d_m / k * (Eigen::Vector2d(f.flow_x_radps, f.flow_y_radps) - pred.z);
       reading_var_sum += std::pow(d_m / k * c.angular_noise_radps, 2);
       ++innovations;
     } else if (!f.angular) {
-      const FlowPrediction pred =
-          predict_flow_velocity(flow_mount_, predicted.R_w_b(), predicted.v_w, omega,
-                                predicted.b_g, k);
+      const FlowPrediction pred = predict_flow_velocity(flow_mount_, predicted.R_w_b(),
+                                                        predicted.v_w, omega, predicted.b_g, k);
       innovation_sum += (Eigen::Vector2d(f.v_x_mps, f.v_y_mps) - pred.z) / k;
       reading_var_sum += std::pow(
           std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps) / k, 2);
@@ -261,17 +261,17 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     // (horizontal body axes of P_v, averaged over the two axes).
     const Eigen::Matrix3d R_bw = predicted.R_w_b().transpose();
     const Eigen::Matrix3d P_v_b = R_bw * P_v_pred * R_bw.transpose();
-    const double var = reading_var_sum / (innovations * innovations) +
-                       0.5 * (P_v_b(0, 0) + P_v_b(1, 1));
+    const double var =
+        reading_var_sum / (innovations * innovations) + 0.5 * (P_v_b(0, 0) + P_v_b(1, 1));
     const bool was = acc_fault_->fault();
     const bool now = acc_fault_->add(state.t_ns, innovation_sum / innovations, var);
     health.acc_fault = acc_fault_->counts();
     health.acc_fault_active = now;
     if (now != was) {
-      health.last_event = std::string(now ? "accelerometer fault declared" : "accelerometer fault cleared") +
-                          " (IMU-vs-flow mean-shift test T = " +
-                          std::to_string(acc_fault_->statistic()) + ", t = " +
-                          std::to_string(state.t_ns) + " ns)";
+      health.last_event =
+          std::string(now ? "accelerometer fault declared" : "accelerometer fault cleared") +
+          " (IMU-vs-flow mean-shift test T = " + std::to_string(acc_fault_->statistic()) +
+          ", t = " + std::to_string(state.t_ns) + " ns)";
     }
   }
 }

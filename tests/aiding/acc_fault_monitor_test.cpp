@@ -87,9 +87,9 @@ TEST(AccFaultMonitor, RejectsBadInputAndSettings) {
   EXPECT_THROW(m.add(0, {0.0, 0.0}, 0.0), InputError);
   EXPECT_THROW(AccFaultConfig::load(ConfigReader::from_string("window_s: 0", "a.yaml")),
                ConfigError);
-  EXPECT_THROW(AccFaultConfig::load(
-                   ConfigReader::from_string("false_alarm_probability: 1.5", "b.yaml")),
-               ConfigError);
+  EXPECT_THROW(
+      AccFaultConfig::load(ConfigReader::from_string("false_alarm_probability: 1.5", "b.yaml")),
+      ConfigError);
   // The clear threshold must lie below the declare threshold (hysteresis).
   EXPECT_THROW(AccFaultConfig::load(ConfigReader::from_string(
                    "false_alarm_probability: 0.1\nclear_probability: 0.01", "c.yaml")),

@@ -272,7 +272,8 @@ void accelerometer_statistics(const std::string& root, const char* name) {
           ok = false;
           break;
         }
-        dv_imu += (q.q * imu[i].acc_mps2 + g) * 1e-9 * static_cast<double>(imu[i + 1].t_ns - imu[i].t_ns);
+        dv_imu +=
+            (q.q * imu[i].acc_mps2 + g) * 1e-9 * static_cast<double>(imu[i + 1].t_ns - imu[i].t_ns);
       }
       if (ok) diff.push_back(dv_imu - dv_mocap);
     }
@@ -283,10 +284,11 @@ void accelerometer_statistics(const std::string& root, const char* name) {
     for (const auto& d : diff) var += (d - mean).cwiseAbs2();
     var /= static_cast<double>(diff.size());
     const Eigen::Vector3d density = var.cwiseSqrt() / std::sqrt(T);
-    std::printf("%s accelerometer vs mocap, T = %.1f s (n %zu): offset %.3f/%.3f/%.3f m/s2, "
-                "density %.4f/%.4f/%.4f m/s2/sqrt(Hz)\n",
-                name, T, diff.size(), mean.x() / T, mean.y() / T, mean.z() / T, density.x(),
-                density.y(), density.z());
+    std::printf(
+        "%s accelerometer vs mocap, T = %.1f s (n %zu): offset %.3f/%.3f/%.3f m/s2, "
+        "density %.4f/%.4f/%.4f m/s2/sqrt(Hz)\n",
+        name, T, diff.size(), mean.x() / T, mean.y() / T, mean.z() / T, density.x(), density.y(),
+        density.z());
   }
 }
 

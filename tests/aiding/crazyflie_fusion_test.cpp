@@ -27,9 +27,8 @@ Outcome run(const std::string& root, const char* name) {
   std::printf(
       "%s: ATE %.4f m, dead reckoning %.4f m, reinit %llu; accelerometer fault: %zu of %zu "
       "states, %zu onsets, max T %.1f\n",
-      name, o.ate_m, o.baseline_m,
-      static_cast<unsigned long long>(o.run.health.reinitializations), f.in_fault, f.tested,
-      f.onsets, f.max_statistic);
+      name, o.ate_m, o.baseline_m, static_cast<unsigned long long>(o.run.health.reinitializations),
+      f.in_fault, f.tested, f.onsets, f.max_statistic);
   return o;
 }
 
@@ -38,7 +37,7 @@ TEST(CrazyflieFusion, CleanFlightTraj17) {
   const Outcome o = run(root, "traj17");
   EXPECT_EQ(o.run.health.reinitializations, 0u);
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.36);  // measured 0.335 (docs/results.md)
+  EXPECT_LT(o.ate_m, 0.36);                      // measured 0.335 (docs/results.md)
   EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);  // no false alarm on a clean accelerometer
 }
 

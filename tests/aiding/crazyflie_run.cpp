@@ -91,8 +91,8 @@ PoseTrajectory dead_reckoning(const std::string& root, double range_offset_m,
   std::vector<Eigen::Vector2d> xy = {p_xy};
   for (std::size_t n = 1; n < flow.size(); ++n) {
     const FlowSample& f = flow[n];
-    const double dt = dt_rule == DeadReckoningDt::kFrame ? frame_dt_s[n]
-                                                         : ns_to_s(f.t_ns - flow[n - 1].t_ns);
+    const double dt =
+        dt_rule == DeadReckoningDt::kFrame ? frame_dt_s[n] : ns_to_s(f.t_ns - flow[n - 1].t_ns);
     const std::size_t r = first_not_before(range, f.t_ns, range_t);
     const std::size_t i = attitude_at(f.t_ns);
     if (r > 0 && ns_to_s(f.t_ns - range[r - 1].t_ns) < 0.2) {

@@ -16,7 +16,7 @@ namespace lpvimo::test {
 
 /// The Estimator's per-state output over one flight.
 struct FlightRun {
-  PoseTrajectory trajectory;    ///< T_w_b of every window state, as lpvimo_run writes it
+  PoseTrajectory trajectory;     ///< T_w_b of every window state, as lpvimo_run writes it
   std::vector<NavState> states;  ///< the same states with velocity and biases
   Health health;                 ///< after the flush
 };

@@ -28,20 +28,20 @@ class ConfigReader;
 
 struct AccFaultConfig {
   bool enabled = false;
-  double window_s = 1.0;                   ///< sliding window of the mean-shift test [s]
-  double false_alarm_probability = 1e-3;   ///< per test under H0; threshold −2·ln(p)
-  double clear_probability = 0.1;          ///< the fault clears below −2·ln(p) (hysteresis)
+  double window_s = 1.0;                    ///< sliding window of the mean-shift test [s]
+  double false_alarm_probability = 1e-3;    ///< per test under H0; threshold −2·ln(p)
+  double clear_probability = 0.1;           ///< the fault clears below −2·ln(p) (hysteresis)
   double fault_acc_bias_random_walk = 1.0;  ///< acc-bias random walk while faulty [m/s³/√Hz]
   /// Keys as the members; probabilities in (0, 1) with clear > false alarm; ConfigError else.
   static AccFaultConfig load(const ConfigReader& section);
 };
 
 struct AccFaultCounts {
-  std::size_t tested = 0;           ///< states with a flow innovation
-  std::size_t in_fault = 0;         ///< states spent with the fault declared
-  std::size_t onsets = 0;           ///< times the fault was declared
-  double max_statistic = 0.0;       ///< largest T seen
-  TimeNs first_onset_ns = 0;        ///< stamp of the first declaration (0: never)
+  std::size_t tested = 0;      ///< states with a flow innovation
+  std::size_t in_fault = 0;    ///< states spent with the fault declared
+  std::size_t onsets = 0;      ///< times the fault was declared
+  double max_statistic = 0.0;  ///< largest T seen
+  TimeNs first_onset_ns = 0;   ///< stamp of the first declaration (0: never)
 };
 
 class AccelerometerFaultMonitor {
