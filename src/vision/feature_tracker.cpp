@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <numeric>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <string>
 
+#include "epipolar_inliers.hpp"
 #include "feature_channels.hpp"
 #include "lpvimo/core/error.hpp"
 
@@ -107,10 +107,9 @@ struct FeatureTracker::Impl {
       virtual_px(from[i], a[i]);
       virtual_px(tracks[i].uv, b[i]);
     }
-    std::vector<std::uint8_t> inlier;
-    cv::findFundamentalMat(a, b, cv::FM_RANSAC, config.ransac_threshold_px,
-                           config.ransac_confidence, inlier);
-    if (inlier.size() != tracks.size()) return;  // degenerate: OpenCV found no model, keep all
+    const std::vector<std::uint8_t> inlier =
+        vision_detail::epipolar_inliers(a, b, config.ransac_threshold_px, config.ransac_confidence);
+    if (inlier.size() != tracks.size()) return;  // degenerate: no model found, keep all
     std::size_t n = 0;
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       if (inlier[i]) {
