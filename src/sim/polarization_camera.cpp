@@ -6,6 +6,7 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/sim/polarization_model.hpp"
+#include "lpvimo/sim/surface_panel.hpp"
 
 namespace lpvimo {
 
@@ -60,15 +61,18 @@ void PolarizationCamera::shade(const World& world, const Eigen::Vector3d& o,
   } else {
     const Material& m = world.materials[static_cast<std::size_t>(hit.material)];
     low_texture = m.low_texture;
+    // The panel the hit lies on sets the normal and the index; micro-roughness tilts it further.
+    const SurfacePanel panel = surface_panel(world, hit, t_s);
     const Eigen::Vector3d n =
-        perturbed_normal(hit.normal, hit.point, m.normal_roughness, m.texture_scale_m);
+        perturbed_normal(panel.normal_w, hit.point, m.normal_roughness, m.texture_scale_m);
     const Eigen::Vector3d to_cam = -d;
     const double cos_t = std::clamp(n.dot(to_cam), 1e-4, 1.0);
     const double theta = std::acos(cos_t);
     const double albedo = world.albedo_at(hit.material, hit.point);
     // Mostly diffuse sky light (a building overhead, overcast): little shading by orientation.
     const double irradiance = 0.8 + 0.2 * std::max(0.0, n.z());
-    const double F = fresnel_reflectance(theta, m.refractive_index);
+    const double eta = panel.refractive_index;
+    const double F = fresnel_reflectance(theta, eta);
     const double l_spec = m.specular * F * kSkyRadiance;
     const double l_diff = albedo * irradiance * (1 - m.specular * F);
     // Diffuse light is polarized in the plane of incidence (E ∥ projected normal), specular
@@ -78,8 +82,8 @@ void PolarizationCamera::shade(const World& world, const Eigen::Vector3d& o,
     const Eigen::Vector3d perp = n_c.cross(v_c);
     const double phi_s =
         perp.norm() > 1e-9 ? image_angle(perp.normalized(), v_c) : phi_d + M_PI / 2;
-    s = Stokes::from(l_diff, diffuse_dop(theta, m.refractive_index), phi_d) +
-        Stokes::from(l_spec, specular_dop(theta, m.refractive_index), phi_s);
+    s = Stokes::from(l_diff, diffuse_dop(theta, eta), phi_d) +
+        Stokes::from(l_spec, specular_dop(theta, eta), phi_s);
   }
   s0 = s.s0;
   dop = s.dop();

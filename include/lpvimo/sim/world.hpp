@@ -15,12 +15,18 @@ namespace lpvimo {
 /// Optical and magnetic properties of a surface.
 struct Material {
   std::string name;
-  double albedo = 0.5;              ///< mean diffuse reflectance (0..1)
-  double texture_contrast = 0.0;    ///< relative albedo variation of the texture (0 = uniform)
-  double texture_scale_m = 0.5;     ///< feature size of the texture [m]
-  double refractive_index = 1.5;    ///< for the Fresnel polarization models
-  double specular = 0.0;            ///< share of specular reflection in the radiance (0..1)
-  double normal_roughness = 0.0;    ///< std of the micro-normal tilt [rad] (polarization texture)
+  double albedo = 0.5;            ///< mean diffuse reflectance (0..1)
+  double texture_contrast = 0.0;  ///< relative albedo variation of the texture (0 = uniform)
+  double texture_scale_m = 0.5;   ///< feature size of the texture [m]
+  double refractive_index = 1.5;  ///< for the Fresnel polarization models
+  double specular = 0.0;          ///< share of specular reflection in the radiance (0..1)
+  double normal_roughness = 0.0;  ///< std of the micro-normal tilt [rad] (polarization texture)
+  /// Slabs, boards, tiles or mats the surface is laid from (surface_panel.hpp): edge length [m]
+  /// (0 = one seamless piece), the largest tilt of a panel's normal towards each of the face's two
+  /// axes [rad] and the largest deviation of a panel's refractive index from refractive_index.
+  double panel_size_m = 0.0;
+  double panel_tilt_rad = 0.0;
+  double panel_index_spread = 0.0;
   double lidar_reflectivity = 0.5;  ///< LiDAR intensity scale (0..1)
   bool low_texture = false;         ///< counted as a "low-texture region" in the statistics
 };
