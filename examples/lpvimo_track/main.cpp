@@ -1,13 +1,17 @@
 // lpvimo_track: runs the feature front end over a dataset's polarization camera twice — gray
 // only (the LVI-SAM baseline) and polarized (gray + DoP + AoP) — and prints, per mode, the median
 // number of features tracked from the previous frame, the median feature count and the median
-// track length over the whole sequence.
+// track length over the whole sequence; then, for the polarized mode, where its features come
+// from (detections and tracked features per frame by channel, median final track length) and,
+// for both modes, why tracks end (KLT lost, image border, epipolar outlier, spacing).
 //
 //   lpvimo_track --dataset DIR [--quality 0.9] [--max-features 150] [--min-distance 20]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <map>
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
@@ -27,6 +31,12 @@ double median(std::vector<double> v) {
 
 struct ModeStats {
   std::vector<double> tracked, features, track_length;
+  // Per channel (gray, DoP, AoP cos, AoP sin): new detections and features tracked from the
+  // previous frame, summed over the sequence; lengths of the tracks at their last frame.
+  std::array<double, lpvimo::kFeatureChannelCount> detected{}, tracked_by_channel{};
+  std::array<std::vector<double>, lpvimo::kFeatureChannelCount> final_length;
+  std::map<std::uint64_t, std::pair<int, int>> live;  // id → (channel, length) in the last frame
+  double klt_lost = 0, border = 0, ransac = 0, spacing = 0;  // losses summed over the sequence
 };
 
 }  // namespace
@@ -76,7 +86,25 @@ int main(int argc, char** argv) {
     const auto record = [](ModeStats& m, const lpvimo::FeatureFrame& f, bool first) {
       if (!first) m.tracked.push_back(f.tracked_from_previous);
       m.features.push_back(static_cast<double>(f.features.size()));
-      for (const auto& t : f.features) m.track_length.push_back(t.track_length);
+      std::map<std::uint64_t, std::pair<int, int>> live;
+      for (const auto& t : f.features) {
+        m.track_length.push_back(t.track_length);
+        const int c = static_cast<int>(t.channel);
+        if (t.track_length > 1) ++m.tracked_by_channel[static_cast<std::size_t>(c)];
+        live[t.id] = {c, t.track_length};
+      }
+      for (const auto& [id, cl] : m.live) {
+        if (!live.count(id))
+          m.final_length[static_cast<std::size_t>(cl.first)].push_back(cl.second);
+      }
+      m.live.swap(live);
+      m.klt_lost += f.klt_lost;
+      m.border += f.border_rejected;
+      m.ransac += f.ransac_rejected;
+      m.spacing += f.spacing_rejected;
+      for (int c = 0; c < lpvimo::kFeatureChannelCount; ++c) {
+        m.detected[static_cast<std::size_t>(c)] += f.new_per_channel[static_cast<std::size_t>(c)];
+      }
     };
     const std::size_t n = reader.camera_stamps().size();
     lpvimo::PolarizedImages img;
@@ -95,6 +123,19 @@ int main(int argc, char** argv) {
     for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
       std::printf("%-10s %22.0f %16.0f %20.0f\n", name, median(m->tracked), median(m->features),
                   median(m->track_length));
+    }
+    // Where the polarized mode's features come from and how long they live.
+    const char* channel_names[] = {"gray", "DoP", "AoP cos", "AoP sin"};
+    std::printf("polarized by channel: detected/frame, tracked/frame, median final track length\n");
+    for (std::size_t c = 0; c < lpvimo::kFeatureChannelCount; ++c) {
+      std::printf("  %-8s %8.2f %8.2f %8.0f\n", channel_names[c],
+                  polarized.detected[c] / static_cast<double>(n),
+                  polarized.tracked_by_channel[c] / static_cast<double>(n),
+                  median(polarized.final_length[c]));
+    }
+    for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
+      std::printf("%s losses per frame: KLT %.2f, border %.2f, RANSAC %.2f, spacing %.2f\n", name,
+                  m->klt_lost / n, m->border / n, m->ransac / n, m->spacing / n);
     }
     const double g = median(gray.tracked);
     std::printf("ratio polarized / gray (median tracked): %.2f\n",
