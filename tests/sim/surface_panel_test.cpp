@@ -12,8 +12,10 @@
 namespace lpvimo {
 namespace {
 
-// A uniform coated floor laid in 1 m panels (0.5° tilt, index 1.5 ± 0.15) and one panelled box.
-World panelled_world(bool panels) {
+// A uniform coated floor laid in 1 m panels (tilt up to tilt_deg, index 1.5 ± index_spread) and
+// one panelled box; no panels when index_spread and tilt_deg are 0.
+World panelled_world(double tilt_deg, double index_spread) {
+  const bool panels = tilt_deg > 0 || index_spread > 0;
   World w;
   Material m;
   m.albedo = 0.35;
@@ -21,8 +23,8 @@ World panelled_world(bool panels) {
   m.refractive_index = 1.5;
   if (panels) {
     m.panel_size_m = 1.0;
-    m.panel_tilt_rad = 0.5 * M_PI / 180.0;
-    m.panel_index_spread = 0.15;
+    m.panel_tilt_rad = tilt_deg * M_PI / 180.0;
+    m.panel_index_spread = index_spread;
   }
   w.materials = {m};
   Primitive box;
@@ -35,7 +37,7 @@ World panelled_world(bool panels) {
 }
 
 TEST(SurfacePanel, FixedOnTheSurfaceWithinTheLayingTolerances) {
-  const World w = panelled_world(true);
+  const World w = panelled_world(0.5, 0.1);
   const double tilt = w.materials[0].panel_tilt_rad;
   int joints = 0;
   for (const Eigen::Vector3d target :
@@ -54,10 +56,10 @@ TEST(SurfacePanel, FixedOnTheSurfaceWithinTheLayingTolerances) {
     EXPECT_EQ(p1.id, p2.id);
     EXPECT_LT((p1.normal_w - p2.normal_w).norm(), 1e-12);
     EXPECT_DOUBLE_EQ(p1.refractive_index, p2.refractive_index);
-    // Within the tolerances: tilt ≤ atan(√2·tan 0.5°) from the geometric normal, |Δη| ≤ 0.15.
+    // Within the tolerances: tilt ≤ atan(√2·tan 0.5°) from the geometric normal, |Δη| ≤ 0.1.
     EXPECT_LE(std::acos(std::min(1.0, p1.normal_w.dot(h1.normal))),
               std::atan(std::sqrt(2.0) * std::tan(tilt)) + 1e-12);
-    EXPECT_LE(std::abs(p1.refractive_index - 1.5), 0.15);
+    EXPECT_LE(std::abs(p1.refractive_index - 1.5), 0.1);
     // 1.1 m along a panel axis of the face (x), across a joint, the panel changes.
     const Eigen::Vector3d t =
         h1.primitive < 0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d(w.primitives[0].R_w_p.col(0));
@@ -118,7 +120,8 @@ TEST(PolarizationCamera, PanelJointsShowInPolarizationNotInIntensityAndStayOnThe
     }
   }
   PolarizationRender r;
-  const World panelled = panelled_world(true), plain = panelled_world(false);
+  // The scenes' court floor: index 1.5 ± 0.1, no tilt.
+  const World panelled = panelled_world(0.0, 0.1), plain = panelled_world(0.0, 0.0);
   const std::vector<Sample> a = sample(panelled, pose(0, 0), pts, r);
   const std::vector<Sample> b = sample(panelled, pose(0.25, 0.05), pts, r);
   const std::vector<Sample> c = sample(plain, pose(0, 0), pts, r);
@@ -131,14 +134,14 @@ TEST(PolarizationCamera, PanelJointsShowInPolarizationNotInIntensityAndStayOnThe
     views_dop.push_back(std::abs((a[i].dop - a[i + 1].dop) - (b[i].dop - b[i + 1].dop)));
   }
   // At a joint the DoP steps by about the camera's DoP noise of one superpixel (≈ 0.013 at this
-  // brightness, S0 ≈ 160 DN), the intensity by less than its shot noise (0.9 %) and less than
-  // the albedo texture of the scenes' low-texture materials (±1.2-1.5 %): measured 0.023 and
-  // 0.64 % (median), 1.9 % at most (grazing views, where the index changes the sky reflection).
-  EXPECT_GT(median(joint_dop), 0.015);
+  // brightness, S0 ≈ 160 DN), the intensity by much less than its shot noise (0.9 %) and the
+  // albedo texture of the scenes' low-texture materials (±1.2-1.5 %): measured 0.016 and 0.32 %
+  // (medians), 1.35 % at most (grazing views, where the index changes the sky reflection).
+  EXPECT_GT(median(joint_dop), 0.012);
   EXPECT_GT(median(joint_dop), 10 * median(plain_dop));
-  EXPECT_LT(median(joint_s0), 0.009);
-  EXPECT_LT(*std::max_element(joint_s0.begin(), joint_s0.end()), 0.025);
-  EXPECT_GT(median(joint_dop), 2.5 * median(joint_s0));
+  EXPECT_LT(median(joint_s0), 0.006);
+  EXPECT_LT(*std::max_element(joint_s0.begin(), joint_s0.end()), 0.02);
+  EXPECT_GT(median(joint_dop), 3 * median(joint_s0));
   // The same steps from the second view.
   EXPECT_LT(median(views_dop), 0.25 * median(joint_dop));
   std::printf(
