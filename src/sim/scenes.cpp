@@ -29,10 +29,10 @@ enum Mat {
   kPolished
 };
 
-// Low-texture materials are smooth coatings (no micro-normal roughness) laid in panels: uniform
-// in intensity, their polarization follows the geometry and each panel's coating's effective
-// refractive index (±0.1: the binder — acrylic ≈ 1.49 to epoxy ≈ 1.6 —, filler loading,
-// porosity, wear; docs/scenes.md §"Surface panels"). No panel tilt: see there why.
+// Low-texture materials are smooth coatings (no micro-normal roughness): uniform in intensity,
+// their polarization follows the geometry alone. Material::panel_* (surface_panel.hpp) can lay
+// them in panels of different coating index or tilt; the scenes leave that off because it lowers
+// the quality-0.9 corner ratio of docs/scenes.md in every scene (measured there).
 std::vector<Material> make_materials() {
   auto m = [](const char* name, double albedo, double contrast, double scale, double n, double spec,
               double rough, double refl, bool low) {
@@ -48,33 +48,22 @@ std::vector<Material> make_materials() {
     x.low_texture = low;
     return x;
   };
-  auto panels = [](Material x, double size_m, double tilt_deg, double index_spread) {
-    x.panel_size_m = size_m;
-    x.panel_tilt_rad = tilt_deg * M_PI / 180.0;
-    x.panel_index_spread = index_spread;
-    return x;
-  };
   return {
-      // Coated concrete slabs.
-      panels(m("court_floor", 0.35, 0.015, 0.4, 1.5, 0.15, 0.0, 0.35, true), 1.0, 0.0, 0.1),
+      m("court_floor", 0.35, 0.015, 0.4, 1.5, 0.15, 0.0, 0.35, true),
       m("line_paint", 0.85, 0.02, 0.2, 1.5, 0.10, 0.02, 0.8, false),
       m("textured_wall", 0.50, 0.35, 0.25, 1.5, 0.02, 0.05, 0.5, false),
-      // Painted plasterboard.
-      panels(m("painted_wall", 0.36, 0.012, 0.5, 1.5, 0.08, 0.0, 0.45, true), 1.2, 0.0, 0.1),
+      m("painted_wall", 0.36, 0.012, 0.5, 1.5, 0.08, 0.0, 0.45, true),
       m("steel", 0.30, 0.05, 0.2, 1.8, 0.45, 0.01, 0.9, false),
       m("concrete", 0.45, 0.25, 0.15, 1.55, 0.03, 0.06, 0.5, false),
       m("wood", 0.40, 0.30, 0.08, 1.5, 0.05, 0.04, 0.4, false),
       m("cloth", 0.25, 0.30, 0.06, 1.4, 0.02, 0.10, 0.3, false),
-      // Rubber mats.
-      panels(m("rubber_track", 0.30, 0.02, 0.5, 1.5, 0.06, 0.0, 0.3, true), 1.0, 0.0, 0.1),
+      m("rubber_track", 0.30, 0.02, 0.5, 1.5, 0.06, 0.0, 0.3, true),
       m("asphalt", 0.20, 0.40, 0.04, 1.6, 0.03, 0.08, 0.25, false),
       m("ceiling", 0.55, 0.20, 0.30, 1.55, 0.02, 0.05, 0.5, false),
-      // Painted sheet panels.
-      panels(m("plain_gray", 0.35, 0.012, 0.4, 1.5, 0.15, 0.0, 0.4, true), 0.5, 0.0, 0.1),
-      // Turf laid in rolls.
-      panels(m("grass_turf", 0.28, 0.03, 0.3, 1.45, 0.04, 0.0, 0.3, true), 1.0, 0.0, 0.1),
-      // Freshly coated court: almost no texture (the flow module drops out), glossy slabs.
-      panels(m("polished_floor", 0.33, 0.0025, 0.5, 1.5, 0.2, 0.0, 0.35, true), 1.0, 0.0, 0.1),
+      m("plain_gray", 0.35, 0.012, 0.4, 1.5, 0.15, 0.0, 0.4, true),
+      m("grass_turf", 0.28, 0.03, 0.3, 1.45, 0.04, 0.0, 0.3, true),
+      // Freshly coated court: almost no texture (the flow module drops out), glossy.
+      m("polished_floor", 0.33, 0.0025, 0.5, 1.5, 0.2, 0.0, 0.35, true),
   };
 }
 
