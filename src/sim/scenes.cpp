@@ -30,7 +30,9 @@ enum Mat {
 };
 
 // Low-texture materials are smooth coatings (no micro-normal roughness): uniform in intensity,
-// their polarization follows the geometry alone.
+// their polarization follows the geometry alone. Material::panel_* (surface_panel.hpp) can lay
+// them in panels of different coating index or tilt; the scenes leave that off because it lowers
+// the quality-0.9 corner ratio of docs/scenes.md in every scene (measured there).
 std::vector<Material> make_materials() {
   auto m = [](const char* name, double albedo, double contrast, double scale, double n, double spec,
               double rough, double refl, bool low) {
