@@ -54,30 +54,29 @@ void LocalMap::add_keyframe(const SE3& T_m_l, const ScanFeatures& features) {
 }
 
 std::size_t LocalMap::recent_count() const {
-  return std::min<std::size_t>(
-      {keyframes_.size(), static_cast<std::size_t>(config_.max_keyframes),
-       static_cast<std::size_t>(config_.recent_keyframes)});
+  return std::min<std::size_t>({keyframes_.size(), static_cast<std::size_t>(config_.max_keyframes),
+                                static_cast<std::size_t>(config_.recent_keyframes)});
 }
 
 std::vector<std::size_t> LocalMap::select_keyframes() const {
   const Eigen::Vector3d p_newest = keyframes_.back().T_m_l.translation();
-  const auto distance = [&](std::size_t i) {
-    return (keyframes_[i].T_m_l.translation() - p_newest).norm();
-  };
   const std::size_t n = keyframes_.size(), recent = recent_count();
+  std::vector<double> distance(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    distance[i] = (keyframes_[i].T_m_l.translation() - p_newest).norm();
+  }
   const std::size_t max_map = static_cast<std::size_t>(config_.max_keyframes);
   std::vector<std::size_t> selected;
   for (std::size_t i = n - recent; i < n; ++i) {
-    if (distance(i) <= config_.radius_m) selected.push_back(i);
+    if (distance[i] <= config_.radius_m) selected.push_back(i);
   }
   // The older ones, nearest first (ties: the newer first), within the radius.
   std::vector<std::size_t> older;
   for (std::size_t i = 0; i < n - recent; ++i) {
-    if (distance(i) <= config_.radius_m) older.push_back(i);
+    if (distance[i] <= config_.radius_m) older.push_back(i);
   }
   std::stable_sort(older.begin(), older.end(), [&](std::size_t a, std::size_t b) {
-    const double da = distance(a), db = distance(b);
-    return da < db || (da == db && a > b);
+    return distance[a] < distance[b] || (distance[a] == distance[b] && a > b);
   });
   for (std::size_t i : older) {
     if (selected.size() >= max_map) break;

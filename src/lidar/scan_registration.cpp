@@ -198,7 +198,17 @@ struct NormalEquations {
   Vector6d g = Vector6d::Zero();  // Σ wᵢ·Jᵢᵀ·rᵢ
   double weight_sum = 0.0;
   double weighted_range2 = 0.0;  // Σ wᵢ·|pᵢ|², for the degeneracy length scale
-  std::vector<double> plane_weights, line_weights;  // robust weight of each correspondence
+  // Each correspondence's robust weight and Jacobian, reused by the degeneracy analysis.
+  struct PlaneRow {
+    double w;
+    Eigen::Matrix<double, 1, 6> J;
+  };
+  struct LineRow {
+    double w;
+    Eigen::Matrix<double, 3, 6> J;
+  };
+  std::vector<PlaneRow> plane_rows;
+  std::vector<LineRow> line_rows;
   std::size_t inliers = 0;
   double plane_inlier_sq_sum = 0.0;
   std::size_t plane_inliers = 0;
@@ -226,7 +236,7 @@ NormalEquations linearize(const Correspondences& corr, const SE3& T_m_l, double 
     ne.g.noalias() += w * Jp.transpose() * r;
     ne.weight_sum += w;
     ne.weighted_range2 += w * res.p_l.squaredNorm();
-    ne.plane_weights.push_back(w);
+    ne.plane_rows.push_back({w, Jp});
     if (std::abs(r) < inlier_threshold_m) {
       ++ne.inliers;
       ++ne.plane_inliers;
@@ -242,7 +252,7 @@ NormalEquations linearize(const Correspondences& corr, const SE3& T_m_l, double 
     ne.g.noalias() += w * Jl.transpose() * r;
     ne.weight_sum += w;
     ne.weighted_range2 += w * res.p_l.squaredNorm();
-    ne.line_weights.push_back(w);
+    ne.line_rows.push_back({w, Jl});
     if (r.norm() < inlier_threshold_m) ++ne.inliers;
   }
   return ne;
@@ -256,26 +266,22 @@ NormalEquations linearize(const Correspondences& corr, const SE3& T_m_l, double 
 Vector6d spurious_information(const Correspondences& corr, const NormalEquations& ne,
                               const SE3& T_m_l, const Matrix6d& V) {
   Vector6d out = Vector6d::Zero();
-  Eigen::Matrix<double, 1, 6> Jp;
   for (std::size_t k = 0; k < corr.planes.size(); ++k) {
-    corr.planes[k].evaluate(T_m_l, &Jp);
     const Eigen::Matrix<double, 3, 6> BV = point_jacobian(T_m_l, corr.planes[k].p_l) * V;
-    const Eigen::Matrix<double, 1, 6> JV = Jp * V;
+    const Eigen::Matrix<double, 1, 6> JV = ne.plane_rows[k].J * V;
     for (int i = 0; i < 6; ++i) {
       const double noise = BV.col(i).dot(corr.plane_normal_cov[k] * BV.col(i));
-      out[i] += ne.plane_weights[k] * std::min(noise, JV[i] * JV[i]);
+      out[i] += ne.plane_rows[k].w * std::min(noise, JV[i] * JV[i]);
     }
   }
-  Eigen::Matrix<double, 3, 6> Jl;
   for (std::size_t k = 0; k < corr.lines.size(); ++k) {
     const PointToLineResidual& res = corr.lines[k];
-    res.evaluate(T_m_l, &Jl);
     const Eigen::Matrix<double, 1, 6> uBV =
         res.u_m.transpose() * point_jacobian(T_m_l, res.p_l) * V;
-    const Eigen::Matrix<double, 3, 6> JV = Jl * V;
+    const Eigen::Matrix<double, 3, 6> JV = ne.line_rows[k].J * V;
     for (int i = 0; i < 6; ++i) {
       const double noise = 2.0 * corr.line_direction_var[k] * uBV[i] * uBV[i];
-      out[i] += ne.line_weights[k] * std::min(noise, JV.col(i).squaredNorm());
+      out[i] += ne.line_rows[k].w * std::min(noise, JV.col(i).squaredNorm());
     }
   }
   return out;
@@ -326,14 +332,14 @@ Vector6d solve_step(const NormalEquations& ne, const Matrix6d& projector,
 
 // −H⁺·g: the minimum of the quadratic model ½δᵀHδ + gᵀδ. g = Σ wᵢJᵢᵀrᵢ lies in the range of
 // H = Σ wᵢJᵢᵀJᵢ, so directions without information (eigenvalues ≈ 0) carry no step.
-Vector6d quadratic_minimum(const NormalEquations& ne) {
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(ne.H);
+Vector6d quadratic_minimum(const Matrix6d& H, const Vector6d& g) {
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(H);
   const double floor = 1e-12 * std::max(eig.eigenvalues().maxCoeff(), 1e-12);
   Vector6d inv = Vector6d::Zero();
   for (int i = 0; i < 6; ++i) {
     if (eig.eigenvalues()[i] > floor) inv[i] = 1.0 / eig.eigenvalues()[i];
   }
-  return -(eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * ne.g);
+  return -(eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose() * g);
 }
 
 }  // namespace
@@ -416,10 +422,8 @@ RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& m
     // The LiDAR-only minimum within the constrained subspace; along degenerate directions the
     // measurement stays at T (there its reduced information is nearly zero).
     const Matrix6d& P = result.degeneracy.projector;
-    NormalEquations constrained = ne;
-    constrained.H = P.transpose() * ne.H * P;
-    constrained.g = P.transpose() * ne.g;
-    result.measurement_T_m_l = boxplus(T, P * quadratic_minimum(constrained));
+    result.measurement_T_m_l =
+        boxplus(T, P * quadratic_minimum(P.transpose() * ne.H * P, P.transpose() * ne.g));
   }
   const std::size_t num_features = features.planes.size() + features.edges.size();
   if (static_cast<double>(ne.inliers) < config.min_inlier_ratio * num_features) {
