@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "lpvimo/adapters/opencv_image.hpp"
+#include "lpvimo/vision/shi_tomasi.hpp"
 #include "scene_pictures.hpp"
 
 namespace lpvimo {
@@ -18,6 +20,18 @@ std::size_t count_corners(const cv::Mat& img, const cv::Mat& mask) {
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(img, corners, 1000, kQuality, kMinDistance, mask, 3);
   return corners.size();
+}
+
+/// AoP is an angle with period π: its corners come from the structure tensor of the locally
+/// unwrapped angle, so the eq. 5 image's wrap line (θ = ±90°, where the floors' diffuse AoP sits)
+/// is no edge. Same selection as count_corners.
+std::size_t count_circular_corners(const ImageF& aop_rad, const cv::Mat& mask) {
+  ShiTomasiOptions o;
+  o.max_corners = 1000;
+  o.quality_level = kQuality;
+  o.min_distance_px = kMinDistance;
+  const ImageU8 m = from_cv_mat<std::uint8_t>(mask);
+  return select_shi_tomasi_corners(shi_tomasi_response_circular(aop_rad, M_PI, 3), &m, o).size();
 }
 }  // namespace
 
@@ -46,7 +60,8 @@ void SceneStatistics::add_render(const PolarizationRender& r) {
   if (cv::countNonZero(mask) == 0) return;
   corners_gray += count_corners(gray, mask);
   corners_dop += count_corners(dop, mask);
-  corners_aop += count_corners(aop, mask);
+  corners_aop_eq5_image += count_corners(aop, mask);
+  corners_aop += count_circular_corners(r.aop, mask);
 }
 
 void SceneStatistics::write_lidar_csv(const std::string& path) const {
@@ -77,7 +92,8 @@ std::string SceneStatistics::summary_yaml(double threshold) const {
   o << "shi_tomasi_low_texture:\n  quality: " << kQuality << "\n  min_distance_px: " << kMinDistance
     << "\n  frames: " << frames << "\n  low_texture_pixel_share: " << low_texture_pixel_share
     << "\n  corners_gray: " << corners_gray << "\n  corners_dop: " << corners_dop
-    << "\n  corners_aop: " << corners_aop << "\n";
+    << "\n  corners_aop: " << corners_aop << "  # circular (wrap-free) structure tensor"
+    << "\n  corners_aop_eq5_image: " << corners_aop_eq5_image << "  # on the wrapped eq. 5 image\n";
   return o.str();
 }
 

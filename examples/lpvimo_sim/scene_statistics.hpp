@@ -2,7 +2,8 @@
 // - LiDAR degeneracy: per scan, the smallest eigenvalue (per point) of the translational
 //   point-to-plane information Σ n·nᵀ built from the true normals of the scan's hits;
 // - polarization features: Shi-Tomasi corners (quality 0.9) in the low-texture regions of each
-//   frame's noise-free render, on gray, DoP and AoP (the paper's 8-bit mappings, kept as floats).
+//   frame's noise-free render, on gray, DoP and AoP (the paper's 8-bit mappings, kept as floats;
+//   AoP also as a circular quantity, see shi_tomasi.hpp).
 #pragma once
 
 #include <cstddef>
@@ -24,7 +25,9 @@ class SceneStatistics {
   /// A YAML block with the summaries (appended to scene_stats.yaml by the caller).
   std::string summary_yaml(double degenerate_threshold) const;
 
-  std::size_t corners_gray = 0, corners_dop = 0, corners_aop = 0, frames = 0;
+  std::size_t corners_gray = 0, corners_dop = 0, frames = 0;
+  std::size_t corners_aop = 0;            ///< circular structure tensor (AoP has period π)
+  std::size_t corners_aop_eq5_image = 0;  ///< plain Shi-Tomasi on the wrapped eq. 5 image
   double low_texture_pixel_share = 0.0;  ///< mean share of render pixels in low-texture regions
 
  private:
