@@ -42,6 +42,21 @@ class HeadingFactor final : public ceres::SizedCostFunction<1, 7> {
 
 }  // namespace
 
+double disturbed_heading_sigma(double sigma0_rad, double norm_deviation_uT,
+                               double dip_deviation_rad, double field_norm_uT,
+                               double inclination_rad, double disturbance_inflation) {
+  const double horizontal_uT = field_norm_uT * std::cos(inclination_rad);
+  if (!(sigma0_rad > 0.0) || !(disturbance_inflation >= 0.0) || !(horizontal_uT > 1e-6 * field_norm_uT)) {
+    throw InputError(
+        "disturbed_heading_sigma: need sigma0 > 0, disturbance_inflation >= 0 and a field with a "
+        "horizontal part");
+  }
+  const double across_uT = field_norm_uT * dip_deviation_rad;
+  const double unseen_var = 0.5 * (norm_deviation_uT * norm_deviation_uT + across_uT * across_uT);
+  const double k = disturbance_inflation / horizontal_uT;
+  return std::sqrt(sigma0_rad * sigma0_rad + k * k * unseen_var);
+}
+
 std::shared_ptr<ceres::CostFunction> make_heading_factor(const Eigen::Vector3d& B_b_uT,
                                                          double reference_azimuth_rad,
                                                          double sigma_rad) {

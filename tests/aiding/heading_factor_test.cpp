@@ -3,6 +3,9 @@
 #include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
 #include "cost_check.hpp"
 #include "lpvimo/aiding/magnetometer_model.hpp"
 #include "lpvimo/core/error.hpp"
@@ -57,6 +60,38 @@ TEST(HeadingFactor, JacobianMatchesNumericDifferentiation) {
     PoseBlock x(R, {0.5, -1, 2});
     test::expect_jacobians_match(*cost, {x.x}, {&manifold}, 1e-6);
   }
+}
+
+// Disturbances of fixed size in isotropic random directions on a 53 µT field of dip 60° (ENU,
+// pointing down): the heading turn they cause has the mean square the σ model predicts from
+// the two components the gates see.
+TEST(HeadingFactor, DisturbedSigmaMatchesTheHeadingErrorOfIsotropicDisturbances) {
+  const double F = 53.0, I = 60.0 * M_PI / 180.0;
+  const Eigen::Vector3d B(F * std::cos(I) * std::sin(-0.14), F * std::cos(I) * std::cos(-0.14),
+                          -F * std::sin(I));
+  auto azimuth = [](const Eigen::Vector3d& v) { return std::atan2(v.y(), v.x()); };
+  auto dip = [](const Eigen::Vector3d& v) { return std::atan2(-v.z(), v.head<2>().norm()); };
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (double size_uT : {0.5, 2.0, 5.0}) {
+    double heading_sq = 0.0, predicted_sq = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d dB = size_uT * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      const Eigen::Vector3d Bd = B + dB;
+      const double e = std::remainder(azimuth(Bd) - azimuth(B), 2.0 * M_PI);
+      heading_sq += e * e;
+      const double s = disturbed_heading_sigma(1e-9, Bd.norm() - F, dip(Bd) - dip(B), F, I, 1.0);
+      predicted_sq += s * s;
+    }
+    EXPECT_NEAR(predicted_sq / heading_sq, 1.0, 0.1) << size_uT << " µT";
+  }
+  // κ = 0 leaves σ₀; an undisturbed reading keeps σ₀.
+  EXPECT_DOUBLE_EQ(disturbed_heading_sigma(0.05, 3.0, 0.1, F, I, 0.0), 0.05);
+  EXPECT_DOUBLE_EQ(disturbed_heading_sigma(0.05, 0.0, 0.0, F, I, 1.0), 0.05);
+  EXPECT_THROW(disturbed_heading_sigma(0.0, 0.0, 0.0, F, I, 1.0), InputError);
+  EXPECT_THROW(disturbed_heading_sigma(0.05, 0.0, 0.0, F, I, -1.0), InputError);
+  EXPECT_THROW(disturbed_heading_sigma(0.05, 0.0, 0.0, F, M_PI / 2, 1.0), InputError);
 }
 
 TEST(HeadingFactor, RejectsBadInput) {

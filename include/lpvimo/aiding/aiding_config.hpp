@@ -14,7 +14,9 @@ class ConfigReader;
 
 struct MagnetometerAidingConfig {
   bool enabled = true;
-  double heading_noise_deg = 3.0;  ///< σ_ψ of the heading factor [deg]
+  double heading_noise_deg = 3.0;  ///< σ₀ of the heading factor [deg]
+  /// κ of disturbed_heading_sigma: σ_ψ grows with the disturbance the gates measured (0 = off)
+  double disturbance_inflation = 1.0;
   double static_window_s = 1.0;    ///< window averaged for the initial heading [s]
   MagnetometerGateConfig gate;     ///< section `gate`
   RobustLossConfig loss;           ///< section `loss`
