@@ -28,7 +28,7 @@ class SceneStatistics {
   std::size_t corners_gray = 0, corners_dop = 0, frames = 0;
   std::size_t corners_aop = 0;            ///< circular structure tensor (AoP has period π)
   std::size_t corners_aop_eq5_image = 0;  ///< plain Shi-Tomasi on the wrapped eq. 5 image
-  double low_texture_pixel_share = 0.0;  ///< mean share of render pixels in low-texture regions
+  double low_texture_pixel_share = 0.0;   ///< mean share of render pixels in low-texture regions
 
  private:
   struct ScanRow {

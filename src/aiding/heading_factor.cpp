@@ -46,7 +46,8 @@ double disturbed_heading_sigma(double sigma0_rad, double norm_deviation_uT,
                                double dip_deviation_rad, double field_norm_uT,
                                double inclination_rad, double disturbance_inflation) {
   const double horizontal_uT = field_norm_uT * std::cos(inclination_rad);
-  if (!(sigma0_rad > 0.0) || !(disturbance_inflation >= 0.0) || !(horizontal_uT > 1e-6 * field_norm_uT)) {
+  if (!(sigma0_rad > 0.0) || !(disturbance_inflation >= 0.0) ||
+      !(horizontal_uT > 1e-6 * field_norm_uT)) {
     throw InputError(
         "disturbed_heading_sigma: need sigma0 > 0, disturbance_inflation >= 0 and a field with a "
         "horizontal part");

@@ -151,10 +151,10 @@ void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavS
   }
   ++health.mag.used;
   health.mag.status = SubsystemStatus::kOk;
-  const double sigma_rad = disturbed_heading_sigma(
-      cfg_.magnetometer.heading_noise_deg * kDegToRad, gate.norm_deviation_uT,
-      gate.dip_deviation_rad, mag_->field_norm_uT(), mag_->inclination_rad(),
-      cfg_.magnetometer.disturbance_inflation);
+  const double sigma_rad =
+      disturbed_heading_sigma(cfg_.magnetometer.heading_noise_deg * kDegToRad,
+                              gate.norm_deviation_uT, gate.dip_deviation_rad, mag_->field_norm_uT(),
+                              mag_->inclination_rad(), cfg_.magnetometer.disturbance_inflation);
   window.add_factor({make_heading_factor(B_b, mag_->reference_azimuth(), sigma_rad),
                      mag_loss_,
                      {state.pose.data()}});

@@ -13,7 +13,8 @@ namespace {
 /// Adds ∇I ∇Iᵀ of `image` (Sobel 3×3) to the per-pixel products xx, xy, yy.
 void accumulate_gradient_products(const cv::Mat& image, cv::Mat& xx, cv::Mat& xy, cv::Mat& yy) {
   cv::Mat gx, gy;
-  cv::Sobel(image, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);  // 1/8: the Sobel weights sum to 8 per unit slope
+  // 1/8: the Sobel weights sum to 8 per unit slope.
+  cv::Sobel(image, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
   cv::Sobel(image, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
   xx += gx.mul(gx);
   xy += gx.mul(gy);
@@ -47,7 +48,7 @@ void check_image(const ImageF& image, int block_size, const char* what) {
   }
   if (block_size < 1 || block_size % 2 == 0) {
     throw InputError(std::string(what) + ": block_size must be odd and positive, got " +
-                       std::to_string(block_size));
+                     std::to_string(block_size));
   }
 }
 
@@ -87,10 +88,10 @@ std::vector<PixelCorner> select_shi_tomasi_corners(const ImageF& response, const
   if (response.empty() || response.channels != 1) {
     throw InputError("select_shi_tomasi_corners: expected a non-empty single-channel response");
   }
-  if (mask && (mask->width != response.width || mask->height != response.height ||
-               mask->channels != 1)) {
+  if (mask &&
+      (mask->width != response.width || mask->height != response.height || mask->channels != 1)) {
     throw InputError("select_shi_tomasi_corners: the mask must be single-channel and " +
-                       std::to_string(response.width) + "x" + std::to_string(response.height));
+                     std::to_string(response.width) + "x" + std::to_string(response.height));
   }
   if (!(options.quality_level > 0.0) || !(options.min_distance_px >= 0.0) ||
       options.max_corners < 1) {
@@ -118,8 +119,9 @@ std::vector<PixelCorner> select_shi_tomasi_corners(const ImageF& response, const
     }
   }
   // Strongest first; ties in raster order so the result does not depend on the sort.
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const PixelCorner& a, const PixelCorner& b) { return a.response > b.response; });
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const PixelCorner& a, const PixelCorner& b) { return a.response > b.response; });
   // Greedy minimum distance on a grid of min_distance cells: a candidate only needs the accepted
   // corners of the 3×3 cells around it.
   const double min_d = options.min_distance_px;

@@ -34,8 +34,8 @@ TEST(ShiTomasi, SelectionMatchesGoodFeaturesToTrack) {
       o.max_corners = 200;
       const auto ours = select_shi_tomasi_corners(shi_tomasi_response(img, 3), nullptr, o);
       std::vector<cv::Point2f> cv_corners;
-      cv::goodFeaturesToTrack(as_cv_mat(img), cv_corners, o.max_corners, quality, 5.0, cv::noArray(),
-                              3);
+      cv::goodFeaturesToTrack(as_cv_mat(img), cv_corners, o.max_corners, quality, 5.0,
+                              cv::noArray(), 3);
       ASSERT_GT(cv_corners.size(), 0U);
       // Same set up to ties between equal responses: at most one corner of difference.
       EXPECT_NEAR(static_cast<double>(ours.size()), static_cast<double>(cv_corners.size()), 1.0)
@@ -80,8 +80,10 @@ TEST(ShiTomasi, CircularResponseIgnoresTheWrapAndKeepsTheCorners) {
   ImageF wrapped(w, h), unwrapped(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      // A bump at (60, 50) (peak 1.47 rad, below the wrap); the wrap line runs from (72, 0) to its bend at (89, 50) to (72, 99).
-      const double bump = 0.25 * std::exp(-((x - 60.0) * (x - 60.0) + (y - 50.0) * (y - 50.0)) / 30.0);
+      // A bump at (60, 50) (peak 1.47 rad, below the wrap); the wrap line runs from (72, 0) to its
+      // bend at (89, 50) to (72, 99).
+      const double bump =
+          0.25 * std::exp(-((x - 60.0) * (x - 60.0) + (y - 50.0) * (y - 50.0)) / 30.0);
       const double a = 0.5 + 0.012 * x + 0.004 * std::abs(y - 50.0) + bump;
       unwrapped.at(x, y) = static_cast<float>(a);
       wrapped.at(x, y) = static_cast<float>(std::remainder(a, M_PI));  // into [−π/2, π/2]

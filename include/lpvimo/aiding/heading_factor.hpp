@@ -29,7 +29,8 @@ std::shared_ptr<ceres::CostFunction> make_heading_factor(const Eigen::Vector3d& 
 /// the field, turns the heading by ≈ ΔB₃/(F cos I) and is not observed; for a disturbance of no
 /// preferred direction its expected square is the mean of the other two:
 ///   σ_ψ² = σ₀² + κ²·(δF² + (F·δI)²) / (2·(F cos I)²).
-/// κ = disturbance_inflation (0: σ₀ alone). Throws InputError for σ₀ ≤ 0, κ < 0 or F cos I ≤ 0.
+/// κ = disturbance_inflation (0: σ₀ alone). Throws InputError for σ₀ ≤ 0, κ < 0 or a vertical
+/// field.
 double disturbed_heading_sigma(double sigma0_rad, double norm_deviation_uT,
                                double dip_deviation_rad, double field_norm_uT,
                                double inclination_rad, double disturbance_inflation);
