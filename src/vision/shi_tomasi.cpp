@@ -50,6 +50,16 @@ void check_image(const ImageF& image, int block_size, const char* what) {
     throw InputError(std::string(what) + ": block_size must be odd and positive, got " +
                      std::to_string(block_size));
   }
+  // A NaN would spread through the filters and silently remove every corner near it.
+  for (int y = 0; y < image.height; ++y) {
+    const float* row = image.row(y);
+    for (int x = 0; x < image.width; ++x) {
+      if (!std::isfinite(row[x])) {
+        throw InputError(std::string(what) + ": pixel (" + std::to_string(x) + ", " +
+                         std::to_string(y) + ") is not finite");
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -119,6 +120,10 @@ TEST(ShiTomasi, BadInputIsRejected) {
   EXPECT_THROW(shi_tomasi_response(ImageF(), 3), InputError);
   EXPECT_THROW(shi_tomasi_response(img, 4), InputError);
   EXPECT_THROW(shi_tomasi_response_circular(img, 0.0, 3), InputError);
+  ImageF with_nan = img;
+  with_nan.at(7, 9) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(shi_tomasi_response(with_nan, 3), InputError);
+  EXPECT_THROW(shi_tomasi_response_circular(with_nan, M_PI, 3), InputError);
   ImageU8 small_mask(20, 30);
   EXPECT_THROW(select_shi_tomasi_corners(img, &small_mask, ShiTomasiOptions{}), InputError);
   ShiTomasiOptions bad;

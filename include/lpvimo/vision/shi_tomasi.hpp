@@ -21,7 +21,8 @@ struct PixelCorner {
 };
 
 /// Smaller eigenvalue of the structure tensor M = Σ_window ∇I ∇Iᵀ (3×3 Sobel gradient, window
-/// block_size × block_size, reflected borders), per pixel.
+/// block_size × block_size, reflected borders), per pixel. Both response functions throw
+/// InputError for an empty or multi-channel image, a non-finite pixel or an even block_size.
 ImageF shi_tomasi_response(const ImageF& image, int block_size);
 
 /// The same for an angle image a (any unit) with period `period` (π for AoP in rad): the
@@ -34,7 +35,8 @@ ImageF shi_tomasi_response_circular(const ImageF& angle, double period, int bloc
 /// The selection of cv::goodFeaturesToTrack on a given response: local maxima (3×3) above
 /// quality_level × the strongest response inside the mask, strongest first, at least
 /// min_distance_px apart, at most max_corners, one-pixel border excluded. mask: same size, non-zero
-/// = allowed; null = everywhere.
+/// = allowed; null = everywhere. Throws InputError for a mask of another size or options out of
+/// range.
 std::vector<PixelCorner> select_shi_tomasi_corners(const ImageF& response, const ImageU8* mask,
                                                    const ShiTomasiOptions& options);
 
