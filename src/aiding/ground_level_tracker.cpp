@@ -16,11 +16,30 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
   read_positive(s, "mean_alpha", c.mean_alpha);
   if (c.mean_alpha > 1.0) throw ConfigError(s.where("mean_alpha") + ": must be ≤ 1");
   read_non_negative(s, "max_mean_offset_m", c.max_mean_offset_m);
+  read_non_negative(s, "level_snap_m", c.level_snap_m);
+  read_positive(s, "level_memory_readings", c.level_memory_readings);
   return c;
 }
 
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double ground_z)
     : config_(config), ground_z_(ground_z) {}
+
+void GroundLevelTracker::move_ground_to(double z) {
+  double snapped = z, nearest_m = config_.level_snap_m;
+  for (const double level : known_levels_) {
+    if (std::abs(z - level) <= nearest_m) {
+      nearest_m = std::abs(z - level);
+      snapped = level;
+    }
+  }
+  // The innovation against the new ground grows by what the snap moved: that part is the
+  // state's own height error.
+  mean_ += z - snapped;
+  last_step_m_ = snapped - ground_z_;
+  ground_z_ = snapped;
+  readings_on_level_ = 0;
+  ++counts_.reanchors;
+}
 
 GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanchor) {
   if (!has_mean_) {
@@ -32,13 +51,27 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     candidates_.clear();
     mean_ += config_.mean_alpha * (e - mean_);
     ++counts_.fused;
-    if (config_.max_mean_offset_m > 0.0 && std::abs(mean_) > config_.max_mean_offset_m) {
-      // A slow change of ground level (ramp): move the ground, not the state.
-      last_step_m_ = mean_;
-      ground_z_ += mean_;
+    // Where the readings put the ground. With another sensor holding the height, a slow change
+    // of ground level (ramp) moves the ground, not the state: once the mean offset exceeds
+    // max_mean_offset_m, or once it reaches another remembered level (the end of a ramp back
+    // onto a known floor leaves an offset below the threshold).
+    const double seen_z = ground_z_ + mean_;
+    const bool back_on_known_level =
+        std::any_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
+          return std::abs(level - ground_z_) > config_.level_snap_m &&
+                 std::abs(level - seen_z) <= config_.level_snap_m;
+        });
+    if (config_.max_mean_offset_m > 0.0 &&
+        (std::abs(mean_) > config_.max_mean_offset_m || back_on_known_level)) {
       mean_ = 0.0;
-      ++counts_.reanchors;
+      move_ground_to(seen_z);
       return Decision::kReanchored;
+    }
+    if (++readings_on_level_ == config_.level_memory_readings &&
+        std::none_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
+          return std::abs(level - ground_z_) <= config_.level_snap_m;
+        })) {
+      known_levels_.push_back(ground_z_);
     }
     return Decision::kFuse;
   }
@@ -55,10 +88,8 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
   std::vector<double> sorted = candidates_;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
                    sorted.end());
-  last_step_m_ = sorted[sorted.size() / 2] - mean_;
-  ground_z_ += last_step_m_;
+  move_ground_to(ground_z_ + sorted[sorted.size() / 2] - mean_);
   candidates_.clear();
-  ++counts_.reanchors;
   ++counts_.fused;
   return Decision::kReanchored;
 }

@@ -148,5 +148,59 @@ TEST(GroundLevelTracker, RampNeedsTheMeanOffsetReanchor) {
   }
 }
 
+// Over a 0.3 m hump (up 3 m, flat 3 m, down 3 m) and back onto the floor while the state's
+// height is 2 cm too high on the hump (another sensor holds it, imperfectly): every ramp
+// re-anchor takes the mean offset, state error included, into the ground, and the last part of
+// the way down (below max_mean_offset_m) is never re-anchored. Without the level memory the
+// floor is re-found 0.1 m off; with it the ground returns exactly to the remembered floor.
+TEST(GroundLevelTracker, LevelMemoryReturnsToTheFloorAfterAHump) {
+  const auto hump = [](double x) {
+    return std::clamp(0.1 * (x - 5.0), 0.0, 0.3) - std::clamp(0.1 * (x - 11.0), 0.0, 0.3);
+  };
+  const auto state_error = [](double x) { return (x > 5.0 && x < 14.0) ? 0.02 : 0.0; };
+  for (double snap : {0.0, 0.04}) {
+    GroundLevelConfig cfg;
+    cfg.max_mean_offset_m = 0.1;
+    cfg.level_snap_m = snap;
+    GroundLevelTracker tracker(cfg, 0.0);
+    double e = 0.0;
+    for (int i = 0; i < 20 * 25; ++i) {
+      const double x = i / 25.0;  // 1 m/s; floor again from x = 14 m
+      e = hump(x) + state_error(x) - tracker.ground_z();
+      tracker.update(e);
+    }
+    std::printf("hump, level_snap_m %.2f: reanchors %zu, final ground %.4f m, innovation %.4f m\n",
+                snap, tracker.counts().reanchors, tracker.ground_z(), e);
+    EXPECT_GE(tracker.counts().reanchors, 4u);
+    if (snap == 0.0) {
+      EXPECT_GT(std::abs(tracker.ground_z()), 0.005);
+    } else {
+      EXPECT_EQ(tracker.ground_z(), 0.0);  // exactly the remembered floor
+      EXPECT_NEAR(e, 0.0, 1e-12);          // back on the floor the state is right again
+    }
+  }
+}
+
+// A kerb that is a new level stays one, a level seen only in passing is not remembered, and a
+// return close to the remembered floor lands on it.
+TEST(GroundLevelTracker, LevelMemoryKeepsNewLevels) {
+  GroundLevelConfig cfg;
+  cfg.level_snap_m = 0.04;
+  GroundLevelTracker tracker(cfg, 0.0);
+  for (int i = 0; i < 150; ++i) tracker.update(0.0);  // the floor, remembered after 100
+  for (int i = 0; i < 50; ++i) tracker.update(0.12 - tracker.ground_z());  // kerb
+  EXPECT_NEAR(tracker.ground_z(), 0.12, 1e-12);
+  // A step 11 cm up after 50 readings on the kerb: the kerb is not remembered (50 < 100).
+  for (int i = 0; i < 50; ++i) tracker.update(0.23 - tracker.ground_z());
+  EXPECT_NEAR(tracker.ground_z(), 0.23, 1e-12);
+  // Down to 0.14, 2 cm from the kerb seen in passing: a new level, not the kerb's.
+  for (int i = 0; i < 50; ++i) tracker.update(0.14 - tracker.ground_z());
+  EXPECT_NEAR(tracker.ground_z(), 0.14, 1e-12);
+  // Down to 0.02, within 4 cm of the remembered floor: it lands on the floor.
+  for (int i = 0; i < 50; ++i) tracker.update(0.02 - tracker.ground_z());
+  EXPECT_EQ(tracker.ground_z(), 0.0);
+  EXPECT_EQ(tracker.counts().reanchors, 4u);
+}
+
 }  // namespace
 }  // namespace lpvimo

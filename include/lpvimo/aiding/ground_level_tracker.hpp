@@ -10,6 +10,16 @@
 // holds the height (LiDAR), `max_mean_offset_m` > 0 also re-anchors when |m| exceeds it (the
 // offset is then the ground's, not the state's). With the range as the only height reference
 // (imu_flow) leave it 0: the ground is then assumed flat between steps.
+// Level memory: every re-anchor carries the state's own height error at that moment into
+// ground_z, so a vehicle that leaves a floor and comes back (ramp hump, kerb, box) would return to
+// a level that is off by the sum of those errors. A level the tracker has stayed on for
+// `level_memory_readings` fused readings is remembered; a re-anchor that lands within
+// `level_snap_m` of a remembered level takes that level, and the difference goes to the mean m
+// (it is the state's error, not the ground's). The initial ground_z is a guess (the Estimator
+// starts at 0 and lets the first readings re-anchor), so it is remembered like any other level.
+// With max_mean_offset_m > 0 a mean that puts the ground within level_snap_m of another
+// remembered level also re-anchors there: a ramp back onto a known floor ends with an offset
+// below max_mean_offset_m that would otherwise stay with the height factor.
 #pragma once
 
 #include <cstddef>
@@ -25,6 +35,9 @@ struct GroundLevelConfig {
   int persist_count = 4;           ///< consecutive agreeing candidates to re-anchor
   double mean_alpha = 0.2;         ///< weight of a new fused reading in the mean m (0, 1]
   double max_mean_offset_m = 0.0;  ///< > 0: re-anchor when |m| exceeds it (ramps) [m]; 0 = off
+  /// A re-anchor this close to a remembered level takes that level [m]; 0 = off.
+  double level_snap_m = 0.04;
+  int level_memory_readings = 100;  ///< fused readings on a level before it is remembered
   /// Reads the keys above (optional); ConfigError for values out of range.
   static GroundLevelConfig load(const ConfigReader& section);
 };
@@ -60,8 +73,13 @@ class GroundLevelTracker {
 
  private:
   GroundLevelConfig config_;
+  /// Moves the ground to `z` (a re-anchor), or to a remembered level within level_snap_m.
+  void move_ground_to(double z);
+
   double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
   bool has_mean_ = false;
+  std::vector<double> known_levels_;  ///< remembered ground levels [m]
+  int readings_on_level_ = 0;         ///< fused readings since the last re-anchor
   std::vector<double> candidates_;
   GroundLevelCounts counts_;
 };
