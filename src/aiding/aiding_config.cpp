@@ -17,10 +17,7 @@ MagnetometerAidingConfig MagnetometerAidingConfig::load(const ConfigReader& s) {
   MagnetometerAidingConfig c;
   s.get("enabled", c.enabled);
   read_positive(s, "heading_noise_deg", c.heading_noise_deg);
-  s.get("disturbance_inflation", c.disturbance_inflation);
-  if (!(c.disturbance_inflation >= 0.0)) {
-    throw ConfigError(s.where("disturbance_inflation") + " must be >= 0");
-  }
+  read_non_negative(s, "disturbance_inflation", c.disturbance_inflation);
   read_positive(s, "static_window_s", c.static_window_s);
   load_section(s, "gate", c.gate);
   load_section(s, "loss", c.loss);

@@ -24,14 +24,20 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double ground_z)
     : config_(config), ground_z_(ground_z) {}
 
-void GroundLevelTracker::move_ground_to(double z) {
-  double snapped = z, nearest_m = config_.level_snap_m;
+std::optional<double> GroundLevelTracker::known_level_near(double z) const {
+  std::optional<double> nearest;
+  double nearest_m = config_.level_snap_m;
   for (const double level : known_levels_) {
     if (std::abs(z - level) <= nearest_m) {
       nearest_m = std::abs(z - level);
-      snapped = level;
+      nearest = level;
     }
   }
+  return nearest;
+}
+
+void GroundLevelTracker::move_ground_to(double z) {
+  const double snapped = known_level_near(z).value_or(z);
   // The innovation against the new ground grows by what the snap moved: that part is the
   // state's own height error.
   mean_ += z - snapped;
@@ -56,21 +62,19 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     // max_mean_offset_m, or once it reaches another remembered level (the end of a ramp back
     // onto a known floor leaves an offset below the threshold).
     const double seen_z = ground_z_ + mean_;
-    const bool back_on_known_level =
-        std::any_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
-          return std::abs(level - ground_z_) > config_.level_snap_m &&
-                 std::abs(level - seen_z) <= config_.level_snap_m;
-        });
+    const auto back_on_known_level = [&] {
+      return std::any_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
+        return std::abs(level - ground_z_) > config_.level_snap_m &&
+               std::abs(level - seen_z) <= config_.level_snap_m;
+      });
+    };
     if (config_.max_mean_offset_m > 0.0 &&
-        (std::abs(mean_) > config_.max_mean_offset_m || back_on_known_level)) {
+        (std::abs(mean_) > config_.max_mean_offset_m || back_on_known_level())) {
       mean_ = 0.0;
       move_ground_to(seen_z);
       return Decision::kReanchored;
     }
-    if (++readings_on_level_ == config_.level_memory_readings &&
-        std::none_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
-          return std::abs(level - ground_z_) <= config_.level_snap_m;
-        })) {
+    if (++readings_on_level_ == config_.level_memory_readings && !known_level_near(ground_z_)) {
       known_levels_.push_back(ground_z_);
     }
     return Decision::kFuse;

@@ -138,22 +138,21 @@ std::vector<PixelCorner> select_shi_tomasi_corners(const ImageF& response, const
   const int cell = std::max(1, static_cast<int>(std::ceil(min_d)));
   const int gw = (r.cols + cell - 1) / cell, gh = (r.rows + cell - 1) / cell;
   std::vector<std::vector<PixelCorner>> grid(static_cast<std::size_t>(gw) * gh);
-  std::vector<PixelCorner> corners;
-  for (const PixelCorner& p : candidates) {
-    const int gx = static_cast<int>(p.x) / cell, gy = static_cast<int>(p.y) / cell;
-    bool far_enough = true;
-    for (int yy = std::max(0, gy - 1); far_enough && yy <= std::min(gh - 1, gy + 1); ++yy) {
-      for (int xx = std::max(0, gx - 1); far_enough && xx <= std::min(gw - 1, gx + 1); ++xx) {
+  const auto too_close = [&](const PixelCorner& p, int gx, int gy) {
+    for (int yy = std::max(0, gy - 1); yy <= std::min(gh - 1, gy + 1); ++yy) {
+      for (int xx = std::max(0, gx - 1); xx <= std::min(gw - 1, gx + 1); ++xx) {
         for (const PixelCorner& q : grid[static_cast<std::size_t>(yy) * gw + xx]) {
           const double dx = p.x - q.x, dy = p.y - q.y;
-          if (dx * dx + dy * dy < min_d * min_d) {
-            far_enough = false;
-            break;
-          }
+          if (dx * dx + dy * dy < min_d * min_d) return true;
         }
       }
     }
-    if (!far_enough) continue;
+    return false;
+  };
+  std::vector<PixelCorner> corners;
+  for (const PixelCorner& p : candidates) {
+    const int gx = static_cast<int>(p.x) / cell, gy = static_cast<int>(p.y) / cell;
+    if (too_close(p, gx, gy)) continue;
     grid[static_cast<std::size_t>(gy) * gw + gx].push_back(p);
     corners.push_back(p);
     if (static_cast<int>(corners.size()) >= options.max_corners) break;

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace lpvimo {
@@ -75,6 +76,8 @@ class GroundLevelTracker {
   GroundLevelConfig config_;
   /// Moves the ground to `z` (a re-anchor), or to a remembered level within level_snap_m.
   void move_ground_to(double z);
+  /// The remembered level nearest to z within level_snap_m, if any.
+  std::optional<double> known_level_near(double z) const;
 
   double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
   bool has_mean_ = false;
