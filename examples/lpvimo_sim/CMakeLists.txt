@@ -1,5 +1,11 @@
-add_executable(lpvimo_sim main.cpp scene_pictures.cpp scene_statistics.cpp)
-target_link_libraries(lpvimo_sim PRIVATE lpvimo::lpvimo CLI11::CLI11 ${OpenCV_LIBS})
+# The scene pictures and statistics, also linked by tests/sim (SceneStatistics.*).
+add_library(lpvimo_sim_report STATIC scene_pictures.cpp scene_statistics.cpp)
+target_include_directories(lpvimo_sim_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lpvimo_sim_report PUBLIC lpvimo::lpvimo PRIVATE ${OpenCV_LIBS})
+lpvimo_target_warnings(lpvimo_sim_report)
+lpvimo_target_sanitize(lpvimo_sim_report)
+add_executable(lpvimo_sim main.cpp)
+target_link_libraries(lpvimo_sim PRIVATE lpvimo_sim_report CLI11::CLI11 ${OpenCV_LIBS})
 lpvimo_target_warnings(lpvimo_sim)
 add_executable(lpvimo_sim_plot plot_degeneracy.cpp)
 target_link_libraries(lpvimo_sim_plot PRIVATE lpvimo::lpvimo CLI11::CLI11 ${OpenCV_LIBS})

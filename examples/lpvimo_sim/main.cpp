@@ -2,13 +2,16 @@
 // (docs/dataset-format.md), the scene pictures and its statistics (docs/scenes.md).
 //
 //   lpvimo_sim --scene a|b|c|d|e --out DIR [--seed N] [--duration S]
-//              [--cam-width W --cam-height H --cam-rate HZ] [--paper-camera] [--no-write] ...
+//              [--cam-width W --cam-height H --cam-rate HZ] [--paper-camera] [--no-write]
+//              [--lidar-calib-error-deg X,Y,Z] ...
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <vector>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/dataset_writer.hpp"
@@ -46,6 +49,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-camera", no_camera, "no camera frames");
   app.add_flag("--no-lidar", no_lidar, "no LiDAR scans");
   app.add_flag("--no-write", no_write, "stream to statistics only, write no dataset");
+  std::vector<double> lidar_calib_error_deg;
+  app.add_option("--lidar-calib-error-deg", lidar_calib_error_deg,
+                 "rotation error X,Y,Z [deg] (body frame) of the LiDAR extrinsic written to "
+                 "calib.yaml; the data keep the true one")
+      ->expected(3)
+      ->delimiter(',');
   app.add_option("--degenerate-threshold", degenerate_threshold,
                  "lambda_min per point below which a scan counts as degenerate");
   CLI11_PARSE(app, argc, argv);
@@ -53,6 +62,12 @@ int main(int argc, char** argv) {
     cfg.camera_config.width = 2448;
     cfg.camera_config.height = 2048;
     cfg.camera_config.rate_hz = 20.0;
+  }
+  if (!lidar_calib_error_deg.empty()) {
+    cfg.lidar_mount.calib_rotation_error_rad =
+        Eigen::Vector3d(lidar_calib_error_deg[0], lidar_calib_error_deg[1],
+                        lidar_calib_error_deg[2]) *
+        (M_PI / 180.0);
   }
   cfg.seed = seed;
   cfg.duration_s = duration_s;

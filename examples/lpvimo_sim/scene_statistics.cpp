@@ -16,22 +16,36 @@ namespace {
 constexpr double kQuality = 0.9;  // the paper's "harsh" corner quality level
 constexpr double kMinDistance = 5.0;
 
-std::size_t count_corners(const cv::Mat& img, const cv::Mat& mask) {
+bool in_mask(const cv::Mat& mask, float x, float y) {
+  return mask.at<uchar>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x))) != 0;
+}
+
+/// Corners inside `mask`: selected in the mask (`select` = mask, quality relative to the
+/// strongest corner inside it) or on the whole frame (`select` empty, as the front end detects,
+/// quality relative to the frame's strongest corner) and then counted inside the mask.
+std::size_t count_corners(const cv::Mat& img, const cv::Mat& select, const cv::Mat& mask) {
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(img, corners, 1000, kQuality, kMinDistance, mask, 3);
-  return corners.size();
+  cv::goodFeaturesToTrack(img, corners, 1000, kQuality, kMinDistance, select, 3);
+  return static_cast<std::size_t>(
+      std::count_if(corners.begin(), corners.end(),
+                    [&](const cv::Point2f& c) { return in_mask(mask, c.x, c.y); }));
 }
 
 /// AoP is an angle with period π: its corners come from the structure tensor of the locally
 /// unwrapped angle, so the eq. 5 image's wrap line (θ = ±90°, where the floors' diffuse AoP sits)
 /// is no edge. Same selection as count_corners.
-std::size_t count_circular_corners(const ImageF& aop_rad, const cv::Mat& mask) {
+std::size_t count_circular_corners(const ImageF& response, const cv::Mat& select,
+                                   const cv::Mat& mask) {
   ShiTomasiOptions o;
   o.max_corners = 1000;
   o.quality_level = kQuality;
   o.min_distance_px = kMinDistance;
-  const ImageU8 m = from_cv_mat<std::uint8_t>(mask);
-  return select_shi_tomasi_corners(shi_tomasi_response_circular(aop_rad, M_PI, 3), &m, o).size();
+  const ImageU8 m = select.empty() ? ImageU8() : from_cv_mat<std::uint8_t>(select);
+  const std::vector<PixelCorner> corners =
+      select_shi_tomasi_corners(response, select.empty() ? nullptr : &m, o);
+  return static_cast<std::size_t>(
+      std::count_if(corners.begin(), corners.end(),
+                    [&](const PixelCorner& c) { return in_mask(mask, c.x, c.y); }));
 }
 }  // namespace
 
@@ -58,10 +72,15 @@ void SceneStatistics::add_render(const PolarizationRender& r) {
   // Keep corners away from the borders of the low-texture regions (3 px).
   cv::erode(mask, mask, cv::Mat(), cv::Point(-1, -1), 3);
   if (cv::countNonZero(mask) == 0) return;
-  corners_gray += count_corners(gray, mask);
-  corners_dop += count_corners(dop, mask);
-  corners_aop_eq5_image += count_corners(aop, mask);
-  corners_aop += count_circular_corners(r.aop, mask);
+  corners_gray += count_corners(gray, mask, mask);
+  corners_dop += count_corners(dop, mask, mask);
+  corners_aop_eq5_image += count_corners(aop, mask, mask);
+  const ImageF aop_response = shi_tomasi_response_circular(r.aop, M_PI, 3);
+  corners_aop += count_circular_corners(aop_response, mask, mask);
+  const cv::Mat whole_frame;
+  frame_corners_gray += count_corners(gray, whole_frame, mask);
+  frame_corners_dop += count_corners(dop, whole_frame, mask);
+  frame_corners_aop += count_circular_corners(aop_response, whole_frame, mask);
 }
 
 void SceneStatistics::write_lidar_csv(const std::string& path) const {
@@ -93,7 +112,12 @@ std::string SceneStatistics::summary_yaml(double threshold) const {
     << "\n  frames: " << frames << "\n  low_texture_pixel_share: " << low_texture_pixel_share
     << "\n  corners_gray: " << corners_gray << "\n  corners_dop: " << corners_dop
     << "\n  corners_aop: " << corners_aop << "  # circular (wrap-free) structure tensor"
-    << "\n  corners_aop_eq5_image: " << corners_aop_eq5_image << "  # on the wrapped eq. 5 image\n";
+    << "\n  corners_aop_eq5_image: " << corners_aop_eq5_image << "  # on the wrapped eq. 5 image"
+    << "\n  # detected on the whole frame (quality relative to the frame's strongest corner, as"
+    << "\n  # the front end detects), counted in the low-texture regions:"
+    << "\n  frame_corners_gray: " << frame_corners_gray
+    << "\n  frame_corners_dop: " << frame_corners_dop
+    << "\n  frame_corners_aop: " << frame_corners_aop << "\n";
   return o.str();
 }
 

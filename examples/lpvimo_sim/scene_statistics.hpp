@@ -3,7 +3,8 @@
 //   point-to-plane information Σ n·nᵀ built from the true normals of the scan's hits;
 // - polarization features: Shi-Tomasi corners (quality 0.9) in the low-texture regions of each
 //   frame's noise-free render, on gray, DoP and AoP (the paper's 8-bit mappings, kept as floats;
-//   AoP also as a circular quantity, see shi_tomasi.hpp).
+//   AoP also as a circular quantity, see shi_tomasi.hpp), selected inside those regions and,
+//   as the front end detects, on the whole frame and then counted inside them.
 #pragma once
 
 #include <cstddef>
@@ -28,7 +29,10 @@ class SceneStatistics {
   std::size_t corners_gray = 0, corners_dop = 0, frames = 0;
   std::size_t corners_aop = 0;            ///< circular structure tensor (AoP has period π)
   std::size_t corners_aop_eq5_image = 0;  ///< plain Shi-Tomasi on the wrapped eq. 5 image
-  double low_texture_pixel_share = 0.0;   ///< mean share of render pixels in low-texture regions
+  /// Detected on the whole frame (quality relative to its strongest corner, as the front end
+  /// detects) and counted in the low-texture regions; AoP circular.
+  std::size_t frame_corners_gray = 0, frame_corners_dop = 0, frame_corners_aop = 0;
+  double low_texture_pixel_share = 0.0;  ///< mean share of render pixels in low-texture regions
 
  private:
   struct ScanRow {

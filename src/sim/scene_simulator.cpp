@@ -38,6 +38,10 @@ struct Stream {
 };
 }  // namespace
 
+SE3 SensorMount::written_T_b_s() const {
+  return SE3(so3_exp(calib_rotation_error_rad) * T_b_s.rotation(), T_b_s.translation());
+}
+
 SimulationConfig SimulationConfig::defaults() {
   SimulationConfig c;
   c.imu_config.rate_hz = 200.0;
@@ -70,6 +74,12 @@ SceneSimulator::SceneSimulator(Scene scene, SimulationConfig config)
   path_ = std::make_unique<ScenePath>(scene_.waypoints, scene_.world, scene_.rig, 0);
   t_end_ns_ = path_->t_end_ns();
   if (config_.duration_s < 0) throw ConfigError("simulation: duration_s must be ≥ 0");
+  for (const SensorMount* m :
+       {&config_.lidar_mount, &config_.camera_mount, &config_.mag_mount, &config_.flow_mount}) {
+    if (!m->calib_rotation_error_rad.allFinite()) {
+      throw ConfigError("simulation: a sensor's calib_rotation_error_rad is not finite");
+    }
+  }
   if (config_.duration_s > 0) t_end_ns_ = std::min(t_end_ns_, s_to_ns(config_.duration_s));
 }
 
@@ -89,7 +99,7 @@ DatasetCalib SceneSimulator::calib() const {
   }
   if (c.lidar) {
     LidarCalib l;
-    l.base = {c.lidar_mount.T_b_s, c.lidar_mount.time_offset_s, c.lidar_config.rate_hz};
+    l.base = {c.lidar_mount.written_T_b_s(), c.lidar_mount.time_offset_s, c.lidar_config.rate_hz};
     l.rings = c.lidar_config.rings;
     l.min_elevation_deg = c.lidar_config.min_elevation_deg;
     l.max_elevation_deg = c.lidar_config.max_elevation_deg;
@@ -101,7 +111,7 @@ DatasetCalib SceneSimulator::calib() const {
   if (c.camera) {
     const PolarizationCameraConfig& p = c.camera_config;
     CameraCalib cam;
-    cam.base = {c.camera_mount.T_b_s, c.camera_mount.time_offset_s, p.rate_hz};
+    cam.base = {c.camera_mount.written_T_b_s(), c.camera_mount.time_offset_s, p.rate_hz};
     cam.width = p.width;
     cam.height = p.height;
     cam.intrinsics = {p.fx(), p.fx(), 0.5 * p.width - 0.5, 0.5 * p.height - 0.5};
@@ -111,7 +121,7 @@ DatasetCalib SceneSimulator::calib() const {
   }
   if (c.mag) {
     MagCalib m;
-    m.base = {c.mag_mount.T_b_s, c.mag_mount.time_offset_s, c.mag_config.rate_hz};
+    m.base = {c.mag_mount.written_T_b_s(), c.mag_mount.time_offset_s, c.mag_config.rate_hz};
     m.hard_iron_uT = c.mag_config.hard_iron_uT;
     m.soft_iron = c.mag_config.soft_iron;
     m.noise_uT = c.mag_config.noise_uT;
@@ -122,7 +132,7 @@ DatasetCalib SceneSimulator::calib() const {
   }
   if (c.flow) {
     FlowCalib f;
-    f.base = {c.flow_mount.T_b_s, c.flow_mount.time_offset_s, c.flow_config.rate_hz};
+    f.base = {c.flow_mount.written_T_b_s(), c.flow_mount.time_offset_s, c.flow_config.rate_hz};
     f.angular = c.flow_config.angular;
     f.velocity_noise_mps = c.flow_config.velocity_noise_mps;
     f.height_noise_m = c.flow_config.height_noise_m;

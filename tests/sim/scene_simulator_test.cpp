@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
 
 #include "lpvimo/io/dataset_reader.hpp"
 #include "lpvimo/io/dataset_writer.hpp"
@@ -108,6 +112,34 @@ TEST(SceneSimulator, WrittenFolderLoadsBack) {
   const LidarScan s = r.lidar(0);
   EXPECT_TRUE(s.has_ring && s.has_time);
   EXPECT_GT(s.points.size(), 1000u);
+}
+
+// A calibration error changes what calib.yaml states, never the data.
+TEST(SceneSimulator, CalibrationErrorChangesTheWrittenExtrinsicOnly) {
+  SimulationConfig cfg = small_config(5);
+  cfg.duration_s = 0.3;
+  cfg.camera = false;
+  const SceneSimulator exact(make_scene('a'), cfg);
+  const Eigen::Vector3d err(0.3 * M_PI / 180.0, 0.2 * M_PI / 180.0, 0.0);
+  cfg.lidar_mount.calib_rotation_error_rad = err;
+  const SceneSimulator wrong(make_scene('a'), cfg);
+  OrderChecker a, b;
+  a.calib = exact.calib();
+  b.calib = wrong.calib();
+  exact.run(a);
+  wrong.run(b);
+  EXPECT_EQ(a.hash, b.hash);
+  const SE3& T_exact = a.calib.lidar->base.T_b_s;
+  const SE3& T_wrong = b.calib.lidar->base.T_b_s;
+  EXPECT_TRUE(T_exact.matrix().isApprox(exact.config().lidar_mount.T_b_s.matrix(), 1e-12));
+  // The written rotation is Exp(δ)·R_b_s (δ in the body frame), the translation unchanged.
+  const Eigen::Vector3d delta = so3_log(T_wrong.rotation() * T_exact.rotation().transpose());
+  EXPECT_LT((delta - err).norm(), 1e-9);
+  EXPECT_LT((T_wrong.translation() - T_exact.translation()).norm(), 1e-12);
+  EXPECT_TRUE(b.calib.cam == std::nullopt);
+  EXPECT_TRUE(b.calib.mag->base.T_b_s.matrix().isApprox(a.calib.mag->base.T_b_s.matrix(), 1e-12));
+  cfg.lidar_mount.calib_rotation_error_rad.x() = std::nan("");
+  EXPECT_THROW(SceneSimulator(make_scene('a'), cfg), ConfigError);
 }
 
 }  // namespace

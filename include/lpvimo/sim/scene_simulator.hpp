@@ -24,8 +24,13 @@ namespace lpvimo {
 
 /// A sensor's mounting and clock: T_b_s and t_imu = t_sensor + time_offset_s.
 struct SensorMount {
-  SE3 T_b_s;
+  SE3 T_b_s;  ///< the true extrinsic the data are simulated with
   double time_offset_s = 0.0;
+  /// Error of the calibration written to calib.yaml (the data keep T_b_s): its rotation is
+  /// Exp(δ)·R_b_s, δ a rotation vector in the body frame [rad]. Zero by default.
+  Eigen::Vector3d calib_rotation_error_rad = Eigen::Vector3d::Zero();
+  /// The extrinsic as calib.yaml states it.
+  SE3 written_T_b_s() const;
 };
 
 struct SimulationConfig {
