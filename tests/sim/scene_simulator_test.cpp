@@ -5,7 +5,6 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
-
 #include "lpvimo/io/dataset_reader.hpp"
 #include "lpvimo/io/dataset_writer.hpp"
 #include "lpvimo/sim/scene_simulator.hpp"
