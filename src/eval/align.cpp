@@ -1,7 +1,9 @@
 // Trajectory alignment (see align.hpp).
 #include "lpvimo/eval/align.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -128,6 +130,18 @@ Alignment align(const PoseTrajectory& ref, const PoseTrajectory& est, AlignMode 
     }
   }
   return {};
+}
+
+AlignmentAngles alignment_angles(const Alignment& alignment) {
+  // R = Swing·Rz(ψ): the twist of q about z is (q_w, 0, 0, q_z) normalised, ψ = 2·atan2(q_z, q_w);
+  // the twist leaves ẑ in place, so R·ẑ = Swing·ẑ and the tilt is its angle to ẑ.
+  const Eigen::Quaterniond q(alignment.R);
+  AlignmentAngles a;
+  a.tilt_rad = std::acos(std::clamp(alignment.R(2, 2), -1.0, 1.0));
+  a.yaw_rad = 2.0 * std::atan2(q.z(), q.w());
+  if (a.yaw_rad > M_PI) a.yaw_rad -= 2.0 * M_PI;
+  if (a.yaw_rad <= -M_PI) a.yaw_rad += 2.0 * M_PI;
+  return a;
 }
 
 PoseTrajectory apply_alignment(const Alignment& alignment, const PoseTrajectory& est) {

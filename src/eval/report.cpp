@@ -145,6 +145,11 @@ std::string format_table(const EvalReport& report, int precision) {
     row("RPE rotation [rad]", e.rpe.rotation);
     if (report.align == AlignMode::kSim3)
       o << "  Sim(3) scale " << format_double(e.alignment.scale) << "\n";
+    if (report.align != AlignMode::kNone) {
+      const AlignmentAngles a = alignment_angles(e.alignment);
+      o << "  alignment rotation: tilt " << number_text(a.tilt_rad * 1e3, 4) << " mrad, yaw "
+        << number_text(a.yaw_rad * 1e3, 4) << " mrad\n";
+    }
   }
   return o.str();
 }

@@ -1,6 +1,8 @@
 // Umeyama SE(3)/Sim(3), yaw + translation and first-pose alignment.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "lpvimo/core/error.hpp"
@@ -123,6 +125,26 @@ TEST(Align, ApplyScalesThenRotatesAndTranslates) {
   EXPECT_THROW(align(est, test::random_walk(6, 8), AlignMode::kSe3), InputError);
   EXPECT_EQ(parse_align_mode("posyaw"), AlignMode::kPosYaw);
   EXPECT_THROW(parse_align_mode("sim(3)"), ConfigError);
+}
+
+// A yaw ψ applied first and a tilt θ about a horizontal axis after it are recovered exactly,
+// for small angles and for a yaw across ±π.
+TEST(AlignmentAngles, SplitYawAndTilt) {
+  for (const double yaw : {0.004, -0.3, 3.1}) {
+    for (const double tilt : {0.0, 0.0057, 0.4}) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(0.6, -0.8, 0.0);  // horizontal, unit
+      Alignment a;
+      a.R = (Eigen::AngleAxisd(tilt, axis) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()))
+                .toRotationMatrix();
+      const AlignmentAngles got = alignment_angles(a);
+      EXPECT_NEAR(got.tilt_rad, tilt, 1e-12) << yaw << " " << tilt;
+      EXPECT_NEAR(got.yaw_rad, yaw, 1e-12) << yaw << " " << tilt;
+    }
+  }
+  Alignment flip;
+  flip.R = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_NEAR(std::abs(alignment_angles(flip).yaw_rad), M_PI, 1e-12);
+  EXPECT_NEAR(alignment_angles(flip).tilt_rad, 0.0, 1e-12);
 }
 
 }  // namespace

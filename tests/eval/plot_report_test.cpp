@@ -16,6 +16,7 @@ namespace lpvimo {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 /// Pixels of `image` within ±12 of a BGR colour.
 int count_color(const cv::Mat& image, const cv::Vec3b& color) {
@@ -91,6 +92,13 @@ TEST(Report, JsonAndTableCarryFullPrecision) {
   EXPECT_THAT(json, HasSubstr("\"count\": 20"));
   EXPECT_THAT(format_table(report, 0), HasSubstr(format_double(e.ape.translation.rmse)));
   EXPECT_THAT(format_table(report, 3), HasSubstr("APE translation [m]     0.1 "));
+  // The alignment's rotation is reported as tilt and yaw.
+  report.align = AlignMode::kOrigin;
+  report.estimates[0].alignment.R =
+      Eigen::AngleAxisd(0.0057, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_THAT(format_table(report, 0), HasSubstr("alignment rotation: tilt 5.7 mrad, yaw 0 mrad"));
+  report.align = AlignMode::kNone;
+  EXPECT_THAT(format_table(report, 0), Not(HasSubstr("alignment rotation")));
 }
 
 }  // namespace

@@ -37,6 +37,15 @@ Alignment align_position_yaw(const Eigen::Matrix3Xd& est, const Eigen::Matrix3Xd
 /// kOrigin maps the first estimate pose exactly onto the first reference pose.
 Alignment align(const PoseTrajectory& ref, const PoseTrajectory& est, AlignMode mode);
 
+/// The alignment's rotation split into a twist about the vertical z (yaw, first) and a swing
+/// about a horizontal axis (tilt: the angle between R·ẑ and ẑ): with a gravity-aligned
+/// reference, the tilt of a first-pose alignment is the estimate's initial attitude error.
+struct AlignmentAngles {
+  double tilt_rad = 0.0;  ///< [0, π]
+  double yaw_rad = 0.0;   ///< (−π, π]
+};
+AlignmentAngles alignment_angles(const Alignment& alignment);
+
 /// The estimate with the alignment applied to every pose.
 PoseTrajectory apply_alignment(const Alignment& alignment, const PoseTrajectory& est);
 
