@@ -16,8 +16,14 @@ namespace {
 constexpr double kQuality = 0.9;  // the paper's "harsh" corner quality level
 constexpr double kMinDistance = 5.0;
 
-bool in_mask(const cv::Mat& mask, float x, float y) {
-  return mask.at<uchar>(static_cast<int>(std::lround(y)), static_cast<int>(std::lround(x))) != 0;
+/// How many of `corners` (anything with pixel x, y) lie where `mask` is non-zero.
+template <typename Corner>
+std::size_t count_in_mask(const std::vector<Corner>& corners, const cv::Mat& mask) {
+  return static_cast<std::size_t>(
+      std::count_if(corners.begin(), corners.end(), [&](const Corner& c) {
+        return mask.at<uchar>(static_cast<int>(std::lround(c.y)),
+                              static_cast<int>(std::lround(c.x))) != 0;
+      }));
 }
 
 /// Corners inside `mask`: selected in the mask (`select` = mask, quality relative to the
@@ -26,9 +32,7 @@ bool in_mask(const cv::Mat& mask, float x, float y) {
 std::size_t count_corners(const cv::Mat& img, const cv::Mat& select, const cv::Mat& mask) {
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(img, corners, 1000, kQuality, kMinDistance, select, 3);
-  return static_cast<std::size_t>(
-      std::count_if(corners.begin(), corners.end(),
-                    [&](const cv::Point2f& c) { return in_mask(mask, c.x, c.y); }));
+  return count_in_mask(corners, mask);
 }
 
 /// AoP is an angle with period π: its corners come from the structure tensor of the locally
@@ -41,11 +45,7 @@ std::size_t count_circular_corners(const ImageF& response, const cv::Mat& select
   o.quality_level = kQuality;
   o.min_distance_px = kMinDistance;
   const ImageU8 m = select.empty() ? ImageU8() : from_cv_mat<std::uint8_t>(select);
-  const std::vector<PixelCorner> corners =
-      select_shi_tomasi_corners(response, select.empty() ? nullptr : &m, o);
-  return static_cast<std::size_t>(
-      std::count_if(corners.begin(), corners.end(),
-                    [&](const PixelCorner& c) { return in_mask(mask, c.x, c.y); }));
+  return count_in_mask(select_shi_tomasi_corners(response, select.empty() ? nullptr : &m, o), mask);
 }
 }  // namespace
 

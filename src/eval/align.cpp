@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
 
 namespace lpvimo {
 
@@ -138,9 +139,7 @@ AlignmentAngles alignment_angles(const Alignment& alignment) {
   const Eigen::Quaterniond q(alignment.R);
   AlignmentAngles a;
   a.tilt_rad = std::acos(std::clamp(alignment.R(2, 2), -1.0, 1.0));
-  a.yaw_rad = 2.0 * std::atan2(q.z(), q.w());
-  if (a.yaw_rad > M_PI) a.yaw_rad -= 2.0 * M_PI;
-  if (a.yaw_rad <= -M_PI) a.yaw_rad += 2.0 * M_PI;
+  a.yaw_rad = wrap_angle(2.0 * std::atan2(q.z(), q.w()));
   return a;
 }
 
