@@ -21,3 +21,5 @@ lidar:
     radius_m: 50.0
     keyframe_distance_m: 1.0
     keyframe_angle_rad: 0.2
+pose_graph:
+  enabled: true                   # lpvimo_run also writes trajectory_smoothed.tum (docs/backend.md)

@@ -24,3 +24,5 @@ range:
   noise_m: 0.02                # [m]
   ground:
     max_mean_offset_m: 0.1     # LiDAR holds the height: a slow ramp re-anchors the ground [m]
+pose_graph:
+  enabled: true                # lpvimo_run also writes trajectory_smoothed.tum (docs/backend.md)

@@ -126,6 +126,28 @@ int main(int argc, char** argv) {
       map.points.push_back({p.x(), p.y(), p.z(), 0.0f, 0, 0.0f});
     lpvimo::write_pcd(out_dir + "/map.pcd", map);
 
+    // The global pose graph over the whole run (config pose_graph): a smoothed copy of every
+    // state, written next to the online trajectory.
+    std::string graph_summary;
+    if (config.pose_graph.enabled && est.initialized()) {
+      const auto tg = Clock::now();
+      const lpvimo::SmoothedTrajectory smoothed = est.smoothed_trajectory();
+      const double graph_s = std::chrono::duration<double>(Clock::now() - tg).count();
+      lpvimo::PoseTrajectory out;
+      out.name = "lpvimo smoothed";
+      for (const auto& n : smoothed.poses) out.push_back(n.t_ns, n.T_w_b);
+      lpvimo::write_trajectory(out_dir + "/trajectory_smoothed.tum", out,
+                               lpvimo::TrajectoryFormat::kTum);
+      const lpvimo::PoseGraphReport& g = smoothed.report;
+      std::ostringstream os;
+      os << "pose graph: " << g.nodes << " nodes, " << g.relative_factors << " relative, "
+         << g.height_factors << " height factors (" << g.unmatched_heights << " unmatched, "
+         << g.sloped_heights << " on sloped ground), " << g.levels << " ground levels; "
+         << g.iterations << " iterations" << (g.converged ? " (converged)" : " (not converged)")
+         << ", cost " << g.initial_cost << " -> " << g.final_cost << ", " << graph_s << " s\n";
+      graph_summary = os.str();
+    }
+
     std::ostringstream summary;
     summary << "dataset: " << dataset << "\nconfig: " << config_path << '\n'
             << "scans processed: " << scan_ms.size() << ", keyframes: " << keyframes.size()
@@ -134,7 +156,7 @@ int main(int argc, char** argv) {
             << " s, real-time factor: " << (wall_s > 0 ? feeder.data_duration_s() / wall_s : 0.0)
             << '\n'
             << "per-scan pipeline: median " << median(scan_ms) << " ms\n"
-            << lpvimo::run::health_summary(est.health());
+            << graph_summary << lpvimo::run::health_summary(est.health());
     feeder.report_unused(summary);
     std::cout << summary.str();
     std::ofstream(out_dir + "/summary.txt") << summary.str();

@@ -19,6 +19,7 @@
 
 #include "lpvimo/backend/estimator_config.hpp"
 #include "lpvimo/backend/health.hpp"
+#include "lpvimo/backend/pose_graph.hpp"
 #include "lpvimo/core/nav_state.hpp"
 #include "lpvimo/core/se3.hpp"
 #include "lpvimo/imu/imu_sample.hpp"
@@ -105,6 +106,11 @@ class Estimator {
   std::optional<StateEstimate> latest_state() const;
   /// Every keyframe so far.
   std::vector<KeyframePose> keyframes() const;
+  /// The global pose graph (config `pose_graph`) solved over every state so far, each as it
+  /// left the window (the newest ones as they are now), with the fused height readings: one
+  /// smoothed pose per state. Call after flush() for the whole run. ConfigError when
+  /// pose_graph.enabled is false.
+  SmoothedTrajectory smoothed_trajectory() const;
   /// The global map: all keyframes' features in the world frame, voxel-downsampled [m].
   std::vector<Eigen::Vector3f> map_points() const;
   const Health& health() const;

@@ -24,20 +24,22 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double ground_z)
     : config_(config), ground_z_(ground_z) {}
 
-std::optional<double> GroundLevelTracker::known_level_near(double z) const {
-  std::optional<double> nearest;
+std::optional<std::size_t> GroundLevelTracker::known_level_near(double z) const {
+  std::optional<std::size_t> nearest;
   double nearest_m = config_.level_snap_m;
-  for (const double level : known_levels_) {
-    if (std::abs(z - level) <= nearest_m) {
-      nearest_m = std::abs(z - level);
-      nearest = level;
+  for (std::size_t i = 0; i < known_levels_.size(); ++i) {
+    if (std::abs(z - known_levels_[i]) <= nearest_m) {
+      nearest_m = std::abs(z - known_levels_[i]);
+      nearest = i;
     }
   }
   return nearest;
 }
 
 void GroundLevelTracker::move_ground_to(double z) {
-  const double snapped = known_level_near(z).value_or(z);
+  const std::optional<std::size_t> known = known_level_near(z);
+  const double snapped = known ? known_levels_[*known] : z;
+  level_id_ = known ? known_level_ids_[*known] : next_level_id_++;
   // The innovation against the new ground grows by what the snap moved: that part is the
   // state's own height error.
   mean_ += z - snapped;
@@ -76,6 +78,7 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     }
     if (++readings_on_level_ == config_.level_memory_readings && !known_level_near(ground_z_)) {
       known_levels_.push_back(ground_z_);
+      known_level_ids_.push_back(level_id_);
     }
     return Decision::kFuse;
   }

@@ -11,31 +11,54 @@
 namespace lpvimo {
 namespace {
 
+// r = e/σ on the pose block x (7 doubles); `jacobian` (1×7, may be null) gets ∂r/∂x.
+double evaluate_height(const RangeBeam& beam, double range, double ground_z, double inv_sigma,
+                       const double* x, double* jacobian) {
+  const Eigen::Map<const Eigen::Vector3d> p(x);
+  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Quaterniond>(x + 3).toRotationMatrix();
+  if (jacobian) {
+    Eigen::Matrix<double, 1, 6> J_tangent;
+    J_tangent << 0, 0, 1, 0, 0, 0;
+    J_tangent.tail<3>() = -Eigen::RowVector3d::UnitZ() * R * skew(beam.p_b_r + range * beam.u_b);
+    Eigen::Matrix<double, 6, 7, Eigen::RowMajor> minus;
+    PoseManifold().MinusJacobian(x, minus.data());
+    Eigen::Map<Eigen::Matrix<double, 1, 7>> J(jacobian);
+    J = inv_sigma * J_tangent * minus;
+  }
+  return inv_sigma * range_height_innovation(beam, p, R, range, ground_z);
+}
+
 class RangeHeightFactor final : public ceres::SizedCostFunction<1, 7> {
  public:
   RangeHeightFactor(const RangeBeam& beam, double range, double ground_z, double sigma)
       : beam_(beam), range_(range), ground_z_(ground_z), inv_sigma_(1.0 / sigma) {}
 
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
-    const Eigen::Map<const Eigen::Vector3d> p(x[0]);
-    const Eigen::Matrix3d R = Eigen::Map<const Eigen::Quaterniond>(x[0] + 3).toRotationMatrix();
-    residuals[0] = inv_sigma_ * range_height_innovation(beam_, p, R, range_, ground_z_);
-    if (jacobians && jacobians[0]) {
-      Eigen::Matrix<double, 1, 6> J_tangent;
-      J_tangent << 0, 0, 1, 0, 0, 0;
-      J_tangent.tail<3>() =
-          -Eigen::RowVector3d::UnitZ() * R * skew(beam_.p_b_r + range_ * beam_.u_b);
-      Eigen::Matrix<double, 6, 7, Eigen::RowMajor> minus;
-      PoseManifold().MinusJacobian(x[0], minus.data());
-      Eigen::Map<Eigen::Matrix<double, 1, 7>> J(jacobians[0]);
-      J = inv_sigma_ * J_tangent * minus;
-    }
+    residuals[0] = evaluate_height(beam_, range_, ground_z_, inv_sigma_, x[0],
+                                   jacobians ? jacobians[0] : nullptr);
     return true;
   }
 
  private:
   RangeBeam beam_;
   double range_, ground_z_, inv_sigma_;
+};
+
+class RangeHeightLevelFactor final : public ceres::SizedCostFunction<1, 7, 1> {
+ public:
+  RangeHeightLevelFactor(const RangeBeam& beam, double range, double sigma)
+      : beam_(beam), range_(range), inv_sigma_(1.0 / sigma) {}
+
+  bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
+    residuals[0] = evaluate_height(beam_, range_, x[1][0], inv_sigma_, x[0],
+                                   jacobians ? jacobians[0] : nullptr);
+    if (jacobians && jacobians[1]) jacobians[1][0] = -inv_sigma_;
+    return true;
+  }
+
+ private:
+  RangeBeam beam_;
+  double range_, inv_sigma_;
 };
 
 }  // namespace
@@ -66,6 +89,14 @@ std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& b
     throw InputError("make_range_height_factor: range or ground height not finite");
   }
   return std::make_shared<RangeHeightFactor>(beam, range_m, ground_z, sigma_m);
+}
+
+std::shared_ptr<ceres::CostFunction> make_range_height_level_factor(const RangeBeam& beam,
+                                                                    double range_m,
+                                                                    double sigma_m) {
+  if (!(sigma_m > 0.0)) throw InputError("make_range_height_level_factor: sigma_m must be > 0");
+  if (!std::isfinite(range_m)) throw InputError("make_range_height_level_factor: range not finite");
+  return std::make_shared<RangeHeightLevelFactor>(beam, range_m, sigma_m);
 }
 
 }  // namespace lpvimo

@@ -186,6 +186,10 @@ void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const N
   if (d == GroundLevelTracker::Decision::kHold) return;  // a possible step: decided later
   ++health.range.used;
   health.range.status = SubsystemStatus::kOk;
+  if (cfg_.pose_graph.enabled) {
+    fused_heights_.push_back(
+        {state.t_ns, beam, rho, ground_->level_id(), ground_->ground_z(), c.noise_m});
+  }
   window.add_factor({make_range_height_factor(beam, rho, ground_->ground_z(), c.noise_m),
                      range_loss_,
                      {state.pose.data()}});

@@ -16,6 +16,7 @@
 #include "lpvimo/aiding/range_height.hpp"
 #include "lpvimo/backend/estimator_config.hpp"
 #include "lpvimo/backend/health.hpp"
+#include "lpvimo/backend/pose_graph.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
 #include "lpvimo/estimator.hpp"
 #include "lpvimo/imu/imu_sample.hpp"
@@ -63,6 +64,10 @@ class AidingFusion {
   /// The prior on the first state's flow scale (when estimated).
   void add_first_state_factors(SlidingWindow& window, WindowState& state);
 
+  /// Every height reading fused so far, for the global pose graph (kept only when
+  /// pose_graph.enabled).
+  const std::vector<PoseGraphHeight>& fused_heights() const { return fused_heights_; }
+
   /// The magnetometer decision of the last add_factors call, if a reading was evaluated (once).
   std::optional<MagnetometerDecision> take_mag_decision() {
     return std::exchange(mag_decision_, {});
@@ -91,6 +96,7 @@ class AidingFusion {
   std::optional<GroundLevelTracker> ground_;
   std::optional<RangeSample> last_range_;  // for the distance of raw angular flow
   std::optional<AccelerometerFaultMonitor> acc_fault_;
+  std::vector<PoseGraphHeight> fused_heights_;
 };
 
 }  // namespace lpvimo

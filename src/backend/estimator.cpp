@@ -195,6 +195,28 @@ class Estimator::Impl {
     return out;
   }
 
+  // A state leaving the window, as the window left it, becomes a pose-graph node.
+  void record_graph_node(const WindowState& s) {
+    if (!cfg_.pose_graph.enabled) return;
+    graph_nodes_.push_back(
+        {s.t_ns, s.nav_state().T_w_b(), !graph_chain_broken_ && !graph_nodes_.empty()});
+    graph_chain_broken_ = false;
+  }
+
+  SmoothedTrajectory smoothed_trajectory() const {
+    if (!cfg_.pose_graph.enabled) {
+      throw ConfigError("Estimator::smoothed_trajectory: pose_graph.enabled is false");
+    }
+    std::vector<PoseGraphNode> nodes = graph_nodes_;
+    bool follows = !graph_chain_broken_ && !nodes.empty();
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      const WindowState& s = window_.state(i);
+      nodes.push_back({s.t_ns, s.nav_state().T_w_b(), follows});
+      follows = true;
+    }
+    return solve_pose_graph(nodes, aiding_.fused_heights(), cfg_.pose_graph, cfg_.range.loss);
+  }
+
   std::vector<KeyframePose> keyframes() const {
     std::vector<KeyframePose> out;
     for (const auto& k : keyframes_) out.push_back({k.t_ns, k.T_w_b});
@@ -549,7 +571,10 @@ class Estimator::Impl {
     timing.map_update_ms = ms_since(t);
 
     t = StageClock::now();
-    while (static_cast<int>(window_.size()) > cfg_.window.size) window_.marginalize_oldest();
+    while (static_cast<int>(window_.size()) > cfg_.window.size) {
+      record_graph_node(window_.state(0));
+      window_.marginalize_oldest();
+    }
     newest_covariance_ = window_.newest_covariance();
     timing.marginalization_ms = ms_since(t);
     return true;
@@ -618,6 +643,9 @@ class Estimator::Impl {
     health_.estimator = SubsystemStatus::kReinit;
     health_.last_event = "reinitialized: " + why;
     NavState good = last_good_;
+    // The window's states are not kept for the pose graph (the solution diverged there); the
+    // graph's chain restarts after them.
+    graph_chain_broken_ = true;
     window_.clear();
     if (!good.is_valid() || good.t_ns == 0) {
       initialized_ = false;
@@ -684,6 +712,8 @@ class Estimator::Impl {
   NavState last_good_;
   Matrix15d newest_covariance_ = Matrix15d::Identity();
   std::vector<KeyframeRecord> keyframes_;
+  std::vector<PoseGraphNode> graph_nodes_;  // states that left the window (pose_graph.enabled)
+  bool graph_chain_broken_ = false;         // a reinitialization since the last node
   Health health_;
 };
 
@@ -705,6 +735,7 @@ void Estimator::flush() { impl_->flush(); }
 bool Estimator::initialized() const { return impl_->initialized(); }
 std::optional<StateEstimate> Estimator::latest_state() const { return impl_->latest_state(); }
 std::vector<KeyframePose> Estimator::keyframes() const { return impl_->keyframes(); }
+SmoothedTrajectory Estimator::smoothed_trajectory() const { return impl_->smoothed_trajectory(); }
 std::vector<Eigen::Vector3f> Estimator::map_points() const { return impl_->map_points(); }
 const Health& Estimator::health() const { return impl_->health(); }
 void Estimator::set_update_callback(std::function<void(const StateUpdate&)> callback) {

@@ -102,6 +102,7 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   if (root.has("accelerometer_fault")) {
     c.acc_fault = AccFaultConfig::load(root.section("accelerometer_fault"));
   }
+  if (root.has("pose_graph")) c.pose_graph = PoseGraphConfig::load(root.section("pose_graph"));
   require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);

@@ -55,6 +55,18 @@ TEST(RangeHeight, FactorJacobianMatchesNumericDifferentiation) {
     test::expect_jacobians_match(*cost, {x}, {&pm}, 1e-6);
   }
   EXPECT_THROW(make_range_height_factor(beam, 1.0, 0.0, 0.0), InputError);
+  // With the ground height as a parameter: the same residual, ∂r/∂g = −1/σ.
+  const auto level_cost = make_range_height_level_factor(beam, 1.3, 0.02);
+  double x[7], g[1] = {0.2};
+  to_block(SE3(rotation_from_rpy(0.3, -0.2, 1.1), Eigen::Vector3d(1, 2, 1.4)), x);
+  test::expect_jacobians_match(*level_cost, {x, g}, {&pm, nullptr}, 1e-6);
+  double r_fixed = 0.0, r_level = 0.0;
+  const double* fixed_blocks[] = {x};
+  const double* level_blocks[] = {x, g};
+  cost->Evaluate(fixed_blocks, &r_fixed, nullptr);
+  level_cost->Evaluate(level_blocks, &r_level, nullptr);
+  EXPECT_NEAR(r_level, r_fixed, 1e-12);
+  EXPECT_THROW(make_range_height_level_factor(beam, 1.0, 0.0), InputError);
   EXPECT_THROW(RangeBeam::from(kTbr, Eigen::Vector3d::Zero()), InputError);
 }
 
@@ -188,17 +200,22 @@ TEST(GroundLevelTracker, LevelMemoryKeepsNewLevels) {
   cfg.level_snap_m = 0.04;
   GroundLevelTracker tracker(cfg, 0.0);
   for (int i = 0; i < 150; ++i) tracker.update(0.0);  // the floor, remembered after 100
+  EXPECT_EQ(tracker.level_id(), 0);
   for (int i = 0; i < 50; ++i) tracker.update(0.12 - tracker.ground_z());  // kerb
   EXPECT_NEAR(tracker.ground_z(), 0.12, 1e-12);
+  EXPECT_EQ(tracker.level_id(), 1);
   // A step 11 cm up after 50 readings on the kerb: the kerb is not remembered (50 < 100).
   for (int i = 0; i < 50; ++i) tracker.update(0.23 - tracker.ground_z());
   EXPECT_NEAR(tracker.ground_z(), 0.23, 1e-12);
+  EXPECT_EQ(tracker.level_id(), 2);
   // Down to 0.14, 2 cm from the kerb seen in passing: a new level, not the kerb's.
   for (int i = 0; i < 50; ++i) tracker.update(0.14 - tracker.ground_z());
   EXPECT_NEAR(tracker.ground_z(), 0.14, 1e-12);
-  // Down to 0.02, within 4 cm of the remembered floor: it lands on the floor.
+  EXPECT_EQ(tracker.level_id(), 3);
+  // Down to 0.02, within 4 cm of the remembered floor: it lands on the floor, and its id.
   for (int i = 0; i < 50; ++i) tracker.update(0.02 - tracker.ground_z());
   EXPECT_EQ(tracker.ground_z(), 0.0);
+  EXPECT_EQ(tracker.level_id(), 0);
   EXPECT_EQ(tracker.counts().reanchors, 4u);
 }
 

@@ -1,4 +1,5 @@
 lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_factor_test.cpp
+                pose_graph_test.cpp
                 sliding_window_test.cpp lidar_measurement_test.cpp
                 state_propagation_covariance_test.cpp)
 lpvimo_add_test(lpvimo_estimator_test SOURCES estimator_test.cpp)

@@ -48,6 +48,18 @@ TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
   EXPECT_FALSE(est.keyframes().empty());
   EXPECT_FALSE(est.map_points().empty());
+
+  // The global pose graph without height readings: the window's own values, one per state.
+  const SmoothedTrajectory smoothed = est.smoothed_trajectory();
+  ASSERT_EQ(smoothed.poses.size(), h.results.size());
+  EXPECT_EQ(smoothed.report.height_factors, 0u);
+  EXPECT_EQ(smoothed.report.relative_factors, h.results.size() - 1);
+  EXPECT_LT(
+      (smoothed.poses.back().T_w_b.translation() - h.results.back().T_w_b.translation()).norm(),
+      0.01);
+  EstimatorConfig without = lio_config();
+  without.pose_graph.enabled = false;
+  EXPECT_THROW(Estimator(without, simulator.calib()).smoothed_trajectory(), ConfigError);
 }
 
 // LIOMO: the magnetometer makes the world frame ENU, so the estimate must agree with the
@@ -100,6 +112,28 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
       health.mag_gates.evaluated);
   EXPECT_LT(std::abs(yaw_error), 2.0 * M_PI / 180.0);
   EXPECT_LT(h.first_pose_aligned_rmse(), 0.05);
+
+  // The global pose graph (on in liomo.yaml): one smoothed pose per reported state, every
+  // fused height reading on a node, and close to the online estimate over 10 s.
+  const SmoothedTrajectory smoothed = est.smoothed_trajectory();
+  ASSERT_EQ(smoothed.poses.size(), h.results.size());
+  EXPECT_EQ(smoothed.report.unmatched_heights, 0u);
+  EXPECT_EQ(smoothed.report.height_factors + smoothed.report.sloped_heights, health.ground.fused);
+  EXPECT_GT(smoothed.report.height_factors, 200u);
+  EXPECT_EQ(smoothed.report.relative_factors, smoothed.poses.size() - 1);
+  double max_diff = 0.0;
+  for (std::size_t i = 0; i < h.results.size(); ++i) {
+    EXPECT_EQ(smoothed.poses[i].t_ns, h.results[i].t_ns);
+    max_diff =
+        std::max(max_diff,
+                 (smoothed.poses[i].T_w_b.translation() - h.results[i].T_w_b.translation()).norm());
+  }
+  const double online_rmse = h.first_pose_aligned_rmse();
+  for (std::size_t i = 0; i < h.results.size(); ++i) h.results[i].T_w_b = smoothed.poses[i].T_w_b;
+  std::printf("smoothed: ATE %.4f m, max %.4f m from the online estimate, %d iterations\n",
+              h.first_pose_aligned_rmse(), max_diff, smoothed.report.iterations);
+  EXPECT_LT(max_diff, 0.05);
+  EXPECT_LT(h.first_pose_aligned_rmse(), std::max(0.01, 2.0 * online_rmse));
 }
 
 // An IMU outage in mid-run: the estimator reports it, restarts from the last good state and
@@ -140,6 +174,13 @@ TEST(Estimator, RecoversFromAnImuOutage) {
   EXPECT_GT(h.updates.back().t_ns, t0 + s_to_ns(8.5));
   EXPECT_LT(h.updates.back().state.v_w.norm(), 5.0);
   EXPECT_EQ(health.estimator, SubsystemStatus::kOk);
+  // The pose graph leaves out the states of the diverged window and restarts its chain.
+  const SmoothedTrajectory smoothed = est.smoothed_trajectory();
+  EXPECT_LT(smoothed.poses.size(), h.updates.size());
+  EXPECT_LT(smoothed.report.relative_factors + 1, smoothed.poses.size());  // a break
+  EXPECT_GE(smoothed.report.relative_factors + 1 + health.reinitializations,
+            smoothed.poses.size());  // at most one per reinitialization
+  EXPECT_TRUE(smoothed.report.converged);
 }
 
 TEST(Estimator, RejectsInvalidInputWithReasonsAndCounts) {

@@ -68,6 +68,10 @@ class GroundLevelTracker {
 
   /// World z of the ground under the sensor [m].
   double ground_z() const { return ground_z_; }
+  /// Identity of the current level: 0 for the initial one, a new number for every re-anchor
+  /// onto a level not remembered, the remembered level's number when it snaps back onto one
+  /// (so readings on the same floor before and after a ramp share it; backend/pose_graph.hpp).
+  int level_id() const { return level_id_; }
   /// Last change of ground level applied [m] (0 before the first).
   double last_step_m() const { return last_step_m_; }
   const GroundLevelCounts& counts() const { return counts_; }
@@ -76,13 +80,15 @@ class GroundLevelTracker {
   GroundLevelConfig config_;
   /// Moves the ground to `z` (a re-anchor), or to a remembered level within level_snap_m.
   void move_ground_to(double z);
-  /// The remembered level nearest to z within level_snap_m, if any.
-  std::optional<double> known_level_near(double z) const;
+  /// Index (into known_levels_) of the remembered level nearest to z within level_snap_m.
+  std::optional<std::size_t> known_level_near(double z) const;
 
   double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
   bool has_mean_ = false;
   std::vector<double> known_levels_;  ///< remembered ground levels [m]
-  int readings_on_level_ = 0;         ///< fused readings since the last re-anchor
+  std::vector<int> known_level_ids_;  ///< their level_id()
+  int level_id_ = 0, next_level_id_ = 1;
+  int readings_on_level_ = 0;  ///< fused readings since the last re-anchor
   std::vector<double> candidates_;
   GroundLevelCounts counts_;
 };

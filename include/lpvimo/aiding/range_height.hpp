@@ -38,4 +38,9 @@ double beam_cos_to_down(const RangeBeam& beam, const Eigen::Matrix3d& R_w_b);
 std::shared_ptr<ceres::CostFunction> make_range_height_factor(const RangeBeam& beam, double range_m,
                                                               double ground_z, double sigma_m);
 
+/// The same residual with the ground height g as a second, 1-D parameter block (pose, g):
+/// ∂r/∂g = −1/σ. Used where the level itself is estimated (backend/pose_graph.hpp).
+std::shared_ptr<ceres::CostFunction> make_range_height_level_factor(const RangeBeam& beam,
+                                                                    double range_m, double sigma_m);
+
 }  // namespace lpvimo

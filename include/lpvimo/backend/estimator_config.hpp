@@ -6,6 +6,7 @@
 
 #include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/aiding_config.hpp"
+#include "lpvimo/backend/pose_graph.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
@@ -94,6 +95,9 @@ struct EstimatorConfig {
   /// IMU-vs-flow consistency test and the response to an accelerometer fault (section
   /// `accelerometer_fault`, docs/factors.md §6.4); needs use_flow.
   AccFaultConfig acc_fault;
+  /// The global pose graph over all window states (section `pose_graph`,
+  /// backend/pose_graph.hpp): Estimator::smoothed_trajectory().
+  PoseGraphConfig pose_graph;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
   /// IMU history kept behind the oldest window state [s].
