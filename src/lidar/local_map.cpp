@@ -1,6 +1,8 @@
 #include "lpvimo/lidar/local_map.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 
 #include "config_check.hpp"
 #include "lpvimo/core/so3.hpp"
@@ -17,6 +19,7 @@ LocalMapConfig LocalMapConfig::load(const ConfigReader& reader) {
   reader.get("plane_voxel_m", c.plane_voxel_m);
   reader.get("keyframe_distance_m", c.keyframe_distance_m);
   reader.get("keyframe_angle_rad", c.keyframe_angle_rad);
+  reader.get("grid_at_first_keyframe", c.grid_at_first_keyframe);
   detail::validate_loaded(reader, c);
   return c;
 }
@@ -45,6 +48,12 @@ bool LocalMap::is_new_keyframe(const SE3& T_m_l) const {
 }
 
 void LocalMap::add_keyframe(const SE3& T_m_l, const ScanFeatures& features) {
+  if (config_.grid_at_first_keyframe && keyframes_.empty() && forgotten_ == 0) {
+    const Eigen::Matrix3d R = T_m_l.rotation();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    T_m_grid_ =
+        SE3(Eigen::Matrix3d(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), T_m_l.translation());
+  }
   keyframes_.push_back({T_m_l, features});
   while (static_cast<int>(keyframes_.size()) > config_.max_stored_keyframes) {
     keyframes_.pop_front();
@@ -90,17 +99,25 @@ void LocalMap::rebuild() {
   const std::size_t first_recent = keyframes_.size() - recent_count();
   num_in_map_ = selected.size();
   revisited_ = 0;
+  // The points are voxelized in the grid frame and returned to the map frame.
+  const SE3 T_grid_m = T_m_grid_.inverse();
   PointCloud3f edges, planes;
   for (std::size_t i : selected) {
     revisited_ += i < first_recent;
     const Keyframe& kf = keyframes_[i];
-    const Eigen::Matrix3f R = kf.T_m_l.rotation().cast<float>();
-    const Eigen::Vector3f t = kf.T_m_l.translation().cast<float>();
+    const SE3 T_grid_l = T_grid_m * kf.T_m_l;
+    const Eigen::Matrix3f R = T_grid_l.rotation().cast<float>();
+    const Eigen::Vector3f t = T_grid_l.translation().cast<float>();
     for (const Eigen::Vector3f& p : kf.features.edges) edges.push_back(R * p + t);
     for (const Eigen::Vector3f& p : kf.features.planes) planes.push_back(R * p + t);
   }
+  const Eigen::Matrix3f R_m_grid = T_m_grid_.rotation().cast<float>();
+  const Eigen::Vector3f t_m_grid = T_m_grid_.translation().cast<float>();
   edges_m_ = voxel_downsample(edges, config_.edge_voxel_m);
   planes_m_ = voxel_downsample(planes, config_.plane_voxel_m);
+  for (PointCloud3f* cloud : {&edges_m_, &planes_m_}) {
+    for (Eigen::Vector3f& p : *cloud) p = R_m_grid * p + t_m_grid;
+  }
   edge_tree_.build(edges_m_);
   plane_tree_.build(planes_m_);
 }

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
@@ -92,6 +94,39 @@ TEST(LocalMap, VoxelGridBoundsTheMapSize) {
   map.plane_tree().knn(Eigen::Vector3f(1, 1, -1.5), 5, idx, d2);
   ASSERT_EQ(idx.size(), 5u);
   EXPECT_TRUE(std::is_sorted(d2.begin(), d2.end()));
+}
+
+// The same keyframes in two world frames that differ by a yaw and an offset: with the grid at
+// the first keyframe the two maps are the same up to that transform; with the grid on the world
+// axes they are not (the voxels cut the points differently).
+TEST(LocalMap, GridAtTheFirstKeyframeMakesTheMapIndependentOfTheWorldFrame) {
+  const SE3 T_w2_w1(Eigen::Matrix3d(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ())),
+                    Eigen::Vector3d(3.3, -1.7, 0.0));
+  const auto map_pair = [&](bool grid_at_first) {
+    LocalMapConfig cfg;
+    cfg.grid_at_first_keyframe = grid_at_first;
+    LocalMap a(cfg), b(cfg);
+    for (int k = 0; k < 4; ++k) {
+      const SE3 T_w1_l(Eigen::Matrix3d(Eigen::AngleAxisd(0.1 * k, Eigen::Vector3d::UnitZ())),
+                       Eigen::Vector3d(0.37 * k, 0.11 * k, 0.0));
+      a.add_keyframe(T_w1_l, grid_features());
+      b.add_keyframe(T_w2_w1 * T_w1_l, grid_features());
+    }
+    double worst = 0.0;  // largest distance from a point of b to the transformed a
+    const PointCloud3f& pa = a.planes_m();
+    const PointCloud3f& pb = b.planes_m();
+    if (pa.size() != pb.size()) return std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3f& q : pb) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3f& p : pa) {
+        best = std::min(best, ((T_w2_w1 * p.cast<double>()) - q.cast<double>()).norm());
+      }
+      worst = std::max(worst, best);
+    }
+    return worst;
+  };
+  EXPECT_LT(map_pair(true), 1e-4);
+  EXPECT_GT(map_pair(false), 1e-3);
 }
 
 TEST(LocalMap, KeyframeSelection) {

@@ -25,12 +25,16 @@ struct LocalMapConfig {
   /// The newest keyframes always in the map (capped by max_keyframes); the rest of the map are
   /// the stored keyframes nearest to the newest one. = max_keyframes: a purely recent map.
   int recent_keyframes = 10;
-  int max_stored_keyframes = 1000;  ///< keyframes kept for revisits (oldest forgotten first)
-  double radius_m = 50.0;           ///< only keyframes within this of the newest enter the map
+  int max_stored_keyframes = 1000;   ///< keyframes kept for revisits (oldest forgotten first)
+  double radius_m = 50.0;            ///< only keyframes within this of the newest enter the map
   double edge_voxel_m = 0.2;         ///< map edge leaf size
   double plane_voxel_m = 0.4;        ///< map plane leaf size
   double keyframe_distance_m = 1.0;  ///< is_new_keyframe(): translation since the last one
   double keyframe_angle_rad = 0.2;   ///< is_new_keyframe(): rotation since the last one
+  /// Voxel grid fixed to the first keyframe (its position and the heading of its x axis, z up)
+  /// instead of the map frame's axes, so that the map does not depend on the world frame's
+  /// yaw and origin (ENU with a magnetometer, the first body pose without one).
+  bool grid_at_first_keyframe = false;
 
   /// Reads the keys above (all optional); throws ConfigError on bad values.
   static LocalMapConfig load(const ConfigReader& reader);
@@ -49,6 +53,9 @@ class LocalMap {
   /// oldest stored one beyond max_stored_keyframes and rebuilds the map clouds and trees.
   void add_keyframe(const SE3& T_m_l, const ScanFeatures& features);
 
+  /// The frame the voxel grid is aligned to, in the map frame (identity unless
+  /// grid_at_first_keyframe).
+  const SE3& T_m_grid() const { return T_m_grid_; }
   const PointCloud3f& edges_m() const { return edges_m_; }    ///< map edge points [m]
   const PointCloud3f& planes_m() const { return planes_m_; }  ///< map plane points [m]
   const PointKdTree& edge_tree() const { return edge_tree_; }
@@ -74,6 +81,7 @@ class LocalMap {
   void rebuild();
 
   LocalMapConfig config_;
+  SE3 T_m_grid_;  ///< voxel grid frame (see grid_at_first_keyframe)
   std::deque<Keyframe> keyframes_;
   std::size_t forgotten_ = 0, num_in_map_ = 0, revisited_ = 0;
   PointCloud3f edges_m_, planes_m_;
