@@ -195,11 +195,13 @@ class Estimator::Impl {
     return out;
   }
 
+  // Whether the next pose-graph node is linked to the last one (not after a reinitialization).
+  bool graph_chain_continues() const { return !graph_chain_broken_ && !graph_nodes_.empty(); }
+
   // A state leaving the window, as the window left it, becomes a pose-graph node.
   void record_graph_node(const WindowState& s) {
     if (!cfg_.pose_graph.enabled) return;
-    graph_nodes_.push_back(
-        {s.t_ns, s.nav_state().T_w_b(), !graph_chain_broken_ && !graph_nodes_.empty()});
+    graph_nodes_.push_back({s.t_ns, s.nav_state().T_w_b(), graph_chain_continues()});
     graph_chain_broken_ = false;
   }
 
@@ -208,7 +210,7 @@ class Estimator::Impl {
       throw ConfigError("Estimator::smoothed_trajectory: pose_graph.enabled is false");
     }
     std::vector<PoseGraphNode> nodes = graph_nodes_;
-    bool follows = !graph_chain_broken_ && !nodes.empty();
+    bool follows = graph_chain_continues();
     for (std::size_t i = 0; i < window_.size(); ++i) {
       const WindowState& s = window_.state(i);
       nodes.push_back({s.t_ns, s.nav_state().T_w_b(), follows});

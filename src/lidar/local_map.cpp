@@ -111,12 +111,14 @@ void LocalMap::rebuild() {
     for (const Eigen::Vector3f& p : kf.features.edges) edges.push_back(R * p + t);
     for (const Eigen::Vector3f& p : kf.features.planes) planes.push_back(R * p + t);
   }
-  const Eigen::Matrix3f R_m_grid = T_m_grid_.rotation().cast<float>();
-  const Eigen::Vector3f t_m_grid = T_m_grid_.translation().cast<float>();
   edges_m_ = voxel_downsample(edges, config_.edge_voxel_m);
   planes_m_ = voxel_downsample(planes, config_.plane_voxel_m);
-  for (PointCloud3f* cloud : {&edges_m_, &planes_m_}) {
-    for (Eigen::Vector3f& p : *cloud) p = R_m_grid * p + t_m_grid;
+  if (config_.grid_at_first_keyframe) {  // otherwise the grid frame is the map frame
+    const Eigen::Matrix3f R_m_grid = T_m_grid_.rotation().cast<float>();
+    const Eigen::Vector3f t_m_grid = T_m_grid_.translation().cast<float>();
+    for (PointCloud3f* cloud : {&edges_m_, &planes_m_}) {
+      for (Eigen::Vector3f& p : *cloud) p = R_m_grid * p + t_m_grid;
+    }
   }
   edge_tree_.build(edges_m_);
   plane_tree_.build(planes_m_);

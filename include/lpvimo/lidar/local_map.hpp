@@ -53,9 +53,6 @@ class LocalMap {
   /// oldest stored one beyond max_stored_keyframes and rebuilds the map clouds and trees.
   void add_keyframe(const SE3& T_m_l, const ScanFeatures& features);
 
-  /// The frame the voxel grid is aligned to, in the map frame (identity unless
-  /// grid_at_first_keyframe).
-  const SE3& T_m_grid() const { return T_m_grid_; }
   const PointCloud3f& edges_m() const { return edges_m_; }    ///< map edge points [m]
   const PointCloud3f& planes_m() const { return planes_m_; }  ///< map plane points [m]
   const PointKdTree& edge_tree() const { return edge_tree_; }
@@ -81,7 +78,7 @@ class LocalMap {
   void rebuild();
 
   LocalMapConfig config_;
-  SE3 T_m_grid_;  ///< voxel grid frame (see grid_at_first_keyframe)
+  SE3 T_m_grid_;  ///< voxel grid frame (identity unless grid_at_first_keyframe)
   std::deque<Keyframe> keyframes_;
   std::size_t forgotten_ = 0, num_in_map_ = 0, revisited_ = 0;
   PointCloud3f edges_m_, planes_m_;
