@@ -9,6 +9,10 @@
   attitude_and_height.py true-height GT.csv EST.tum OUT.tum
       EST with its z replaced by the true z (offset at the first pose): what a height aid that
       held the true height exactly would give. Evaluate OUT.tum with lpvimo_eval.
+  attitude_and_height.py yaw GT.csv EST.tum [MAG.csv] [BLOCK_S]
+      yaw error of EST against the truth relative to the first pose [deg], mean per BLOCK_S
+      (default 20) seconds; with lpvimo_run's magnetometer.csv also the mean and standard deviation
+      of `yaw_error` (measured minus estimated heading) of the accepted readings, and per block.
 
 GT is an ASL ground-truth CSV (ns, p, q_wxyz, ...), EST a TUM file (s, p, q_xyzw). Python 3
 standard library only.
@@ -104,10 +108,45 @@ def true_height(gt_path, est_path, out_path):
         f.writelines(out)
 
 
+def yaw_of(w, x, y, z):
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def block_means(samples, block_s):  # [(t, value)] -> "m0 m1 ..." per block from the first t
+    t0, blocks = samples[0][0], {}
+    for t, v in samples:
+        blocks.setdefault(int((t - t0) // block_s), []).append(v)
+    return " ".join("%+.2f" % (sum(v) / len(v)) for _, v in sorted(blocks.items()))
+
+
+def yaw(gt_path, est_path, mag_path, block_s):
+    tg, gt = read_gt(gt_path)
+    err = []
+    for e in read_tum(est_path):
+        t, q = float(e[0]), [float(v) for v in e[4:8]]
+        g = gt[nearest(tg, t)]
+        d = yaw_of(q[3], *q[:3]) - yaw_of(*g[4:8])
+        err.append((t, math.atan2(math.sin(d), math.cos(d))))
+    e0 = err[0][1]
+    print("estimate yaw error, relative to the first pose [deg], %g s means:" % block_s)
+    print("  " + block_means([(t, math.degrees(d - e0)) for t, d in err], block_s))
+    if mag_path:
+        rows = [l.split(",") for l in open(mag_path) if l.strip() and l[0] != "#"]
+        acc = [(float(r[0]) * 1e-9, float(r[7])) for r in rows if r[1] == "1"]
+        mean = sum(v for _, v in acc) / len(acc)
+        sd = math.sqrt(sum((v - mean) ** 2 for _, v in acc) / len(acc))
+        print("magnetometer yaw_error of accepted readings [deg]: %d, mean %+.3f, sd %.3f; "
+              "%g s means:" % (len(acc), mean, sd, block_s))
+        print("  " + block_means(acc, block_s))
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "drift":
         drift(sys.argv[2], sys.argv[3], int(sys.argv[4]) if len(sys.argv) > 4 else 10)
     elif len(sys.argv) == 5 and sys.argv[1] == "true-height":
         true_height(sys.argv[2], sys.argv[3], sys.argv[4])
+    elif 4 <= len(sys.argv) <= 6 and sys.argv[1] == "yaw":
+        yaw(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None,
+            float(sys.argv[5]) if len(sys.argv) > 5 else 20.0)
     else:
         sys.exit(__doc__)
