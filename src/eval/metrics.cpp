@@ -56,6 +56,11 @@ ApeResult compute_ape(const PoseTrajectory& ref, const PoseTrajectory& est_align
   }
   r.translation = compute_stats(r.translation_m);
   r.rotation = compute_stats(r.rotation_rad);
+  for (const Eigen::Vector3d& d : r.translation_xyz_m) {
+    r.translation_axis_rmse_m += d.cwiseAbs2();
+  }
+  r.translation_axis_rmse_m =
+      (r.translation_axis_rmse_m / static_cast<double>(ref.size())).cwiseSqrt();
   return r;
 }
 

@@ -111,6 +111,10 @@ std::string to_json(const EvalReport& report) {
       << in << "\"estimate_poses\": " << e.est_total << ",\n"
       << in << "\"alignment\": " << alignment_json(e.alignment, in) << ",\n"
       << in << "\"ape_translation_m\": " << stats_json(e.ape.translation, in) << ",\n"
+      << in << "\"ape_translation_axis_rmse_m\": ["
+      << json_number(e.ape.translation_axis_rmse_m.x()) << ", "
+      << json_number(e.ape.translation_axis_rmse_m.y()) << ", "
+      << json_number(e.ape.translation_axis_rmse_m.z()) << "],\n"
       << in << "\"ape_rotation_rad\": " << stats_json(e.ape.rotation, in) << ",\n"
       << in << "\"rpe_translation_m\": " << stats_json(e.rpe.translation, in) << ",\n"
       << in << "\"rpe_rotation_rad\": " << stats_json(e.rpe.rotation, in) << "\n    }";
@@ -143,6 +147,9 @@ std::string format_table(const EvalReport& report, int precision) {
     row("APE rotation [rad]", e.ape.rotation);
     row("RPE translation [m]", e.rpe.translation);
     row("RPE rotation [rad]", e.rpe.rotation);
+    const Eigen::Vector3d& axes = e.ape.translation_axis_rmse_m;
+    o << "  APE translation RMSE per axis [m]: x " << number_text(axes.x(), precision) << ", y "
+      << number_text(axes.y(), precision) << ", z " << number_text(axes.z(), precision) << "\n";
     if (report.align == AlignMode::kSim3)
       o << "  Sim(3) scale " << format_double(e.alignment.scale) << "\n";
     if (report.align != AlignMode::kNone) {

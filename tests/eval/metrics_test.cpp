@@ -41,6 +41,17 @@ TEST(ComputeApe, TranslationAndRotationErrors) {
   EXPECT_NEAR(ape.translation.stddev, 0.0, 1e-12);
   EXPECT_NEAR(ape.rotation.mean, 0.1, 1e-12);
   EXPECT_TRUE(ape.translation_xyz_m[5].isApprox(Eigen::Vector3d(1.0, 2.0, -2.0), 1e-12));
+  EXPECT_TRUE(ape.translation_axis_rmse_m.isApprox(Eigen::Vector3d(1.0, 2.0, 2.0), 1e-12));
+
+  // Errors alternating ±0.3 m on x and a constant 0.4 m on z: per-axis RMSE 0.3 / 0 / 0.4, total
+  // 0.5.
+  PoseTrajectory mixed = ref;
+  for (std::size_t i = 0; i < mixed.size(); ++i) {
+    mixed.T_w_b[i].block<3, 1>(0, 3) += Eigen::Vector3d(i % 2 ? 0.3 : -0.3, 0.0, 0.4);
+  }
+  const ApeResult axes = compute_ape(ref, mixed);
+  EXPECT_TRUE(axes.translation_axis_rmse_m.isApprox(Eigen::Vector3d(0.3, 0.0, 0.4), 1e-12));
+  EXPECT_NEAR(axes.translation_axis_rmse_m.norm(), axes.translation.rmse, 1e-12);
   EXPECT_THROW(compute_ape(ref, test::random_walk(29, 11)), InputError);
 }
 

@@ -92,6 +92,9 @@ TEST(Report, JsonAndTableCarryFullPrecision) {
   EXPECT_THAT(json, HasSubstr("\"count\": 20"));
   EXPECT_THAT(format_table(report, 0), HasSubstr(format_double(e.ape.translation.rmse)));
   EXPECT_THAT(format_table(report, 3), HasSubstr("APE translation [m]     0.1 "));
+  EXPECT_THAT(json, HasSubstr("\"ape_translation_axis_rmse_m\": [" +
+                              format_double(e.ape.translation_axis_rmse_m.x()) + ", 0, 0]"));
+  EXPECT_THAT(format_table(report, 3), HasSubstr("per axis [m]: x 0.1, y 0, z 0"));
   // The alignment's rotation is reported as tilt and yaw.
   report.align = AlignMode::kOrigin;
   report.estimates[0].alignment.R =

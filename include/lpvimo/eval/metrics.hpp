@@ -37,6 +37,9 @@ struct ApeResult {
   std::vector<double> rotation_rad;  ///< angle of R_est⁻¹·R_ref [rad] (evo: rotation_angle_rad)
   ErrorStats translation;            ///< of translation_m [m]
   ErrorStats rotation;               ///< of rotation_rad [rad]
+  /// RMSE of each component of translation_xyz_m [m] (in the reference frame): which axis the
+  /// error lies on; the squares sum to translation.rmse².
+  Eigen::Vector3d translation_axis_rmse_m = Eigen::Vector3d::Zero();
 };
 
 /// APE of equally long, matched trajectories (InputError otherwise).
