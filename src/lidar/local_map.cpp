@@ -20,6 +20,18 @@ LocalMapConfig LocalMapConfig::load(const ConfigReader& reader) {
   reader.get("keyframe_distance_m", c.keyframe_distance_m);
   reader.get("keyframe_angle_rad", c.keyframe_angle_rad);
   reader.get("grid_at_first_keyframe", c.grid_at_first_keyframe);
+  if (reader.has("voxel_point")) {
+    std::string name;
+    reader.get("voxel_point", name);
+    if (name == "centroid") {
+      c.voxel_point = VoxelPoint::kCentroid;
+    } else if (name == "nearest") {
+      c.voxel_point = VoxelPoint::kNearestToCentroid;
+    } else {
+      throw ConfigError(reader.where("voxel_point") + ": unknown voxel point '" + name +
+                        "' (expected centroid or nearest)");
+    }
+  }
   detail::validate_loaded(reader, c);
   return c;
 }
@@ -111,8 +123,8 @@ void LocalMap::rebuild() {
     for (const Eigen::Vector3f& p : kf.features.edges) edges.push_back(R * p + t);
     for (const Eigen::Vector3f& p : kf.features.planes) planes.push_back(R * p + t);
   }
-  edges_m_ = voxel_downsample(edges, config_.edge_voxel_m);
-  planes_m_ = voxel_downsample(planes, config_.plane_voxel_m);
+  edges_m_ = voxel_downsample(edges, config_.edge_voxel_m, config_.voxel_point);
+  planes_m_ = voxel_downsample(planes, config_.plane_voxel_m, config_.voxel_point);
   if (config_.grid_at_first_keyframe) {  // otherwise the grid frame is the map frame
     const Eigen::Matrix3f R_m_grid = T_m_grid_.rotation().cast<float>();
     const Eigen::Vector3f t_m_grid = T_m_grid_.translation().cast<float>();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 
 #include "lpvimo/core/error.hpp"
@@ -23,7 +24,8 @@ std::uint64_t voxel_key(const Eigen::Vector3f& p, float inv_leaf) {
 
 }  // namespace
 
-PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m) {
+PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m,
+                              VoxelPoint representative) {
   if (!(leaf_m > 0.0)) throw InputError("voxel_downsample: leaf_m must be > 0");
   const float inv_leaf = static_cast<float>(1.0 / leaf_m);
   std::unordered_map<std::uint64_t, std::size_t> slot_of_voxel;
@@ -39,8 +41,23 @@ PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m) {
     sums[it->second] += p.cast<double>();
     ++counts[it->second];
   }
+  std::vector<Eigen::Vector3d> centroids(sums.size());
+  for (std::size_t i = 0; i < sums.size(); ++i) centroids[i] = sums[i] / counts[i];
   PointCloud3f out(sums.size());
-  for (std::size_t i = 0; i < sums.size(); ++i) out[i] = (sums[i] / counts[i]).cast<float>();
+  if (representative == VoxelPoint::kCentroid) {
+    for (std::size_t i = 0; i < sums.size(); ++i) out[i] = centroids[i].cast<float>();
+    return out;
+  }
+  // Second pass: the first point at the smallest distance to its voxel's centroid.
+  std::vector<double> best(sums.size(), std::numeric_limits<double>::infinity());
+  for (const Eigen::Vector3f& p : points) {
+    const std::size_t slot = slot_of_voxel.at(voxel_key(p, inv_leaf));
+    const double d2 = (p.cast<double>() - centroids[slot]).squaredNorm();
+    if (d2 < best[slot]) {
+      best[slot] = d2;
+      out[slot] = p;
+    }
+  }
   return out;
 }
 

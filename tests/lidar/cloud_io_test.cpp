@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -103,6 +105,38 @@ TEST(VoxelFilter, AveragesPointsPerVoxel) {
   EXPECT_NEAR(out[0].x(), 0.2f, 1e-6);
   EXPECT_NEAR(out[1].x(), 1.5f, 1e-6);
   EXPECT_THROW(voxel_downsample(pts, 0.0), InputError);
+}
+
+TEST(VoxelFilter, NearestPointStaysOnTheSurfacesOfACorner) {
+  // A floor (z = 0) and a wall (x = 0.5) meet inside the voxel [0, 1)³: the centroid of their
+  // points lies on neither, the representative point is one of the floor's or wall's points.
+  PointCloud3f pts;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      pts.emplace_back(0.05f + 0.045f * static_cast<float>(i),
+                       0.05f + 0.09f * static_cast<float>(j), 0.0f);
+      pts.emplace_back(0.5f, 0.05f + 0.09f * static_cast<float>(j),
+                       0.05f + 0.09f * static_cast<float>(i));
+    }
+  }
+  pts.emplace_back(1.5f, 0.5f, 0.5f);  // a second voxel with one point
+  const auto off_surfaces = [](const Eigen::Vector3f& p) {
+    return std::min(std::abs(p.z()), std::abs(p.x() - 0.5f));
+  };
+  const PointCloud3f centroid = voxel_downsample(pts, 1.0, VoxelPoint::kCentroid);
+  const PointCloud3f nearest = voxel_downsample(pts, 1.0, VoxelPoint::kNearestToCentroid);
+  ASSERT_EQ(centroid.size(), 2u);
+  ASSERT_EQ(nearest.size(), 2u);
+  EXPECT_GT(off_surfaces(centroid[0]), 0.1f);
+  EXPECT_EQ(off_surfaces(nearest[0]), 0.0f);
+  EXPECT_NE(std::find(pts.begin(), pts.end(), nearest[0]), pts.end());
+  // No point is nearer the centroid than the one chosen.
+  for (const Eigen::Vector3f& p : pts) {
+    if (p.x() < 1.0f) {
+      EXPECT_GE((p - centroid[0]).squaredNorm(), (nearest[0] - centroid[0]).squaredNorm());
+    }
+  }
+  EXPECT_EQ(nearest[1], Eigen::Vector3f(1.5f, 0.5f, 0.5f));
 }
 
 }  // namespace

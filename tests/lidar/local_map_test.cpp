@@ -8,6 +8,7 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
+#include "lpvimo/io/config_reader.hpp"
 
 namespace lpvimo {
 namespace {
@@ -142,6 +143,16 @@ TEST(LocalMap, RejectsBadConfig) {
   LocalMapConfig cfg;
   cfg.max_keyframes = 0;
   EXPECT_THROW(LocalMap{cfg}, ConfigError);
+}
+
+TEST(LocalMap, VoxelPointIsConfigurable) {
+  EXPECT_EQ(LocalMapConfig::load(ConfigReader::from_string("{}", "t")).voxel_point,
+            VoxelPoint::kCentroid);
+  EXPECT_EQ(
+      LocalMapConfig::load(ConfigReader::from_string("voxel_point: nearest", "t")).voxel_point,
+      VoxelPoint::kNearestToCentroid);
+  EXPECT_THROW(LocalMapConfig::load(ConfigReader::from_string("voxel_point: median", "t")),
+               ConfigError);
 }
 
 }  // namespace

@@ -25,10 +25,12 @@ struct LocalMapConfig {
   /// The newest keyframes always in the map (capped by max_keyframes); the rest of the map are
   /// the stored keyframes nearest to the newest one. = max_keyframes: a purely recent map.
   int recent_keyframes = 10;
-  int max_stored_keyframes = 1000;   ///< keyframes kept for revisits (oldest forgotten first)
-  double radius_m = 50.0;            ///< only keyframes within this of the newest enter the map
-  double edge_voxel_m = 0.2;         ///< map edge leaf size
-  double plane_voxel_m = 0.4;        ///< map plane leaf size
+  int max_stored_keyframes = 1000;  ///< keyframes kept for revisits (oldest forgotten first)
+  double radius_m = 50.0;           ///< only keyframes within this of the newest enter the map
+  double edge_voxel_m = 0.2;        ///< map edge leaf size
+  double plane_voxel_m = 0.4;       ///< map plane leaf size
+  /// What stands for a map voxel: its centroid, or the measured point nearest it (docs/lidar.md).
+  VoxelPoint voxel_point = VoxelPoint::kCentroid;
   double keyframe_distance_m = 1.0;  ///< is_new_keyframe(): translation since the last one
   double keyframe_angle_rad = 0.2;   ///< is_new_keyframe(): rotation since the last one
   /// Voxel grid fixed to the first keyframe (its position and the heading of its x axis, z up)
