@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "config_check.hpp"
 #include "lpvimo/core/so3.hpp"
