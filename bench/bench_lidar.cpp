@@ -99,14 +99,19 @@ void BM_LidarRegistration(benchmark::State& state) {
 BENCHMARK(BM_LidarRegistration)->Unit(benchmark::kMillisecond);
 
 // Adding a keyframe rebuilds the map and its trees (not per scan: once per keyframe).
+// Argument 0: voxel centroids (default), 1: the measured point nearest each centroid. The map
+// holds (and stores) five keyframes, so every iteration rebuilds the same size of map.
 void BM_LidarAddKeyframe(benchmark::State& state) {
   const LidarBenchSetup& s = setup();
   const ScanFeatures f = s.features();
-  LocalMap map;
+  LocalMapConfig config;
+  config.max_keyframes = config.recent_keyframes = config.max_stored_keyframes = 5;
+  config.voxel_point = state.range(0) ? VoxelPoint::kNearestToCentroid : VoxelPoint::kCentroid;
+  LocalMap map(config);
   for (int k = 0; k < 5; ++k) map.add_keyframe(s.T_w_l, f);
   for (auto _ : state) map.add_keyframe(s.T_w_l, f);
 }
-BENCHMARK(BM_LidarAddKeyframe)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LidarAddKeyframe)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace lpvimo
