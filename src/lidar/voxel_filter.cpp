@@ -32,6 +32,8 @@ PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m,
   slot_of_voxel.reserve(points.size());
   std::vector<Eigen::Vector3d> sums;
   std::vector<int> counts;
+  std::vector<std::size_t> slot_of_point;  // only for kNearestToCentroid's second pass
+  if (representative == VoxelPoint::kNearestToCentroid) slot_of_point.reserve(points.size());
   for (const Eigen::Vector3f& p : points) {
     const auto [it, inserted] = slot_of_voxel.try_emplace(voxel_key(p, inv_leaf), sums.size());
     if (inserted) {
@@ -40,9 +42,10 @@ PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m,
     }
     sums[it->second] += p.cast<double>();
     ++counts[it->second];
+    if (representative == VoxelPoint::kNearestToCentroid) slot_of_point.push_back(it->second);
   }
-  std::vector<Eigen::Vector3d> centroids(sums.size());
-  for (std::size_t i = 0; i < sums.size(); ++i) centroids[i] = sums[i] / counts[i];
+  std::vector<Eigen::Vector3d>& centroids = sums;
+  for (std::size_t i = 0; i < sums.size(); ++i) centroids[i] /= counts[i];
   PointCloud3f out(sums.size());
   if (representative == VoxelPoint::kCentroid) {
     for (std::size_t i = 0; i < sums.size(); ++i) out[i] = centroids[i].cast<float>();
@@ -50,12 +53,12 @@ PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m,
   }
   // Second pass: the first point at the smallest distance to its voxel's centroid.
   std::vector<double> best(sums.size(), std::numeric_limits<double>::infinity());
-  for (const Eigen::Vector3f& p : points) {
-    const std::size_t slot = slot_of_voxel.at(voxel_key(p, inv_leaf));
-    const double d2 = (p.cast<double>() - centroids[slot]).squaredNorm();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::size_t slot = slot_of_point[k];
+    const double d2 = (points[k].cast<double>() - centroids[slot]).squaredNorm();
     if (d2 < best[slot]) {
       best[slot] = d2;
-      out[slot] = p;
+      out[slot] = points[k];
     }
   }
   return out;
