@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <string>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/trajectory_io.hpp"
@@ -71,6 +72,9 @@ std::string health_summary(const Health& h) {
     << (h.initialized ? ", initialized" : ", NOT initialized") << ", reinitializations "
     << h.reinitializations << ", init attempts " << h.init_attempts << '\n';
   if (!h.last_event.empty()) s << "  last event: " << h.last_event << '\n';
+  // The static checks of the (last) initialisation, one indented line each.
+  std::istringstream init(h.init_report);
+  for (std::string line; std::getline(init, line);) s << "  " << line << '\n';
   sensor("imu", h.imu);
   s << "  imu gaps: " << h.imu_gaps << '\n';
   sensor("lidar", h.lidar);

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -33,11 +35,15 @@ namespace {
 bool finite(const ImuSample& s) { return s.acc_mps2.allFinite() && s.gyro_radps.allFinite(); }
 
 // A 3-D Gaussian prior r = W·(x − x̄) on a Euclidean block.
-Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
+Factor normal_prior(double* block, const Eigen::Vector3d& mean, const Eigen::Vector3d& sigma) {
   Factor f;
-  f.cost = std::make_shared<ceres::NormalPrior>(Eigen::Matrix3d::Identity() / sigma, mean);
+  f.cost = std::make_shared<ceres::NormalPrior>(Eigen::Matrix3d(sigma.cwiseInverse().asDiagonal()),
+                                                mean);
   f.blocks = {block};
   return f;
+}
+Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
+  return normal_prior(block, mean, Eigen::Vector3d::Constant(sigma));
 }
 
 }  // namespace
@@ -415,8 +421,22 @@ class Estimator::Impl {
     const StaticInitResult init = static_initialize(window, cfg_.static_init);
     health_.init_report = init.report;
     NavState s0;
+    std::optional<Eigen::Vector3d> gyro_bias_sigma;
     if (init.is_static) {
       s0 = init.initial_state(t_ns);
+      if (cfg_.initial_prior.gyro_bias_from_window) {
+        const GyroBiasEstimate b =
+            gyro_bias_after_window(init, cfg_.initial_prior.gyro_bias_sigma_radps);
+        s0.b_g = b.mean_radps;
+        gyro_bias_sigma = b.sigma_radps;
+        char line[160];
+        std::snprintf(line, sizeof(line),
+                      "  gyro bias prior from the window: (%.3g, %.3g, %.3g) +- (%.2g, %.2g, "
+                      "%.2g) rad/s\n",
+                      b.mean_radps.x(), b.mean_radps.y(), b.mean_radps.z(), b.sigma_radps.x(),
+                      b.sigma_radps.y(), b.sigma_radps.z());
+        health_.init_report += line;
+      }
     } else if (cfg_.allow_moving_start &&
                std::abs(init.acc_mean_mps2.norm() - cfg_.imu.gravity_mps2) <
                    cfg_.static_init.max_gravity_error_mps2) {
@@ -442,7 +462,7 @@ class Estimator::Impl {
     health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
     const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
-    add_state_priors(w, s0, 1.0, yaw_sigma);
+    add_state_priors(w, s0, 1.0, yaw_sigma, gyro_bias_sigma);
     aiding_.add_first_state_factors(window_, w);
     last_good_ = s0;
     initialized_ = true;
@@ -456,9 +476,12 @@ class Estimator::Impl {
   // velocity and biases as configured. The rotation prior is expressed in the body tangent:
   // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
   void add_state_priors(WindowState& w, const NavState& s, double inflation,
-                        std::optional<double> yaw_sigma_rad = std::nullopt) {
+                        std::optional<double> yaw_sigma_rad = std::nullopt,
+                        std::optional<Eigen::Vector3d> gyro_bias_sigma_radps = std::nullopt) {
     const InitialPriorConfig& p = cfg_.initial_prior;
     const double yaw_sigma = yaw_sigma_rad.value_or(p.yaw_sigma_rad);
+    const Eigen::Vector3d gyro_bias_sigma =
+        gyro_bias_sigma_radps.value_or(Eigen::Vector3d::Constant(p.gyro_bias_sigma_radps));
     Matrix6d info = Matrix6d::Zero();
     info.topLeftCorner<3, 3>() =
         Eigen::Matrix3d::Identity() / std::pow(inflation * p.position_sigma_m, 2);
@@ -471,7 +494,7 @@ class Estimator::Impl {
         {make_pose_prior_factor(s.T_w_b(), sqrt_information_from(info)), nullptr, {w.pose.data()}});
     window_.add_factor(normal_prior(w.v_w.data(), s.v_w, inflation * p.velocity_sigma_mps));
     window_.add_factor(normal_prior(w.b_a.data(), s.b_a, inflation * p.acc_bias_sigma_mps2));
-    window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * p.gyro_bias_sigma_radps));
+    window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * gyro_bias_sigma));
   }
 
   // One new window state at t_ns: IMU factor from the previous state, the LiDAR factor when a

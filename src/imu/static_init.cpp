@@ -59,6 +59,7 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& window,
   }
   r.acc_std_mps2 = (acc_var / (n - 1.0)).cwiseSqrt();
   r.gyro_std_radps = (gyro_var / (n - 1.0)).cwiseSqrt();
+  r.gyro_bias_std_error_radps = r.gyro_std_radps / std::sqrt(n);
 
   // Block means: consecutive blocks of block_s (the last partial block joins the previous one).
   size_t begin = 0;
@@ -114,6 +115,24 @@ StaticInitResult static_initialize(const std::vector<ImuSample>& window,
     r.q_w_b = Eigen::Quaterniond(R_yaw0).normalized();
   }
   return r;
+}
+
+// Product of two Gaussians per axis: prior N(0, σ_p²) and measurement m with σ_m². The posterior
+// information is the sum 1/σ² = 1/σ_p² + 1/σ_m², its mean σ²·m/σ_m² (the prior's mean is 0).
+GyroBiasEstimate gyro_bias_after_window(const StaticInitResult& window, double prior_sigma_radps) {
+  if (!(prior_sigma_radps > 0.0)) {
+    throw InputError("gyro_bias_after_window: prior sigma must be > 0, got " +
+                     std::to_string(prior_sigma_radps));
+  }
+  GyroBiasEstimate e;
+  for (int i = 0; i < 3; ++i) {
+    const double var_m =
+        std::pow(window.gyro_bias_std_error_radps[i], 2) + kEarthRateRadps * kEarthRateRadps;
+    const double var = 1.0 / (1.0 / (prior_sigma_radps * prior_sigma_radps) + 1.0 / var_m);
+    e.mean_radps[i] = var * window.gyro_bias[i] / var_m;
+    e.sigma_radps[i] = std::sqrt(var);
+  }
+  return e;
 }
 
 NavState StaticInitResult::initial_state(TimeNs t_ns) const {

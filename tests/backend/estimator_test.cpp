@@ -155,6 +155,31 @@ class GapHarness final : public DatasetConsumer {
   TimeNs begin_, end_;
 };
 
+// initial_prior.gyro_bias_from_window: the first state's bias prior is the window's mean rate
+// fused with the a-priori spread, reported in init_report.
+TEST(Estimator, GyroBiasPriorFromTheStaticWindow) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 4.0;  // static until 3 s
+  sim.camera = sim.mag = sim.flow = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  EstimatorConfig cfg = lio_config();
+  cfg.initial_prior.gyro_bias_from_window = true;
+  Estimator est(cfg, simulator.calib());
+  Harness h(est, simulator.calib());
+  simulator.run(h);
+  est.flush();
+  ASSERT_TRUE(est.initialized()) << est.health().init_report;
+  const std::string& report = est.health().init_report;
+  EXPECT_NE(report.find("gyro bias prior from the window"), std::string::npos) << report;
+  ASSERT_FALSE(h.results.empty());
+  // 1 s of 1.7e-4 rad/s/√Hz white noise: σ ≈ 1.9e-4 rad/s per axis with the Earth-rate term.
+  const Eigen::Vector3d error = h.results.front().state.b_g - sim.imu_config.initial_gyro_bias;
+  std::printf("first state's gyro bias error (%.2e, %.2e, %.2e) rad/s\n%s", error.x(), error.y(),
+              error.z(), report.c_str());
+  EXPECT_LT(error.cwiseAbs().maxCoeff(), 8e-4);
+  EXPECT_EQ(est.health().reinitializations, 0u) << est.health().last_event;
+}
+
 TEST(Estimator, RecoversFromAnImuOutage) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 9.0;

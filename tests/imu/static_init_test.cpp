@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <random>
+
 #include "asl_csv.hpp"
 #include "imu_test_util.hpp"
 #include "lpvimo/core/error.hpp"
@@ -54,6 +58,54 @@ TEST(StaticInit, ReportsAMovingStart) {
   EXPECT_THROW(static_initialize({}), InputError);
 }
 
+// The fusion is the product of two Gaussians; check it on the three cases that pin it down.
+TEST(StaticInit, GyroBiasAfterWindowFusesThePriorWithTheMeanRate) {
+  StaticInitResult w;
+  w.gyro_bias = Eigen::Vector3d(0.01, -0.02, 0.003);
+  const double earth2 = kEarthRateRadps * kEarthRateRadps;
+  // x: a quiet window (σ_m ≪ prior), y: a vibrating one (σ_m ≫ prior), z: equal variances.
+  w.gyro_bias_std_error_radps = Eigen::Vector3d(1e-4, 0.5, std::sqrt(std::pow(2e-3, 2) - earth2));
+  const GyroBiasEstimate e = gyro_bias_after_window(w, 2e-3);
+  const double sx = std::sqrt(1e-8 + earth2);
+  const double var_x = 1.0 / (1.0 / 4e-6 + 1.0 / (sx * sx));
+  EXPECT_NEAR(e.sigma_radps.x(), std::sqrt(var_x), 1e-12);
+  EXPECT_NEAR(e.mean_radps.x(), var_x / (sx * sx) * 0.01, 1e-12);
+  EXPECT_GT(e.mean_radps.x(), 0.0099);       // the window decides
+  EXPECT_NEAR(e.mean_radps.y(), 0.0, 1e-6);  // the prior decides
+  EXPECT_NEAR(e.sigma_radps.y(), 2e-3, 1e-7);
+  EXPECT_NEAR(e.mean_radps.z(), 0.0015, 1e-12);  // half way, σ/√2
+  EXPECT_NEAR(e.sigma_radps.z(), 2e-3 / std::sqrt(2.0), 1e-12);
+  EXPECT_THROW(gyro_bias_after_window(w, 0.0), InputError);
+}
+
+// Over many 1 s windows at rest with white gyro noise and biases drawn from the prior, the
+// estimate's error must match its σ: mean of (error/σ)² ≈ 1 per axis (χ² with 3·N dof).
+TEST(StaticInit, GyroBiasAfterWindowIsConsistentOnSimulatedWindows) {
+  SmoothRandomTrajectoryConfig c = test::lively_trajectory(1.0, 1);
+  c.harmonics = 0;
+  const SmoothRandomTrajectory traj(c);
+  const double prior_sigma = 2e-4;  // comparable to σ_g/√T, so both terms matter
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> prior(0.0, prior_sigma);
+  const int n = 200;
+  double sum_sq = 0.0;
+  for (int k = 0; k < n; ++k) {
+    ImuSimulatorConfig sc;
+    sc.seed = 100 + k;
+    sc.initial_gyro_bias = Eigen::Vector3d(prior(rng), prior(rng), prior(rng));
+    const StaticInitResult r = static_initialize(ImuSimulator(sc).simulate(traj).noisy);
+    ASSERT_TRUE(r.is_static) << r.report;
+    const GyroBiasEstimate e = gyro_bias_after_window(r, prior_sigma);
+    sum_sq += (e.mean_radps - sc.initial_gyro_bias).cwiseQuotient(e.sigma_radps).squaredNorm();
+  }
+  // χ²(600)/600 has σ ≈ 0.058; the Earth-rate term (absent in the simulation) makes σ a little
+  // conservative, so the ratio sits slightly below 1.
+  const double ratio = sum_sq / (3.0 * n);
+  std::printf("mean (error/sigma)^2 = %.3f over %d windows\n", ratio, n);
+  EXPECT_GT(ratio, 0.6);
+  EXPECT_LT(ratio, 1.2);
+}
+
 // EuRoC V1_01: the MAV rests for its first seconds (x axis roughly up). Compare with vicon2gt.
 TEST(StaticInit, EurocStartMatchesGroundTruth) {
   LPVIMO_REQUIRE_DATA(dir, "euroc_v101/mav0");
@@ -77,6 +129,14 @@ TEST(StaticInit, EurocStartMatchesGroundTruth) {
   EXPECT_GT(r.up_b.x(), 0.9);  // x roughly up
   EXPECT_LT(tilt_err, 1.0);
   EXPECT_LT((r.gyro_bias - gt[0].b_g).norm(), 2e-3);
+  // The fused bias (prior 5e-3 rad/s, the estimator's default) against vicon2gt's, per axis in
+  // units of its own σ: vibration (raw std up to 0.06 rad/s) is in the standard error.
+  const GyroBiasEstimate fused = gyro_bias_after_window(r, 5e-3);
+  const Eigen::Vector3d z = (fused.mean_radps - gt[0].b_g).cwiseQuotient(fused.sigma_radps);
+  std::printf("fused gyro bias error / sigma = (%.2f, %.2f, %.2f), sigma (%.1e, %.1e, %.1e)\n",
+              z.x(), z.y(), z.z(), fused.sigma_radps.x(), fused.sigma_radps.y(),
+              fused.sigma_radps.z());
+  EXPECT_LT(z.cwiseAbs().maxCoeff(), 4.0);
   // In flight the same test reports motion.
   const std::vector<ImuSample> flying(imu.begin() + 6000, imu.begin() + 6400);
   const StaticInitResult f = static_initialize(flying);

@@ -21,12 +21,16 @@ class ConfigReader;
 
 /// Standard deviations of the prior on the first state (the gauge) and after a reinit.
 struct InitialPriorConfig {
-  double position_sigma_m = 1e-3;       ///< origin of the world frame
-  double yaw_sigma_rad = 1e-3;          ///< world yaw = first body yaw (no heading source)
-  double tilt_sigma_rad = 0.02;         ///< roll/pitch from static initialisation
-  double velocity_sigma_mps = 0.05;     ///< static start: v ≈ 0
-  double acc_bias_sigma_mps2 = 0.1;     ///< accelerometer bias is not observable at rest
-  double gyro_bias_sigma_radps = 5e-3;  ///< around the static mean rate
+  double position_sigma_m = 1e-3;    ///< origin of the world frame
+  double yaw_sigma_rad = 1e-3;       ///< world yaw = first body yaw (no heading source)
+  double tilt_sigma_rad = 0.02;      ///< roll/pitch from static initialisation
+  double velocity_sigma_mps = 0.05;  ///< static start: v ≈ 0
+  double acc_bias_sigma_mps2 = 0.1;  ///< accelerometer bias is not observable at rest
+  /// A-priori gyroscope bias spread (turn-on bias, or what a firmware calibration leaves).
+  double gyro_bias_sigma_radps = 5e-3;
+  /// After a static start, fuse this prior with the window's mean rate and its standard error
+  /// (gyro_bias_after_window) instead of centring gyro_bias_sigma_radps on the mean rate.
+  bool gyro_bias_from_window = false;
   /// Inflation of the sigmas above when restarting from the last good state after divergence.
   double reinit_inflation = 10.0;
   static InitialPriorConfig load(const ConfigReader& reader);

@@ -40,6 +40,9 @@ struct StaticInitResult {
   Eigen::Vector3d acc_mean_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d acc_std_mps2 = Eigen::Vector3d::Zero();    ///< raw per-axis std (vibration)
   Eigen::Vector3d gyro_std_radps = Eigen::Vector3d::Zero();  ///< raw per-axis std
+  /// Standard error of gyro_bias per axis, gyro_std/√n (white-noise assumption: periodic
+  /// vibration averages out faster than this, so it is an upper bound there) [rad/s].
+  Eigen::Vector3d gyro_bias_std_error_radps = Eigen::Vector3d::Zero();
   double acc_deviation_mps2 = 0.0;    ///< largest |block mean − mean| of acc
   double gyro_deviation_radps = 0.0;  ///< largest |block mean − mean| of gyro
   double duration_s = 0.0;
@@ -49,6 +52,22 @@ struct StaticInitResult {
   /// InputError carrying the report when the window was not static.
   NavState initial_state(TimeNs t_ns) const;
 };
+
+/// Gaussian estimate of the gyroscope bias per axis.
+struct GyroBiasEstimate {
+  Eigen::Vector3d mean_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma_radps = Eigen::Vector3d::Zero();
+};
+
+/// Earth's rotation rate [rad/s]: at rest the gyroscope reads it on top of its bias, and its
+/// body-frame components change as the vehicle turns, so the bias state must absorb up to this.
+constexpr double kEarthRateRadps = 7.292115e-5;
+
+/// The bias after a static window: the a-priori bias N(0, prior_sigma²) (turn-on spread from a
+/// datasheet, or what a firmware calibration leaves) fused per axis with the window's mean rate
+/// as a measurement of σ_m² = gyro_bias_std_error² + kEarthRateRadps². A long quiet window
+/// gives ≈ (mean rate, σ_m); a short or vibrating one falls back towards (0, prior_sigma).
+GyroBiasEstimate gyro_bias_after_window(const StaticInitResult& window, double prior_sigma_radps);
 
 /// Estimates from `window` (sorted samples); never throws for motion (see is_static/report),
 /// InputError for fewer than 2 samples or non-finite values. The accelerometer bias is not
