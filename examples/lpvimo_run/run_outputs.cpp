@@ -77,6 +77,10 @@ std::string health_summary(const Health& h) {
   for (std::string line; std::getline(init, line);) s << "  " << line << '\n';
   sensor("imu", h.imu);
   s << "  imu gaps: " << h.imu_gaps << '\n';
+  const AccFaultCounts& a = h.acc_fault;
+  s << "  accelerometer fault test: tested " << a.tested << ", onsets " << a.onsets
+    << ", states in fault " << a.in_fault << ", max T " << a.max_statistic << ", first onset "
+    << a.first_onset_ns << " ns" << (h.acc_fault_active ? " (declared now)" : "") << '\n';
   sensor("lidar", h.lidar);
   const LidarHealth& l = h.lidar_frontend;
   s << "  lidar registrations: ok " << l.registrations_ok << ", failed " << l.registrations_failed
