@@ -16,6 +16,18 @@ foreach(area IN LISTS LPVIMO_TEST_AREAS)
   endif()
 endforeach()
 
+# The example runners chained as a user runs them (simulate, run, evaluate), with their outputs
+# checked; under the sanitizers too.
+if(TARGET lpvimo_sim AND TARGET lpvimo_run AND TARGET lpvimo_eval)
+  add_test(NAME runners_end_to_end
+    COMMAND ${CMAKE_COMMAND}
+      -DSIM=$<TARGET_FILE:lpvimo_sim> -DRUN=$<TARGET_FILE:lpvimo_run>
+      -DEVAL=$<TARGET_FILE:lpvimo_eval> -DCONFIG=${PROJECT_SOURCE_DIR}/configs/liomo.yaml
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/runners_work
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/runners/end_to_end.cmake)
+  set_tests_properties(runners_end_to_end PROPERTIES LABELS "integration" TIMEOUT 600)
+endif()
+
 # Installs lpvimo into a temporary prefix and builds + runs tests/downstream against it with
 # find_package(lpvimo CONFIG REQUIRED): the minimal example users copy.
 if(NOT LPVIMO_SANITIZE)
