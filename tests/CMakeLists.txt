@@ -17,7 +17,7 @@ foreach(area IN LISTS LPVIMO_TEST_AREAS)
 endforeach()
 
 # The example runners chained as a user runs them (simulate, run, evaluate), with their outputs
-# checked; under the sanitizers too.
+# checked (the sanitizer build has no examples, so the Release run only).
 if(TARGET lpvimo_sim AND TARGET lpvimo_run AND TARGET lpvimo_eval)
   add_test(NAME runners_end_to_end
     COMMAND ${CMAKE_COMMAND}
