@@ -33,7 +33,7 @@ void TimingCsv::write(const StateUpdate& r) {
 HealthCsv::HealthCsv(const std::string& path) : out_(open_or_throw(path)) {
   out_ << "#timestamp [ns],estimator,imu,lidar,registered,degenerate,keyframe,"
           "num_degenerate_directions,min_normalized_eigenvalue,reinitializations,"
-          "registrations_failed,imu_gaps\n";
+          "registrations_failed,imu_gaps,acc_fault_statistic,acc_fault_active\n";
 }
 
 void HealthCsv::write(const StateUpdate& r, const Health& h) {
@@ -41,7 +41,8 @@ void HealthCsv::write(const StateUpdate& r, const Health& h) {
        << to_string(h.lidar.status) << ',' << r.registered << ',' << r.degenerate << ','
        << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','
        << h.lidar_frontend.last_min_normalized_eigenvalue << ',' << h.reinitializations << ','
-       << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << '\n';
+       << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << ','
+       << h.acc_fault_statistic << ',' << h.acc_fault_active << '\n';
 }
 
 MagnetometerCsv::MagnetometerCsv(const std::string& path) : out_(open_or_throw(path)) {

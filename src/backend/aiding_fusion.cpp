@@ -275,6 +275,7 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     const bool now = acc_fault_->add(state.t_ns, innovation_sum / innovations, var);
     health.acc_fault = acc_fault_->counts();
     health.acc_fault_active = now;
+    health.acc_fault_statistic = acc_fault_->statistic();
     if (now != was) {
       health.last_event =
           std::string(now ? "accelerometer fault declared" : "accelerometer fault cleared") +

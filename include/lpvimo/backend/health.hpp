@@ -72,6 +72,7 @@ struct Health {
   GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
   AccFaultCounts acc_fault;          ///< IMU-vs-flow consistency test (accelerometer fault)
   bool acc_fault_active = false;     ///< the accelerometer fault is declared now
+  double acc_fault_statistic = 0.0;  ///< the test's T at the newest tested state (χ²(2) under H0)
 };
 
 }  // namespace lpvimo
