@@ -41,8 +41,8 @@ void HealthCsv::write(const StateUpdate& r, const Health& h) {
        << to_string(h.lidar.status) << ',' << r.registered << ',' << r.degenerate << ','
        << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','
        << h.lidar_frontend.last_min_normalized_eigenvalue << ',' << h.reinitializations << ','
-       << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << ','
-       << h.acc_fault_statistic << ',' << h.acc_fault_active << '\n';
+       << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << ',' << h.acc_fault_statistic
+       << ',' << h.acc_fault_active << '\n';
 }
 
 MagnetometerCsv::MagnetometerCsv(const std::string& path) : out_(open_or_throw(path)) {
