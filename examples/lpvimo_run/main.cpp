@@ -1,5 +1,6 @@
 // lpvimo_run: feeds a dataset folder through the Estimator in time order and writes the
-// trajectory, keyframes, map, per-scan timing and health, and a summary.
+// trajectory, keyframes, map, per-state timing, health and states (velocity, biases), and a
+// summary.
 //
 //   lpvimo_run --dataset DIR --config configs/lio.yaml --out OUT
 #include <CLI/CLI.hpp>
@@ -100,12 +101,14 @@ int main(int argc, char** argv) {
     std::vector<double> scan_ms;
     lpvimo::run::TimingCsv timing(out_dir + "/timing.csv");
     lpvimo::run::HealthCsv health_csv(out_dir + "/health.csv");
+    lpvimo::run::StatesCsv states_csv(out_dir + "/states.csv");
     lpvimo::run::MagnetometerCsv mag_csv(out_dir + "/magnetometer.csv");
     est.set_update_callback([&](const lpvimo::StateUpdate& r) {
       trajectory.push_back(r.t_ns, r.T_w_b);
       scan_ms.push_back(r.timing.total_ms);
       timing.write(r);
       health_csv.write(r, est.health());
+      states_csv.write(r);
       if (r.magnetometer) mag_csv.write(*r.magnetometer);
     });
 

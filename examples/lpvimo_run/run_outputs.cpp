@@ -45,6 +45,21 @@ void HealthCsv::write(const StateUpdate& r, const Health& h) {
        << ',' << h.acc_fault_active << '\n';
 }
 
+StatesCsv::StatesCsv(const std::string& path) : out_(open_or_throw(path)) {
+  out_ << std::setprecision(9);  // biases of 1e-5 rad/s need more than the default 6 decimals
+  out_ << "#timestamp [ns],v_w_x [m/s],v_w_y [m/s],v_w_z [m/s],b_a_x [m/s^2],b_a_y [m/s^2],"
+          "b_a_z [m/s^2],b_g_x [rad/s],b_g_y [rad/s],b_g_z [rad/s]\n";
+}
+
+void StatesCsv::write(const StateUpdate& r) {
+  const NavState& s = r.state;
+  out_ << r.t_ns;
+  for (const Eigen::Vector3d* v : {&s.v_w, &s.b_a, &s.b_g}) {
+    out_ << ',' << v->x() << ',' << v->y() << ',' << v->z();
+  }
+  out_ << '\n';
+}
+
 MagnetometerCsv::MagnetometerCsv(const std::string& path) : out_(open_or_throw(path)) {
   out_ << "#timestamp [ns],accepted,norm_ok,dip_ok,heading_ok,norm_deviation [uT],"
           "dip_deviation [deg],yaw_error [deg]\n";

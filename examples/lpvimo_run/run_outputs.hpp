@@ -1,4 +1,5 @@
-// Output files of lpvimo_run: timing.csv, health.csv, magnetometer.csv and the summary.
+// Output files of lpvimo_run: timing.csv, health.csv, states.csv, magnetometer.csv and the
+// summary.
 #pragma once
 
 #include <fstream>
@@ -23,6 +24,17 @@ class HealthCsv {
  public:
   explicit HealthCsv(const std::string& path);
   void write(const StateUpdate& r, const Health& h);
+
+ private:
+  std::ofstream out_;
+};
+
+/// One row per state as optimized when it was added (states.csv): the velocity and the biases
+/// next to trajectory.tum's pose, so that bias excursions can be seen.
+class StatesCsv {
+ public:
+  explicit StatesCsv(const std::string& path);
+  void write(const StateUpdate& r);
 
  private:
   std::ofstream out_;

@@ -18,7 +18,7 @@ run_step(lpvimo_run ${RUN} --dataset ${WORK_DIR}/dataset --config ${CONFIG} --ou
          --quiet)
 
 foreach(f trajectory.tum trajectory_smoothed.tum keyframes.tum map.pcd timing.csv health.csv
-          magnetometer.csv summary.txt)
+          states.csv magnetometer.csv summary.txt)
   if(NOT EXISTS ${WORK_DIR}/run/${f})
     message(FATAL_ERROR "lpvimo_run wrote no ${f}")
   endif()
