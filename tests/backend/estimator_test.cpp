@@ -172,7 +172,8 @@ TEST(Estimator, GyroBiasPriorFromTheStaticWindow) {
   const std::string& report = est.health().init_report;
   EXPECT_NE(report.find("gyro bias prior from the window"), std::string::npos) << report;
   ASSERT_FALSE(h.results.empty());
-  // 1 s of 1.7e-4 rad/s/√Hz white noise: σ ≈ 1.9e-4 rad/s per axis with the Earth-rate term.
+  // The estimator initializes on the first 0.5 s of rest: 1.7e-4 rad/s/√Hz white noise gives
+  // σ ≈ 2.5e-4 rad/s per axis with the Earth-rate term.
   const Eigen::Vector3d error = h.results.front().state.b_g - sim.imu_config.initial_gyro_bias;
   std::printf("first state's gyro bias error (%.2e, %.2e, %.2e) rad/s\n%s", error.x(), error.y(),
               error.z(), report.c_str());
