@@ -28,6 +28,10 @@ optical_flow:
   # Flow scale state: helps on the clean flights, diverges with a faulty accelerometer (the
   # scale is observable only through it); measured in docs/results.md.
   estimate_scale: false
+  # [s] The PMW3901's frame period (median gap between logged readings: 9.9 ms). > 0 rescales
+  # the readings that follow dropped frames (docs/factors.md §6.5); off: measured in
+  # docs/results.md (better on the clean flights, worse on traj13).
+  frame_period_s: 0.0
 accelerometer_fault:           # IMU-vs-flow mean-shift test (docs/factors.md §6.4)
   enabled: true
   window_s: 1.0                # [s]

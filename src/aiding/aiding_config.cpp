@@ -35,6 +35,8 @@ FlowAidingConfig FlowAidingConfig::load(const ConfigReader& s) {
   read_positive(s, "initial_scale", c.initial_scale);
   read_positive(s, "scale_prior_sigma", c.scale_prior_sigma);
   read_positive(s, "scale_random_walk_per_sqrt_s", c.scale_random_walk_per_sqrt_s);
+  read_non_negative(s, "frame_period_s", c.frame_period_s);
+  read_positive(s, "max_dropped_frames", c.max_dropped_frames);
   load_section(s, "gate", c.gate);
   load_section(s, "loss", c.loss);
   return c;

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "lpvimo/aiding/flow_dropped_frames.hpp"
 #include "lpvimo/aiding/flow_factor.hpp"
 #include "lpvimo/aiding/heading_factor.hpp"
 #include "lpvimo/aiding/robust_loss.hpp"
@@ -210,6 +211,13 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
   double reading_var_sum = 0.0;
   int innovations = 0;
   for (const auto& f : batch.flow) {
+    // Frames dropped before this reading (every reading counts for the gap, fused or not).
+    FlowDroppedFrames dropped;
+    if (c.frame_period_s > 0.0 && last_flow_t_ns_) {
+      dropped = flow_dropped_frames(ns_to_s(f.t_ns - *last_flow_t_ns_), c.frame_period_s,
+                                    c.max_dropped_frames);
+    }
+    last_flow_t_ns_ = f.t_ns;
     // Distance to the ground along the view axis: the module's own height, the range sensor
     // (the latest reading), or the state.
     double d_m = f.height_m;
@@ -232,19 +240,29 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     }
     const Eigen::Vector3d omega = sample_at(imu, f.t_ns).gyro_radps;
     const double k = scale ? state.flow_scale[0] : 1.0;
+    // The reading (rescaled to the mean over the gap when frames were dropped before it) and
+    // its σ, with the spread of the unknown carried-over motion added (§6.5).
+    const Eigen::Vector2d z =
+        dropped.rate_gain * (f.angular ? Eigen::Vector2d(f.flow_x_radps, f.flow_y_radps)
+                                       : Eigen::Vector2d(f.v_x_mps, f.v_y_mps));
+    const double sigma_reading =
+        f.angular ? c.angular_noise_radps
+                  : std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps);
+    const double sigma = std::hypot(sigma_reading / std::sqrt(static_cast<double>(dropped.frames)),
+                                    dropped.relative_sigma * z.norm());
+    if (dropped.frames > 1) ++health.flow_after_dropped_frames;
     if (f.angular && !c.distance_from_state) {
       // ν_v = d·(z − ẑ)/k: the translational part of the angular flow scaled back to m/s.
       const FlowPrediction pred = predict_angular_flow(flow_mount_, predicted.R_w_b(),
                                                        predicted.v_w, omega, predicted.b_g, d_m, k);
-      innovation_sum += d_m / k * (Eigen::Vector2d(f.flow_x_radps, f.flow_y_radps) - pred.z);
-      reading_var_sum += std::pow(d_m / k * c.angular_noise_radps, 2);
+      innovation_sum += d_m / k * (z - pred.z);
+      reading_var_sum += std::pow(d_m / k * sigma, 2);
       ++innovations;
     } else if (!f.angular) {
       const FlowPrediction pred = predict_flow_velocity(flow_mount_, predicted.R_w_b(),
                                                         predicted.v_w, omega, predicted.b_g, k);
-      innovation_sum += (Eigen::Vector2d(f.v_x_mps, f.v_y_mps) - pred.z) / k;
-      reading_var_sum += std::pow(
-          std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps) / k, 2);
+      innovation_sum += (z - pred.z) / k;
+      reading_var_sum += std::pow(sigma / k, 2);
       ++innovations;
     }
     std::shared_ptr<ceres::CostFunction> cost;
@@ -253,12 +271,9 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
       dist.from_state = c.distance_from_state;
       dist.d_m = d_m;
       dist.ground_z = ground_ ? ground_->ground_z() : 0.0;
-      cost = make_angular_flow_factor(flow_mount_, {f.flow_x_radps, f.flow_y_radps}, omega,
-                                      c.angular_noise_radps, dist, scale);
+      cost = make_angular_flow_factor(flow_mount_, z, omega, sigma, dist, scale);
     } else {
-      const double sigma =
-          std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps);
-      cost = make_flow_velocity_factor(flow_mount_, {f.v_x_mps, f.v_y_mps}, omega, sigma, scale);
+      cost = make_flow_velocity_factor(flow_mount_, z, omega, sigma, scale);
     }
     ++health.flow.used;
     health.flow.status = SubsystemStatus::kOk;

@@ -95,6 +95,7 @@ class AidingFusion {
   RangeBeam range_beam_;
   std::optional<GroundLevelTracker> ground_;
   std::optional<RangeSample> last_range_;  // for the distance of raw angular flow
+  std::optional<TimeNs> last_flow_t_ns_;   // for the frames dropped before a reading
   std::optional<AccelerometerFaultMonitor> acc_fault_;
   std::vector<PoseGraphHeight> fused_heights_;
 };

@@ -20,6 +20,7 @@ magnetometer:
   loss: {kind: cauchy, scale_sigma: 2.0}
 optical_flow:
   estimate_scale: true
+  frame_period_s: 0.0099
   gate: {min_quality: 40}
 range:
   offset_m: -0.037
@@ -35,6 +36,8 @@ range:
   EXPECT_DOUBLE_EQ(mag.gate.max_norm_deviation_uT, 2.0);
   EXPECT_EQ(mag.loss.kind, "cauchy");
   EXPECT_TRUE(flow.estimate_scale);
+  EXPECT_DOUBLE_EQ(flow.frame_period_s, 0.0099);
+  EXPECT_EQ(flow.max_dropped_frames, 5);
   EXPECT_EQ(flow.gate.min_quality, 40);
   EXPECT_DOUBLE_EQ(range.offset_m, -0.037);
   EXPECT_EQ(range.ground.persist_count, 6);
@@ -61,6 +64,8 @@ TEST(AidingConfig, BadValuesNameTheKey) {
   const auto range_order =
       ConfigReader::from_string("gate: {min_distance_m: 3, max_distance_m: 2}", "c.yaml");
   EXPECT_THROW(FlowAidingConfig::load(range_order), ConfigError);
+  EXPECT_THROW(FlowAidingConfig::load(ConfigReader::from_string("frame_period_s: -0.01", "d.yaml")),
+               ConfigError);
 }
 
 }  // namespace

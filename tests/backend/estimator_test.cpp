@@ -136,6 +136,64 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
   EXPECT_LT(h.first_pose_aligned_rmse(), std::max(0.01, 2.0 * online_rmse));
 }
 
+// A flow sensor that drops frames: every fourth reading is not delivered and the next one
+// carries half of the missed frame's motion (β = 0.5 in flow_dropped_frames.hpp). With the
+// sensor's frame period configured, the estimator rescales each reading after a gap and
+// counts it.
+class DroppingFlowFrames final : public DatasetConsumer {
+ public:
+  explicit DroppingFlowFrames(Harness& inner) : inner_(inner) {}
+  void on_imu(const ImuSample& s) override { inner_.on_imu(s); }
+  void on_lidar(const LidarScan& s) override { inner_.on_lidar(s); }
+  void on_mag(const MagSample& m) override { inner_.on_mag(m); }
+  void on_range(const RangeSample& r) override { inner_.on_range(r); }
+  void on_ground_truth(const GroundTruthSample& g) override { inner_.on_ground_truth(g); }
+  void on_flow(const FlowSample& f) override {
+    if (++count_ % 4 == 0) {
+      carry_ = true;
+      return;
+    }
+    FlowSample out = f;
+    if (carry_) {
+      out.v_x_mps *= 1.5;
+      out.v_y_mps *= 1.5;
+      ++after_gap;
+    }
+    carry_ = false;
+    inner_.on_flow(out);
+  }
+  std::size_t after_gap = 0;
+
+ private:
+  Harness& inner_;
+  std::size_t count_ = 0;
+  bool carry_ = false;
+};
+
+TEST(Estimator, FlowReadingsAfterDroppedFramesAreRescaled) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 10.0;
+  sim.camera = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
+  cfg.flow.frame_period_s = 1.0 / sim.flow_config.rate_hz;
+  Estimator est(cfg, simulator.calib());
+  Harness h(est, simulator.calib());
+  DroppingFlowFrames dropping(h);
+  simulator.run(dropping);
+  est.flush();
+  const Health& health = est.health();
+  ASSERT_TRUE(est.initialized()) << health.init_report;
+  EXPECT_EQ(health.reinitializations, 0u) << health.last_event;
+  // Every fused or gated reading after a gap is counted; readings before initialisation and
+  // the simulator's own dropouts (gaps too) make the two differ a little.
+  const double counted = static_cast<double>(health.flow_after_dropped_frames);
+  std::printf("flow readings after a gap: %zu made, %.0f rescaled\n", dropping.after_gap, counted);
+  EXPECT_GT(counted, 0.7 * dropping.after_gap);
+  EXPECT_LT(counted, 1.3 * dropping.after_gap);
+  EXPECT_LT(h.first_pose_aligned_rmse(), 0.05);
+}
+
 // An IMU outage in mid-run: the estimator reports it, restarts from the last good state and
 // keeps tracking instead of diverging or stalling.
 class GapHarness final : public DatasetConsumer {

@@ -17,9 +17,9 @@ struct MagnetometerAidingConfig {
   double heading_noise_deg = 3.0;  ///< σ₀ of the heading factor [deg]
   /// κ of disturbed_heading_sigma: σ_ψ grows with the disturbance the gates measured (0 = off)
   double disturbance_inflation = 1.0;
-  double static_window_s = 1.0;    ///< window averaged for the initial heading [s]
-  MagnetometerGateConfig gate;     ///< section `gate`
-  RobustLossConfig loss;           ///< section `loss`
+  double static_window_s = 1.0;  ///< window averaged for the initial heading [s]
+  MagnetometerGateConfig gate;   ///< section `gate`
+  RobustLossConfig loss;         ///< section `loss`
   static MagnetometerAidingConfig load(const ConfigReader& section);
 };
 
@@ -33,8 +33,12 @@ struct FlowAidingConfig {
   double initial_scale = 1.0;        ///< prior mean of the scale
   double scale_prior_sigma = 0.2;    ///< prior σ of the scale on the first block
   double scale_random_walk_per_sqrt_s = 0.02;  ///< scale random walk [1/√s]
-  FlowGateConfig gate;                         ///< section `gate`
-  RobustLossConfig loss;                       ///< section `loss`
+  /// The sensor's frame period [s]; > 0 rescales a reading that follows dropped frames
+  /// (flow_dropped_frames.hpp), 0 takes every reading as one frame.
+  double frame_period_s = 0.0;
+  int max_dropped_frames = 5;  ///< a longer gap [frames] is an outage: its reading is one frame
+  FlowGateConfig gate;         ///< section `gate`
+  RobustLossConfig loss;       ///< section `loss`
   static FlowAidingConfig load(const ConfigReader& section);
 };
 

@@ -67,8 +67,9 @@ struct Health {
   SensorHealth mag;
   SensorHealth flow;
   SensorHealth range;
-  MagnetometerGateCounts mag_gates;  ///< norm / dip / heading gates (docs/factors.md)
-  FlowGateCounts flow_gates;         ///< quality / magnitude / distance / tilt gates
+  MagnetometerGateCounts mag_gates;             ///< norm / dip / heading gates (docs/factors.md)
+  FlowGateCounts flow_gates;                    ///< quality / magnitude / distance / tilt gates
+  std::uint64_t flow_after_dropped_frames = 0;  ///< readings rescaled for frames missed before
   GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
   AccFaultCounts acc_fault;          ///< IMU-vs-flow consistency test (accelerometer fault)
   bool acc_fault_active = false;     ///< the accelerometer fault is declared now
