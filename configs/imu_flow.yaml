@@ -28,10 +28,13 @@ optical_flow:
   # Flow scale state: helps on the clean flights, diverges with a faulty accelerometer (the
   # scale is observable only through it); measured in docs/results.md.
   estimate_scale: false
-  # [s] The PMW3901's frame period (median gap between logged readings: 9.9 ms). > 0 rescales
-  # the readings that follow dropped frames (docs/factors.md §6.5); off: measured in
-  # docs/results.md (better on the clean flights, worse on traj13).
-  frame_period_s: 0.0
+  # [s] The PMW3901's frame period (median gap between the logged readings 9.9 ms): a reading
+  # after dropped frames is rescaled to the mean over the gap (docs/factors.md §6.5).
+  frame_period_s: 0.0099
+  # No robust loss: the Huber at 1.5 σ down-weighted 9–11 % of the clean flights' readings
+  # (their residuals are Gaussian-like to 2 σ), mostly in fast flight; the gates and the
+  # accelerometer fault test handle the outliers. Measured in docs/results.md.
+  loss: {kind: none}
 accelerometer_fault:           # IMU-vs-flow mean-shift test (docs/factors.md §6.4)
   enabled: true
   window_s: 1.0                # [s]

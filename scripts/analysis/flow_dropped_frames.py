@@ -9,10 +9,12 @@ mocap position differences rotated into the body, d = the latest ToF range + 3.7
 integrated gyro), with the ToF range ≥ 0.3 m. Prints
   1. the flow accumulated over intervals T, summed as counts (rate × its own frame period,
      flow0/raw_counts.csv `dt_used`) and as rate × gap to the previous reading, against the
-     model accumulated over the same interval: rms error [rad] and least-squares scale;
+     model accumulated over the same interval, and as the fusion rescales them
+     (flow_dropped_frames.hpp: rate × gap / m̄, m̄ = (n + 1)/2): rms error [rad] and
+     least-squares scale (at short T the scale is biased low by the noise of the mocap model);
   2. per gap of n frame periods, the fit counts = α·(model over the reading's own frame) +
      β·(model over the missed frames): what a reading after dropped frames carries
-     (flow_dropped_frames.hpp's β);
+     (flow_dropped_frames.hpp's β), and the distribution of the rescaled readings' residuals;
   3. flow dead reckoning with the mocap attitude (so attitude is not in the error), each
      reading integrated over gap / m, m = 1 + (n − 1)·β, for β = 0 … 1 and a flow scale
      s = 0.9, 1.0, 1.1: position ATE [m] at 20 Hz, first pose aligned, horizontal.
@@ -79,10 +81,11 @@ def main(root):
         return [grid_c[k - 1][i] + (grid_c[k][i] - grid_c[k - 1][i]) * f for i in range(2)]
 
     airborne = [(distance(t) or 0.0) >= 0.3 for t in t_flow]
-    cum = {"counts": [[0.0, 0.0]], "rate x gap": [[0.0, 0.0]]}
+    cum = {"counts": [[0.0, 0.0]], "rate x gap": [[0.0, 0.0]], "rescaled": [[0.0, 0.0]]}
     for i in range(1, len(flow)):
         gap, own = (t_flow[i] - t_flow[i - 1]) * 1e-9, period_ns[i] * 1e-9
-        for name, dt in (("counts", own), ("rate x gap", gap)):
+        n = max(1, round(gap / own))
+        for name, dt in (("counts", own), ("rate x gap", gap), ("rescaled", gap / (0.5 * (n + 1)))):
             prev = cum[name][-1]
             cum[name].append([prev[0] + flow[i][1] * dt, prev[1] + flow[i][2] * dt])
 
@@ -126,7 +129,26 @@ def main(root):
             continue
         det = aa * bb - ab * ab
         alpha, beta = (ya * bb - yb * ab) / det, (yb * aa - ya * ab) / det
-        print(f"   n = {n}: {count:5d} readings, α {alpha:.3f}, β {beta:.3f}")
+        print(f"   n = {n}: {count:5d} readings, α {alpha:.3f}, β {beta:.3f}, "
+              f"frames of motion held α + (n − 1)·β = {alpha + (n - 1) * beta:.2f}")
+
+    print("   residual of each reading (rescaled by 1/m̄ after a gap) against the model's mean")
+    print("   rate over its gap [rad/s]: sd, and the share beyond 1.5 / 2 / 3 / 4 sd")
+    residuals = {True: [], False: []}
+    for i in range(1, len(flow)):
+        if not airborne[i]:
+            continue
+        gap = (t_flow[i] - t_flow[i - 1]) * 1e-9
+        n = max(1, round(gap * 1e9 / period_ns[i]))
+        a, b = model(t_flow[i - 1]), model(t_flow[i])
+        for k in range(2):
+            residuals[n == 1].append(flow[i][k + 1] / (0.5 * (n + 1)) - (b[k] - a[k]) / gap)
+    for single, res in ((True, residuals[True]), (False, residuals[False])):
+        sd = math.sqrt(sum(x * x for x in res) / len(res))
+        tails = " / ".join(f"{100.0 * sum(abs(x) > k * sd for x in res) / len(res):.1f} %"
+                           for k in (1.5, 2, 3, 4))
+        print(f"   {'n = 1 ' if single else 'n >= 2'}: {len(res):5d} values, sd {sd:.3f}, {tails}"
+              "  (a normal distribution: 13.4 / 4.6 / 0.3 / 0.006 %)")
 
     print("3. dead reckoning with the mocap attitude, reading × gap / (1 + (n − 1)·β): ATE [m]")
     gyro_mean = lambda t0, t1: [(b - a) / ((t1 - t0) * 1e-9)

@@ -248,8 +248,8 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     const double sigma_reading =
         f.angular ? c.angular_noise_radps
                   : std::max(c.velocity_noise_mps_per_m * f.height_m, c.min_velocity_noise_mps);
-    const double sigma = std::hypot(sigma_reading / std::sqrt(static_cast<double>(dropped.frames)),
-                                    dropped.relative_sigma * z.norm());
+    const double sigma =
+        std::hypot(dropped.rate_gain * sigma_reading, dropped.relative_sigma * z.norm());
     if (dropped.frames > 1) ++health.flow_after_dropped_frames;
     if (f.angular && !c.distance_from_state) {
       // ν_v = d·(z − ẑ)/k: the translational part of the angular flow scaled back to m/s.

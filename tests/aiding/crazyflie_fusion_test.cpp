@@ -37,7 +37,7 @@ TEST(CrazyflieFusion, CleanFlightTraj17) {
   const Outcome o = run(root, "traj17");
   EXPECT_EQ(o.run.health.reinitializations, 0u);
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.36);                      // measured 0.335 (docs/results.md)
+  EXPECT_LT(o.ate_m, 0.30);                      // measured 0.263 (docs/results.md)
   EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);  // no false alarm on a clean accelerometer
 }
 
@@ -46,7 +46,7 @@ TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
   const Outcome o = run(root, "traj1");
   EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (207 m before the fault test)
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.37);  // measured 0.345
+  EXPECT_LT(o.ate_m, 0.37);  // measured 0.339
   EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
   // Declared within the first 2 s of the run (the offset appears with the rotors).
   ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);

@@ -26,10 +26,12 @@ int main(int argc, char** argv) {
         root, test::dead_reckoning(root, cfg.range.offset_m, test::DeadReckoningDt::kGap));
     const double dr_frame = test::ate_origin_m(
         root, test::dead_reckoning(root, cfg.range.offset_m, test::DeadReckoningDt::kFrame));
+    const double dr_rescaled = test::ate_origin_m(
+        root, test::dead_reckoning(root, cfg.range.offset_m, test::DeadReckoningDt::kRescaled));
     std::printf(
-        "%s: ATE %.4f m, dead reckoning %.4f (gap dt) / %.4f (frame dt), reinit %llu, "
-        "states %zu, last event: %s\n",
-        root.c_str(), ate, dr_gap, dr_frame,
+        "%s: ATE %.4f m, dead reckoning %.4f (gap dt) / %.4f (frame dt) / %.4f (rescaled after "
+        "dropped frames), reinit %llu, states %zu, last event: %s\n",
+        root.c_str(), ate, dr_gap, dr_frame, dr_rescaled,
         static_cast<unsigned long long>(run.health.reinitializations), run.states.size(),
         run.health.last_event.c_str());
     const auto& af = run.health.acc_fault;

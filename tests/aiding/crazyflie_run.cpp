@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lpvimo/aiding/aiding_config.hpp"
+#include "lpvimo/aiding/flow_dropped_frames.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "lpvimo/estimator.hpp"
@@ -64,7 +66,7 @@ PoseTrajectory dead_reckoning(const std::string& root, double range_offset_m,
     throw InputError("dead_reckoning: " + root + " lacks imu0, flow0, range0 or the mocap");
   }
   std::vector<double> frame_dt_s;  // raw_counts.csv: dt_used [ns], row by row with flow0
-  if (dt_rule == DeadReckoningDt::kFrame) {
+  if (dt_rule != DeadReckoningDt::kGap) {
     const CsvTable raw = CsvTable::read(reader.sensor_root() + "/flow0/raw_counts.csv");
     if (raw.rows() != flow.size()) throw InputError("dead_reckoning: raw_counts.csv rows differ");
     for (std::size_t i = 0; i < raw.rows(); ++i) frame_dt_s.push_back(1e-9 * raw.number(i, 4));
@@ -91,8 +93,13 @@ PoseTrajectory dead_reckoning(const std::string& root, double range_offset_m,
   std::vector<Eigen::Vector2d> xy = {p_xy};
   for (std::size_t n = 1; n < flow.size(); ++n) {
     const FlowSample& f = flow[n];
-    const double dt =
-        dt_rule == DeadReckoningDt::kFrame ? frame_dt_s[n] : ns_to_s(f.t_ns - flow[n - 1].t_ns);
+    const double gap_s = ns_to_s(f.t_ns - flow[n - 1].t_ns);
+    double dt = gap_s;
+    if (dt_rule == DeadReckoningDt::kFrame) dt = frame_dt_s[n];
+    if (dt_rule == DeadReckoningDt::kRescaled) {
+      dt *= flow_dropped_frames(gap_s, frame_dt_s[n], FlowAidingConfig{}.max_dropped_frames)
+                .rate_gain;
+    }
     const std::size_t r = first_not_before(range, f.t_ns, range_t);
     const std::size_t i = attitude_at(f.t_ns);
     if (r > 0 && ns_to_s(f.t_ns - range[r - 1].t_ns) < 0.2) {

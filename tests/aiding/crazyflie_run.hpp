@@ -28,6 +28,9 @@ FlightRun run_flight(const std::string& root, const EstimatorConfig& config);
 enum class DeadReckoningDt {
   kGap,    ///< each reading × the time since the previous reading
   kFrame,  ///< each reading × its own frame period (flow0/raw_counts.csv `dt_used`)
+  /// each reading rescaled as the fusion does after dropped frames (flow_dropped_frames.hpp,
+  /// frame period `dt_used`) × the gap
+  kRescaled,
 };
 
 /// Naive dead reckoning at the flow rate: attitude = gyro integrated from the first mocap

@@ -8,9 +8,8 @@
 // With β unknown and uniform (E m = m̄ = (n + 1)/2, var m = (n − 1)²/12), the rescaled reading
 //     z = r / m̄ = r̄·m / m̄
 // is unbiased for r̄, and the unknown carry-over adds σ_β = |r̄|·(n − 1)/(m̄·√12) to its noise
-// (|z| stands for |r̄|). Taking r at face value overstates the mean rate over the gap by m×.
-// The reading also stands for n frames' worth of motion, so its own noise σ is divided by √n
-// (the weight n single-frame readings would have had; AidingFusion::add_flow).
+// (|z| stands for |r̄|). The reading's own noise σ_r scales with it: σ² = (σ_r/m̄)² + σ_β².
+// Taking r at face value overstates the mean rate over the gap by m×.
 #pragma once
 
 namespace lpvimo {
