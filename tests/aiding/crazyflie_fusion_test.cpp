@@ -1,7 +1,8 @@
-// IMU + flow + ToF fusion (configs/imu_flow.yaml) on two real Crazyflie flights against the
-// mocap: traj17 (clean accelerometer) and traj1 (a 3 m/s² accelerometer offset in flight). The
-// fusion must beat the naive dead-reckoning baseline of issue 8, must not diverge, and the
-// accelerometer fault test must fire on traj1 only. Each run takes ~30 s of CPU.
+// IMU + flow + ToF fusion (configs/imu_flow.yaml) on the four real Crazyflie flights against the
+// mocap: traj17 and traj18 (clean accelerometer), traj1 and traj13 (a 1–3 m/s² accelerometer
+// offset in flight). The fusion must beat the naive dead-reckoning baseline of issue 8, must
+// not diverge, and the accelerometer fault test must fire on the faulty flights only. Each run
+// takes ~30 s of CPU.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -41,6 +42,18 @@ TEST(CrazyflieFusion, CleanFlightTraj17) {
   EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);  // no false alarm on a clean accelerometer
 }
 
+// The second clean flight, where the flow reads 13 % short: the readings after dropped frames
+// made the fault test fire twice here before they were rescaled (docs/results.md).
+TEST(CrazyflieFusion, CleanFlightTraj18) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj18");
+  const Outcome o = run(root, "traj18");
+  EXPECT_EQ(o.run.health.reinitializations, 0u);
+  EXPECT_LT(o.ate_m, o.baseline_m);
+  EXPECT_LT(o.ate_m, 0.30);  // measured 0.255
+  EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);
+  EXPECT_GT(o.run.health.flow_after_dropped_frames, 300u);  // 349 of the fused readings
+}
+
 TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
   const Outcome o = run(root, "traj1");
@@ -51,6 +64,18 @@ TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
   // Declared within the first 2 s of the run (the offset appears with the rotors).
   ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
   EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns), 2.0);
+}
+
+// The second faulty flight: the offset is already there on the ground (initial tilt ≈ 6° off).
+TEST(CrazyflieFusion, AccelerometerFaultTraj13) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj13");
+  const Outcome o = run(root, "traj13");
+  EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (60 m before the fault test)
+  EXPECT_LT(o.ate_m, o.baseline_m);
+  EXPECT_LT(o.ate_m, 0.40);  // measured 0.337
+  EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
+  ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
+  EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns), 3.0);
 }
 
 }  // namespace
