@@ -42,6 +42,9 @@ accelerometer_fault:           # IMU-vs-flow mean-shift test (docs/factors.md §
   clear_probability: 0.1
   # [m/s³/√Hz] while faulty: on traj1 the offset's spread grows ≈ 1 m/s² per √s (§10)
   fault_acc_bias_random_walk: 1.0
+  # [m/s²/√Hz] while faulty: traj1's horizontal accelerometer error is broadband, 0.63 / 0.44
+  # on x / y over 0.1 s windows (8× the clean flights' 0.076; docs/factors.md §10)
+  fault_acc_noise_density: 0.6
 use_range: true
 range:
   noise_m: 0.03                # [m]

@@ -60,6 +60,8 @@ PreintegrationParams AidingFusion::imu_params(const PreintegrationParams& nomina
   if (acc_fault_ && acc_fault_->fault()) {
     p.noise.acc_bias_random_walk =
         std::max(p.noise.acc_bias_random_walk, cfg_.acc_fault.fault_acc_bias_random_walk);
+    p.noise.acc_noise_density =
+        std::max(p.noise.acc_noise_density, cfg_.acc_fault.fault_acc_noise_density);
   }
   return p;
 }

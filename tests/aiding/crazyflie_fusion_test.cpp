@@ -59,7 +59,7 @@ TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
   const Outcome o = run(root, "traj1");
   EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (207 m before the fault test)
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.37);  // measured 0.339
+  EXPECT_LT(o.ate_m, 0.30);  // measured 0.237
   EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
   // Declared within the first 2 s of the run (the offset appears with the rotors).
   ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
@@ -72,7 +72,7 @@ TEST(CrazyflieFusion, AccelerometerFaultTraj13) {
   const Outcome o = run(root, "traj13");
   EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (60 m before the fault test)
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.40);  // measured 0.337
+  EXPECT_LT(o.ate_m, 0.38);  // measured 0.332
   EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
   ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
   EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns), 3.0);

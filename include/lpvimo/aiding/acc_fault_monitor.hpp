@@ -12,8 +12,9 @@
 // whose 2-dof tail is exactly P(T > t) = exp(−t/2): the fault is declared when
 // T > −2·ln(false_alarm_probability) and cleared when T < −2·ln(clear_probability).
 // While it is declared, the IMU factors use `fault_acc_bias_random_walk` so that the bias
-// state can follow the offset; the height tracker does not re-anchor (a height innovation is
-// then explained by the IMU, not by the ground).
+// state can follow the offset, and `fault_acc_noise_density` for the broadband part of the
+// faulty readings (when larger than the nominal noise); the height tracker does not re-anchor (a
+// height innovation is then explained by the IMU, not by the ground).
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +33,7 @@ struct AccFaultConfig {
   double false_alarm_probability = 1e-3;    ///< per test under H0; threshold −2·ln(p)
   double clear_probability = 0.1;           ///< the fault clears below −2·ln(p) (hysteresis)
   double fault_acc_bias_random_walk = 1.0;  ///< acc-bias random walk while faulty [m/s³/√Hz]
+  double fault_acc_noise_density = 0.0;  ///< acc white noise while faulty [m/s²/√Hz]; 0: nominal
   /// Keys as the members; probabilities in (0, 1) with clear > false alarm; ConfigError else.
   static AccFaultConfig load(const ConfigReader& section);
 };
