@@ -54,28 +54,30 @@ TEST(CrazyflieFusion, CleanFlightTraj18) {
   EXPECT_GT(o.run.health.flow_after_dropped_frames, 300u);  // 349 of the fused readings
 }
 
-TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
-  LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
-  const Outcome o = run(root, "traj1");
-  EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (207 m before the fault test)
+// A faulty flight: survives without a reinitialization, beats the baseline, stays below
+// `max_ate_m`, and the fault is declared within `max_onset_s` of the first state.
+void expect_fault_survived(const Outcome& o, double max_ate_m, double max_onset_s) {
+  EXPECT_EQ(o.run.health.reinitializations, 0u);
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.30);  // measured 0.237
+  EXPECT_LT(o.ate_m, max_ate_m);
   EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
-  // Declared within the first 2 s of the run (the offset appears with the rotors).
   ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
-  EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns), 2.0);
+  EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns),
+            max_onset_s);
 }
 
-// The second faulty flight: the offset is already there on the ground (initial tilt ≈ 6° off).
+// 207 m before the fault test; the offset appears with the rotors, so the fault is declared
+// during the take-off. Measured 0.237 m.
+TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
+  LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
+  expect_fault_survived(run(root, "traj1"), 0.30, 2.0);
+}
+
+// 60 m before the fault test; the offset is already there on the ground (initial tilt ≈ 6°
+// off). Measured 0.332 m.
 TEST(CrazyflieFusion, AccelerometerFaultTraj13) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj13");
-  const Outcome o = run(root, "traj13");
-  EXPECT_EQ(o.run.health.reinitializations, 0u);  // survives (60 m before the fault test)
-  EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.38);  // measured 0.332
-  EXPECT_GE(o.run.health.acc_fault.onsets, 1u);
-  ASSERT_GT(o.run.health.acc_fault.first_onset_ns, 0);
-  EXPECT_LT(ns_to_s(o.run.health.acc_fault.first_onset_ns - o.run.states.front().t_ns), 3.0);
+  expect_fault_survived(run(root, "traj13"), 0.38, 3.0);
 }
 
 }  // namespace
