@@ -25,9 +25,10 @@ window:
 use_flow: true
 optical_flow:
   angular_noise_radps: 0.45    # PMW3901 per-reading σ [rad/s] (docs/factors.md §10)
-  # Flow scale state: helps on the clean flights, diverges with a faulty accelerometer (the
-  # scale is observable only through it); measured in docs/results.md.
-  estimate_scale: false
+  # Flow scale state (observable only through the accelerometer): held for the rest of the
+  # run once an accelerometer fault has been declared (accelerometer_fault below); without
+  # that hold it diverges on the faulty flights. Measured in docs/results.md.
+  estimate_scale: true
   # [s] The PMW3901's frame period (median gap between the logged readings 9.9 ms): a reading
   # after dropped frames is rescaled to the mean over the gap (docs/factors.md §6.5).
   frame_period_s: 0.0099
@@ -45,6 +46,8 @@ accelerometer_fault:           # IMU-vs-flow mean-shift test (docs/factors.md §
   # [m/s²/√Hz] while faulty: traj1's horizontal accelerometer error is broadband, 0.63 / 0.44
   # on x / y over 0.1 s windows (8× the clean flights' 0.076; docs/factors.md §10)
   fault_acc_noise_density: 0.6
+  # an accelerometer that has shown a fault does not calibrate the flow scale again
+  hold_scale_after_fault: true
 use_range: true
 range:
   noise_m: 0.03                # [m]

@@ -18,6 +18,7 @@ AccFaultConfig AccFaultConfig::load(const ConfigReader& s) {
   read_positive(s, "clear_probability", c.clear_probability);
   read_positive(s, "fault_acc_bias_random_walk", c.fault_acc_bias_random_walk);
   read_non_negative(s, "fault_acc_noise_density", c.fault_acc_noise_density);
+  s.get("hold_scale_after_fault", c.hold_scale_after_fault);
   if (c.false_alarm_probability >= 1.0) {
     throw ConfigError(s.where("false_alarm_probability") + ": must be < 1");
   }

@@ -99,9 +99,10 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
     // The scale is observable only through the accelerometer (k·v/d is what the flow sees):
     // unless the IMU-vs-flow test verifies the accelerometer, the scale is held (random walk
     // switched off).
-    const double scale_rw = acc_fault_ && !acc_fault_->verified()
-                                ? kHeldScaleRandomWalk
-                                : cfg_.flow.scale_random_walk_per_sqrt_s;
+    const bool held =
+        acc_fault_ && (!acc_fault_->verified() ||
+                       (cfg_.acc_fault.hold_scale_after_fault && acc_fault_->counts().onsets > 0));
+    const double scale_rw = held ? kHeldScaleRandomWalk : cfg_.flow.scale_random_walk_per_sqrt_s;
     window.add_factor(
         {make_flow_scale_random_walk_factor(scale_rw, ns_to_s(state.t_ns - prev.t_ns)),
          nullptr,

@@ -95,12 +95,14 @@ TEST(AccFaultMonitor, RejectsBadInputAndSettings) {
                    "false_alarm_probability: 0.1\nclear_probability: 0.01", "c.yaml")),
                ConfigError);
   const AccFaultConfig ok = AccFaultConfig::load(ConfigReader::from_string(
-      "enabled: true\nwindow_s: 2\nfault_acc_bias_random_walk: 0.5\nfault_acc_noise_density: 0.6",
+      "enabled: true\nwindow_s: 2\nfault_acc_bias_random_walk: 0.5\nfault_acc_noise_density: 0.6\n"
+      "hold_scale_after_fault: false",
       "d.yaml"));
   EXPECT_TRUE(ok.enabled);
   EXPECT_DOUBLE_EQ(ok.window_s, 2.0);
   EXPECT_DOUBLE_EQ(ok.fault_acc_bias_random_walk, 0.5);
   EXPECT_DOUBLE_EQ(ok.fault_acc_noise_density, 0.6);
+  EXPECT_FALSE(ok.hold_scale_after_fault);
   EXPECT_DOUBLE_EQ(AccFaultConfig{}.fault_acc_noise_density, 0.0);  // nominal noise by default
   EXPECT_THROW(
       AccFaultConfig::load(ConfigReader::from_string("fault_acc_noise_density: -1", "e.yaml")),

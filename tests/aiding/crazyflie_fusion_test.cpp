@@ -38,7 +38,7 @@ TEST(CrazyflieFusion, CleanFlightTraj17) {
   const Outcome o = run(root, "traj17");
   EXPECT_EQ(o.run.health.reinitializations, 0u);
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.30);                      // measured 0.263 (docs/results.md)
+  EXPECT_LT(o.ate_m, 0.30);                      // measured 0.264 (docs/results.md)
   EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);  // no false alarm on a clean accelerometer
 }
 
@@ -49,7 +49,7 @@ TEST(CrazyflieFusion, CleanFlightTraj18) {
   const Outcome o = run(root, "traj18");
   EXPECT_EQ(o.run.health.reinitializations, 0u);
   EXPECT_LT(o.ate_m, o.baseline_m);
-  EXPECT_LT(o.ate_m, 0.30);  // measured 0.255
+  EXPECT_LT(o.ate_m, 0.25);  // measured 0.184
   EXPECT_EQ(o.run.health.acc_fault.onsets, 0u);
   EXPECT_GT(o.run.health.flow_after_dropped_frames, 300u);  // 349 of the fused readings
 }
@@ -67,14 +67,14 @@ void expect_fault_survived(const Outcome& o, double max_ate_m, double max_onset_
 }
 
 // 207 m before the fault test; the offset appears with the rotors, so the fault is declared
-// during the take-off. Measured 0.237 m.
+// during the take-off. Measured 0.249 m.
 TEST(CrazyflieFusion, AccelerometerFaultTraj1) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj1");
   expect_fault_survived(run(root, "traj1"), 0.30, 2.0);
 }
 
 // 60 m before the fault test; the offset is already there on the ground (initial tilt ≈ 6°
-// off). Measured 0.332 m.
+// off). Measured 0.323 m.
 TEST(CrazyflieFusion, AccelerometerFaultTraj13) {
   LPVIMO_REQUIRE_DATA(root, "util/0425-traj13");
   expect_fault_survived(run(root, "traj13"), 0.38, 3.0);

@@ -34,6 +34,9 @@ struct AccFaultConfig {
   double clear_probability = 0.1;           ///< the fault clears below −2·ln(p) (hysteresis)
   double fault_acc_bias_random_walk = 1.0;  ///< acc-bias random walk while faulty [m/s³/√Hz]
   double fault_acc_noise_density = 0.0;  ///< acc white noise while faulty [m/s²/√Hz]; 0: nominal
+  /// Hold the flow scale for the rest of the run once a fault has been declared (an
+  /// accelerometer that vibrates once is not trusted to calibrate the flow again).
+  bool hold_scale_after_fault = false;
   /// Keys as the members; probabilities in (0, 1) with clear > false alarm; ConfigError else.
   static AccFaultConfig load(const ConfigReader& section);
 };
