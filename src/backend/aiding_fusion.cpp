@@ -98,7 +98,7 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
     state.flow_scale = prev.flow_scale;
     // The scale is observable only through the accelerometer (k·v/d is what the flow sees):
     // unless the IMU-vs-flow test verifies the accelerometer, the scale is held (random walk
-    // switched off).
+    // switched off), and with hold_scale_after_fault for good once a fault has been declared.
     const bool held =
         acc_fault_ && (!acc_fault_->verified() ||
                        (cfg_.acc_fault.hold_scale_after_fault && acc_fault_->counts().onsets > 0));
