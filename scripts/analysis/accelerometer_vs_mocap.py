@@ -21,6 +21,20 @@ def rows(path):
     return [list(map(float, l.split(","))) for l in open(path) if l.strip() and l[0] != "#"]
 
 
+def interpolator(table):
+    """t -> the rows of `table` linearly interpolated in their first column (clamped at the
+    ends; the table's own time unit). Shared by the Crazyflie analysis scripts."""
+    stamps = [r[0] for r in table]
+
+    def at(t):
+        k = min(max(bisect.bisect_left(stamps, t), 1), len(table) - 1)
+        a, b = table[k - 1], table[k]
+        f = (t - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
+        return [a[i] + (b[i] - a[i]) * f for i in range(len(a))]
+
+    return at
+
+
 def rot(w, x, y, z):
     return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
             [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],

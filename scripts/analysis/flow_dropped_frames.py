@@ -24,7 +24,7 @@ import bisect
 import math
 import sys
 
-from accelerometer_vs_mocap import rot, rows
+from accelerometer_vs_mocap import interpolator, rot, rows
 
 RANGE_OFFSET_M = 0.037  # the ToF reads 3.7 cm short of the mocap height (configs/imu_flow.yaml)
 STEP_NS = 5e6
@@ -36,15 +36,11 @@ def main(root):
     raw = rows(f"{root}/flow0/raw_counts.csv")
     rng = rows(f"{root}/range0/data.csv")
     gt = rows(f"{root}/state_groundtruth_estimate0/data.csv")
-    t_imu, t_gt, t_rng = [r[0] for r in imu], [r[0] for r in gt], [r[0] for r in rng]
+    t_imu, t_rng = [r[0] for r in imu], [r[0] for r in rng]
     t_flow = [r[0] for r in flow]
     period_ns = [r[4] for r in raw]  # dt_used: the reading's own frame period
 
-    def gt_at(t):
-        k = min(max(bisect.bisect_left(t_gt, t), 1), len(gt) - 1)
-        a, b = gt[k - 1], gt[k]
-        f = (t - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
-        return [a[i] + (b[i] - a[i]) * f for i in range(8)]
+    gt_at = interpolator(gt)
 
     def distance(t):
         k = bisect.bisect_right(t_rng, t) - 1

@@ -17,7 +17,7 @@ import bisect
 import math
 import sys
 
-from accelerometer_vs_mocap import rot, rows
+from accelerometer_vs_mocap import interpolator, rot, rows
 
 RANGE_OFFSET_M = 0.037  # the ToF reads 3.7 cm short of the mocap height (configs/imu_flow.yaml)
 
@@ -27,13 +27,9 @@ def main(root):
     flow = rows(f"{root}/flow0/data.csv")
     rng = rows(f"{root}/range0/data.csv")
     gt = rows(f"{root}/state_groundtruth_estimate0/data.csv")
-    t_imu, t_gt, t_rng = [r[0] for r in imu], [r[0] for r in gt], [r[0] for r in rng]
+    t_imu, t_rng = [r[0] for r in imu], [r[0] for r in rng]
 
-    def gt_at(t):
-        k = min(max(bisect.bisect_left(t_gt, t), 1), len(gt) - 1)
-        a, b = gt[k - 1], gt[k]
-        f = (t - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
-        return [a[i] + (b[i] - a[i]) * f for i in range(8)]
+    gt_at = interpolator(gt)
 
     def velocity_w(t):
         p1, p0 = gt_at(t + 50e6), gt_at(t - 50e6)

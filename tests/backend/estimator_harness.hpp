@@ -11,8 +11,8 @@
 namespace lpvimo::test {
 
 // Streams the simulator into the estimator (no disk) and records the estimate at every scan
-// next to the ground truth at the same stamp.
-class Harness final : public DatasetConsumer {
+// next to the ground truth at the same stamp. Tests that alter one stream derive from it.
+class Harness : public DatasetConsumer {
  public:
   Harness(Estimator& est, const DatasetCalib& calib) : est_(est), calib_(calib) {
     est_.set_update_callback([this](const StateUpdate& r) { results.push_back(r); });

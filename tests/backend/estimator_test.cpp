@@ -140,14 +140,9 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
 // carries half of the missed frame's motion (β = 0.5 in flow_dropped_frames.hpp). With the
 // sensor's frame period configured, the estimator rescales each reading after a gap and
 // counts it.
-class DroppingFlowFrames final : public DatasetConsumer {
+class DroppingFlowFrames final : public Harness {
  public:
-  explicit DroppingFlowFrames(Harness& inner) : inner_(inner) {}
-  void on_imu(const ImuSample& s) override { inner_.on_imu(s); }
-  void on_lidar(const LidarScan& s) override { inner_.on_lidar(s); }
-  void on_mag(const MagSample& m) override { inner_.on_mag(m); }
-  void on_range(const RangeSample& r) override { inner_.on_range(r); }
-  void on_ground_truth(const GroundTruthSample& g) override { inner_.on_ground_truth(g); }
+  using Harness::Harness;
   void on_flow(const FlowSample& f) override {
     if (++count_ % 4 == 0) {
       carry_ = true;
@@ -160,12 +155,11 @@ class DroppingFlowFrames final : public DatasetConsumer {
       ++after_gap;
     }
     carry_ = false;
-    inner_.on_flow(out);
+    Harness::on_flow(out);
   }
   std::size_t after_gap = 0;
 
  private:
-  Harness& inner_;
   std::size_t count_ = 0;
   bool carry_ = false;
 };
@@ -178,9 +172,8 @@ TEST(Estimator, FlowReadingsAfterDroppedFramesAreRescaled) {
   EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
   cfg.flow.frame_period_s = 1.0 / sim.flow_config.rate_hz;
   Estimator est(cfg, simulator.calib());
-  Harness h(est, simulator.calib());
-  DroppingFlowFrames dropping(h);
-  simulator.run(dropping);
+  DroppingFlowFrames h(est, simulator.calib());
+  simulator.run(h);
   est.flush();
   const Health& health = est.health();
   ASSERT_TRUE(est.initialized()) << health.init_report;
@@ -188,9 +181,9 @@ TEST(Estimator, FlowReadingsAfterDroppedFramesAreRescaled) {
   // Every fused or gated reading after a gap is counted; readings before initialisation and
   // the simulator's own dropouts (gaps too) make the two differ a little.
   const double counted = static_cast<double>(health.flow_after_dropped_frames);
-  std::printf("flow readings after a gap: %zu made, %.0f rescaled\n", dropping.after_gap, counted);
-  EXPECT_GT(counted, 0.7 * dropping.after_gap);
-  EXPECT_LT(counted, 1.3 * dropping.after_gap);
+  std::printf("flow readings after a gap: %zu made, %.0f rescaled\n", h.after_gap, counted);
+  EXPECT_GT(counted, 0.7 * h.after_gap);
+  EXPECT_LT(counted, 1.3 * h.after_gap);
   EXPECT_LT(h.first_pose_aligned_rmse(), 0.05);
 }
 
