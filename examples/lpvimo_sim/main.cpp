@@ -34,9 +34,9 @@ int main(int argc, char** argv) {
   lpvimo::SimulationConfig cfg = lpvimo::SimulationConfig::defaults();
   bool paper_camera = false, no_write = false, no_camera = false, no_lidar = false;
   double degenerate_threshold = 0.01;
-  app.add_option("--scene", scene_id, "scene a, b, c, d or e")
+  app.add_option("--scene", scene_id, "scene a, b, c, d, e or f (f: the low-texture hall)")
       ->required()
-      ->check(CLI::IsMember({"a", "b", "c", "d", "e"}));
+      ->check(CLI::IsMember({"a", "b", "c", "d", "e", "f"}));
   app.add_option("--out", out_dir, "output dataset folder")->required();
   app.add_option("--seed", seed, "random seed (noise only; the geometry is fixed per scene)");
   app.add_option("--duration", duration_s, "stop after S seconds (0 = whole path)");
@@ -82,10 +82,13 @@ int main(int argc, char** argv) {
     };
     lpvimo::SceneSimulator sim(lpvimo::make_scene(scene_id[0]), cfg);
     const double t_total = lpvimo::ns_to_s(sim.t_end_ns());
+    const double paper_m = sim.scene().paper_length_m;
+    const std::string paper = paper_m > 0
+                                  ? "paper " + std::to_string(static_cast<int>(paper_m)) + " m"
+                                  : "not in the paper";
     std::printf(
-        "[lpvimo_sim] scene %c: %s\n  path %.1f m (paper %.0f m), %.1f s simulated, rig %s\n",
-        scene_id[0], sim.scene().description.c_str(), sim.path().length_m(),
-        sim.scene().paper_length_m, t_total,
+        "[lpvimo_sim] scene %c: %s\n  path %.1f m (%s), %.1f s simulated, rig %s\n", scene_id[0],
+        sim.scene().description.c_str(), sim.path().length_m(), paper.c_str(), t_total,
         sim.scene().rig.kind == lpvimo::RigConfig::Kind::kCart ? "wheeled cart" : "hand-held");
     std::fflush(stdout);
 

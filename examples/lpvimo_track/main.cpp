@@ -3,9 +3,15 @@
 // number of features tracked from the previous frame, the median feature count and the median
 // track length over the whole sequence; then, for the polarized mode, where its features come
 // from (detections and tracked features per frame by channel, median final track length) and,
-// for both modes, why tracks end (KLT lost, image border, epipolar outlier, spacing).
+// for both modes, why tracks end (KLT lost, image border, epipolar outlier, spacing). With the
+// dataset's ground truth (the simulator writes it) it also prints, per channel, how far the
+// tracked features lie from their true epipolar lines (true_epipolar_error.hpp); --no-ransac
+// runs both modes without the epipolar test, so that the figure covers every KLT track.
+// --overlay DIR writes every N-th polarized frame (rgb.png of the conversion) with its features
+// marked by channel: gray white, DoP red, AoP cos yellow, AoP sin cyan.
 //
 //   lpvimo_track --dataset DIR [--quality 0.9] [--max-features 150] [--min-distance 20]
+//                [--no-ransac] [--overlay DIR [--overlay-every 50]]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -16,10 +22,12 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/dataset_reader.hpp"
+#include "lpvimo/io/image_io.hpp"
 #include "lpvimo/polarization/polarization_converter.hpp"
 #include "lpvimo/vision/feature_tracker.hpp"
 #include "lpvimo/vision/feature_tracker_config.hpp"
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
+#include "true_epipolar_error.hpp"
 
 namespace {
 
@@ -37,7 +45,36 @@ struct ModeStats {
   std::array<std::vector<double>, lpvimo::kFeatureChannelCount> final_length;
   std::map<std::uint64_t, std::pair<int, int>> live;  // id → (channel, length) in the last frame
   double klt_lost = 0, border = 0, ransac = 0, spacing = 0;  // losses summed over the sequence
+  // Distance of each tracked feature from its true epipolar line [px], by channel.
+  std::array<std::vector<double>, lpvimo::kFeatureChannelCount> epipolar_px;
 };
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+/// Marks each feature of `f` on a copy of the polarized RGB image by a 7×7 box in its channel's
+/// colour.
+lpvimo::ImageU8 overlay(const lpvimo::ImageU8& rgb, const lpvimo::FeatureFrame& f) {
+  static constexpr std::uint8_t kColour[lpvimo::kFeatureChannelCount][3] = {
+      {255, 255, 255}, {255, 0, 0}, {255, 255, 0}, {0, 255, 255}};
+  lpvimo::ImageU8 out = rgb;
+  for (const auto& t : f.features) {
+    const int u = static_cast<int>(std::lround(t.uv_px.x()));
+    const int v = static_cast<int>(std::lround(t.uv_px.y()));
+    for (int d = -3; d <= 3; ++d) {
+      for (const auto& [x, y] :
+           {std::pair{u + d, v - 3}, {u + d, v + 3}, {u - 3, v + d}, {u + 3, v + d}}) {
+        if (x < 0 || y < 0 || x >= out.width || y >= out.height) continue;
+        for (int c = 0; c < 3; ++c) out.at(x, y, c) = kColour[static_cast<int>(t.channel)][c];
+      }
+    }
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -50,7 +87,17 @@ int main(int argc, char** argv) {
   app.add_option("--quality", base.quality_level, "Shi-Tomasi quality level");
   app.add_option("--max-features", base.max_features, "features per frame at most");
   app.add_option("--min-distance", base.min_distance_px, "minimum feature distance [px]");
+  app.add_option("--ransac-threshold", base.ransac_threshold_px, "epipolar threshold [px]");
+  app.add_option("--ransac-focal", base.ransac_focal_px, "virtual focal of the threshold [px]");
+  bool no_ransac = false;
+  std::string overlay_dir;
+  int overlay_every = 50;
+  app.add_flag("--no-ransac", no_ransac, "both modes without the epipolar test");
+  app.add_option("--overlay", overlay_dir, "write marked polarized frames into this folder");
+  app.add_option("--overlay-every", overlay_every, "every N-th frame for --overlay")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
+  if (no_ransac) base.ransac = false;
 
   try {
     const lpvimo::DatasetReader reader(dataset);
@@ -83,8 +130,26 @@ int main(int argc, char** argv) {
     pol_cfg.use_dop = pol_cfg.use_aop = true;
     lpvimo::FeatureTracker gray_tracker(camera, gray_cfg), pol_tracker(camera, pol_cfg);
     ModeStats gray, polarized;
-    const auto record = [](ModeStats& m, const lpvimo::FeatureFrame& f, bool first) {
+    // True camera poses at the frame stamps, when the dataset has ground truth.
+    const lpvimo::SE3 T_b_c = cam->base.T_b_s;
+    const auto true_camera_pose = [&](lpvimo::TimeNs t_sensor_ns) -> std::optional<lpvimo::SE3> {
+      const auto T_w_b = lpvimo_track::true_body_pose(
+          reader.ground_truth(), t_sensor_ns + lpvimo::s_to_ns(cam->base.time_offset_s));
+      if (!T_w_b) return std::nullopt;
+      return *T_w_b * T_b_c;
+    };
+    std::optional<lpvimo::SE3> T_w_c_previous;
+    std::optional<lpvimo::SE3> T_c1_c2;  // true motion from the previous frame to this one
+    double dt_s = 0.0;
+    const auto record = [&](ModeStats& m, const lpvimo::FeatureFrame& f, bool first) {
       if (!first) m.tracked.push_back(f.tracked_from_previous);
+      for (const auto& t : f.features) {
+        if (!T_c1_c2 || t.track_length < 2) continue;
+        const Eigen::Vector2d x1 = t.xy_norm - t.velocity_norm_s * dt_s;
+        if (const auto d = lpvimo_track::epipolar_distance(*T_c1_c2, x1, t.xy_norm)) {
+          m.epipolar_px[static_cast<std::size_t>(t.channel)].push_back(*d * camera.fx);
+        }
+      }
       m.features.push_back(static_cast<double>(f.features.size()));
       std::map<std::uint64_t, std::pair<int, int>> live;
       for (const auto& t : f.features) {
@@ -111,8 +176,20 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < n; ++i) {
       const lpvimo::CameraFrame frame = reader.camera(i);
       lpvimo::convert_mosaic(frame.image, pol, img);
+      const std::optional<lpvimo::SE3> T_w_c = true_camera_pose(frame.t_ns);
+      T_c1_c2.reset();
+      if (T_w_c && T_w_c_previous) T_c1_c2 = T_w_c_previous->inverse() * *T_w_c;
+      T_w_c_previous = T_w_c;
+      if (i > 0) dt_s = lpvimo::ns_to_s(frame.t_ns - reader.camera_stamps()[i - 1]);
       record(gray, gray_tracker.track(frame.t_ns, {&img.gray, nullptr, nullptr}), i == 0);
-      record(polarized, pol_tracker.track(frame.t_ns, {&img.gray, &img.dop, &img.aop}), i == 0);
+      const lpvimo::FeatureFrame pf =
+          pol_tracker.track(frame.t_ns, {&img.gray, &img.dop, &img.aop});
+      record(polarized, pf, i == 0);
+      if (!overlay_dir.empty() && i % static_cast<std::size_t>(overlay_every) == 0) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/%06zu.png", i);
+        lpvimo::write_png(overlay_dir + name, overlay(img.rgb, pf));
+      }
       if (i % 200 == 0) std::fprintf(stderr, "\rframe %zu / %zu", i + 1, n);
     }
     std::fprintf(stderr, "\n");
@@ -136,6 +213,18 @@ int main(int argc, char** argv) {
     for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
       std::printf("%s losses per frame: KLT %.2f, border %.2f, RANSAC %.2f, spacing %.2f\n", name,
                   m->klt_lost / n, m->border / n, m->ransac / n, m->spacing / n);
+    }
+    if (!reader.ground_truth().empty()) {
+      std::printf("distance from the true epipolar line [px], median / 90th percentile / count%s\n",
+                  no_ransac ? " (no epipolar test)" : "");
+      for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
+        for (std::size_t c = 0; c < lpvimo::kFeatureChannelCount; ++c) {
+          if (m->epipolar_px[c].empty()) continue;
+          std::printf("  %-10s %-8s %8.2f %8.2f %8zu\n", name, channel_names[c],
+                      median(m->epipolar_px[c]), percentile(m->epipolar_px[c], 0.9),
+                      m->epipolar_px[c].size());
+        }
+      }
     }
     const double g = median(gray.tracked);
     std::printf("ratio polarized / gray (median tracked): %.2f\n",

@@ -299,6 +299,60 @@ Scene scene_e() {
   s.rig.body_height_m = 1.2;
   return s;
 }
+// Not one of the paper's scenes: a covered hall where every large surface is a smooth coating
+// (painted walls, pillars, ceiling and boxes, a coated floor), the classic low-texture case of a
+// visual front end (a plain corridor or sports hall). Intensity keeps only the shading between
+// faces of different tilt and a few wooden benches and one notice board; the boxes, pillars,
+// niches and steps are laid at different headings, so their faces differ in AoP and DoP.
+Scene scene_f() {
+  Scene s;
+  s.id = 'f';
+  s.paper_length_m = 0.0;
+  s.description =
+      "covered hall 30 × 20 m, every large surface a smooth coating (painted walls, pillars, "
+      "ceiling, boxes; coated floor): the low-texture sequence of the polarized front end; "
+      "hand-held";
+  Builder b{s.world};
+  b.aabb(-1, -1, 4.0, 31, 21, 4.4, kPaintedWall);  // ceiling
+  b.aabb(-1.3, -1, 0, -1, 21, 4.0, kPaintedWall);  // west wall
+  b.aabb(31, -1, 0, 31.3, 21, 4.0, kPaintedWall);  // east wall
+  b.aabb(-1, -1.3, 0, 31, -1, 4.0, kPaintedWall);  // south wall
+  b.aabb(-1, 21, 0, 31, 21.3, 4.0, kPaintedWall);  // north wall
+  // Door niches and a service counter along the walls.
+  for (double x : {4.0, 12.0, 20.0, 27.0}) b.aabb(x, 20.6, 0, x + 1.2, 21.0, 2.2, kPaintedWall);
+  for (double y : {3.0, 14.0}) b.aabb(30.6, y, 0, 31.0, y + 1.0, 2.2, kPaintedWall);
+  b.aabb(-1, 8, 0, 1.0, 13, 1.1, kPlainGray);
+  // Square pillars on a 10 m grid.
+  for (double x : {5.0, 15.0, 25.0}) {
+    for (double y : {5.0, 15.0}) b.aabb(x - 0.3, y - 0.3, 0, x + 0.3, y + 0.3, 4.0, kPaintedWall);
+  }
+  // Plain boxes and crates, some turned, some stacked.
+  b.box({2.5, 2.0, 0.4}, {0.6, 0.4, 0.4}, kPlainGray, 0.3);
+  b.box({9.0, 3.5, 0.3}, {0.5, 0.5, 0.3}, kPlainGray, 0.8);
+  b.box({9.0, 3.5, 0.8}, {0.3, 0.3, 0.2}, kPlainGray, 0.2);
+  b.box({13.0, 9.0, 0.5}, {1.0, 0.4, 0.5}, kPlainGray, -0.4);
+  b.box({16.5, 9.5, 0.35}, {0.7, 0.35, 0.35}, kPlainGray, 1.1);
+  b.box({22.0, 9.5, 0.6}, {0.4, 0.4, 0.6}, kPlainGray, 0.5);
+  b.box({25.5, 6.0, 0.25}, {0.8, 0.5, 0.25}, kPlainGray, -0.9);
+  b.box({25.5, 6.0, 0.7}, {0.4, 0.4, 0.2}, kPlainGray, -0.3);
+  b.box({7.0, 11.5, 0.45}, {0.45, 0.3, 0.45}, kPlainGray, 1.4);
+  b.box({17.5, 17.5, 0.4}, {0.9, 0.4, 0.4}, kPlainGray, 0.15);
+  b.box({3.0, 18.0, 0.3}, {0.5, 0.5, 0.3}, kPlainGray, -0.6);
+  b.box({24.0, 18.0, 0.5}, {0.5, 0.35, 0.5}, kPlainGray, 0.7);
+  // A stage with three steps along the east part of the north side.
+  for (int i = 0; i < 3; ++i)
+    b.aabb(21.0, 19.0 - 0.35 * i, 0, 30.6, 20.6, 0.5 - 0.15 * i, kPlainGray);
+  // What texture there is: two benches and a notice board.
+  b.bench(11.0, 19.8, 0.0, kWood);
+  b.bench(0.2, 4.0, M_PI / 2, kWood);
+  b.aabb(14.0, -1.0, 1.0, 16.0, -0.97, 2.0, kTexturedWall);
+  s.waypoints = {{2, 0.5}, {28, 0.5}, {28, 12}, {18, 12},   {18, 6.5},  {11, 6.5}, {11, 16},
+                 {3, 16},  {3, 10},   {8, 7},   {20, 16.5}, {28, 16.5}, {28, 2},   {5, 2}};
+  s.rig.kind = RigConfig::Kind::kHandHeld;
+  s.rig.speed_mps = 1.1;
+  s.rig.body_height_m = 1.2;
+  return s;
+}
 }  // namespace
 
 Scene make_scene(char id) {
@@ -319,8 +373,11 @@ Scene make_scene(char id) {
     case 'e':
       s = scene_e();
       break;
+    case 'f':
+      s = scene_f();
+      break;
     default:
-      throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d or e)");
+      throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d, e or f)");
   }
   s.world.materials = make_materials();
   s.world.ground_material = id == 'e' ? kRubber : (id == 'c' ? kPolished : kCourtFloor);

@@ -60,6 +60,31 @@ TEST(Scenes, PathLengthsWithinTenPercentOfThePaper) {
     EXPECT_NEAR(len, s.paper_length_m, 0.1 * s.paper_length_m) << "scene " << id;
   }
   EXPECT_THROW(make_scene('x'), ConfigError);
+  EXPECT_EQ(make_scene('f').id, 'f');
+}
+
+// The hall's path (scene f, the only one not from the paper) keeps clear of its boxes, pillars
+// and walls: horizontal rays from the path, 0.6 m above the floor and at the body height, find
+// nothing within 0.3 m. (The paper's scenes ride over ramps and up steps, which such rays hit.)
+TEST(Scenes, HallPathKeepsClearOfItsObjects) {
+  const Scene s = make_scene('f');
+  const ScenePath path(s.waypoints, s.world, s.rig);
+  double closest_m = 1e9;
+  for (TimeNs t = path.t_begin_ns(); t <= path.t_end_ns(); t += 250'000'000) {
+    const Eigen::Vector3d p = path.at(t).T_w_b.translation();
+    const double ground = s.world.terrain_height(p.x(), p.y());
+    for (const double z : {ground + 0.6, p.z()}) {
+      for (int k = 0; k < 16; ++k) {
+        const double a = k * M_PI / 8;
+        const Eigen::Vector3d o(p.x(), p.y(), z);
+        RayHit hit;
+        if (s.world.cast(o, {std::cos(a), std::sin(a), 0.0}, 0.5, 0.0, hit, false)) {
+          closest_m = std::min(closest_m, (hit.point - o).norm());
+        }
+      }
+    }
+  }
+  EXPECT_GT(closest_m, 0.3);
 }
 
 // The ideal IMU of the scene path integrates back to the ground truth.

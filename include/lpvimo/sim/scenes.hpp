@@ -4,6 +4,8 @@
 //   c — large court, LiDAR-degraded and feature-sparse, ≈233 m, wheeled cart, flat
 //   d — small court + volleyball court, more pedestrians, ≈256 m, hand-held, steps and a kerb
 //   e — open playground, LiDAR-degraded and feature-sparse, ≈480 m, hand-held, kerbs and a mound
+// and one that is not in the paper:
+//   f — covered hall, every large surface a smooth coating (low texture), ≈152 m, hand-held
 // Geometry is fixed per scene (independent of the noise seed). Layouts in docs/scenes.md.
 #pragma once
 
@@ -25,7 +27,7 @@ struct Scene {
   double paper_length_m = 0.0;  ///< the paper's path length for this scene [m]
 };
 
-/// Builds scene 'a'..'e'; ConfigError for any other id.
+/// Builds scene 'a'..'f'; ConfigError for any other id.
 Scene make_scene(char id);
 
 }  // namespace lpvimo
