@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   app.add_flag("--paper-camera", paper_camera, "the paper's 2448x2048 at 20 Hz (slow, large)");
   app.add_option("--imu-rate", cfg.imu_config.rate_hz, "IMU rate [Hz]");
   app.add_flag("--flow-angular", cfg.flow_config.angular, "flow0 as raw angular flow + range0");
+  app.add_flag("--pixel-rays", cfg.camera_config.pixel_rays,
+               "one camera ray per polarizer pixel (default: one per 2x2 superpixel)");
   app.add_flag("--no-camera", no_camera, "no camera frames");
   app.add_flag("--no-lidar", no_lidar, "no LiDAR scans");
   app.add_flag("--no-write", no_write, "stream to statistics only, write no dataset");

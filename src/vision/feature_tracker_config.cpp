@@ -39,6 +39,7 @@ FeatureTrackerConfig FeatureTrackerConfig::load(const ConfigReader& r) {
   r.get("aop_min_dop", c.aop_min_dop);
   r.get("equalize_gray", c.equalize_gray);
   r.get("klt_window_px", c.klt_window_px);
+  r.get("klt_with_gray", c.klt_with_gray);
   r.get("klt_pyramid_levels", c.klt_pyramid_levels);
   r.get("klt_max_iterations", c.klt_max_iterations);
   r.get("klt_epsilon", c.klt_epsilon);

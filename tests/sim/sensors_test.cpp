@@ -138,6 +138,52 @@ TEST(PolarizationCamera, MosaicInvertsToTheRenderedDopAndAop) {
   EXPECT_LT(r.dop.at(cfg.width / 4, 1), 0.002);
 }
 
+// Superpixels whose DoP read from the noise-free mosaic differs from the render's (the
+// superpixel's mean Stokes vector) by more than 0.04; `n` receives the superpixel count.
+int mosaic_dop_departures(bool pixel_rays, int& n) {
+  const World w = wall_world();
+  PolarizationCameraConfig cfg;
+  cfg.width = 96;
+  cfg.height = 64;
+  cfg.noise = false;
+  cfg.pixel_rays = pixel_rays;
+  const PolarizationCamera cam(cfg);
+  Eigen::Matrix3d R_w_c;
+  R_w_c << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  // Pitched down to see the wall's foot, rolled by 0.15 rad about the optical axis so that the
+  // edge runs across the superpixels.
+  const SE3 T_w_c(R_w_c * rotation_from_rpy(-0.3, 0, 0) * rotation_from_rpy(0, 0, 0.15),
+                  Eigen::Vector3d(2, 0, 1.2));
+  std::mt19937_64 rng(1);
+  PolarizationRender r;
+  const ImageU8 mosaic = cam.capture(w, T_w_c, 0.0, rng, &r);
+  int departures = 0;
+  n = 0;
+  for (int j = 0; j < cfg.height / 2; ++j) {
+    for (int i = 0; i < cfg.width / 2; ++i) {
+      const double i90 = mosaic.at(2 * i, 2 * j), i45 = mosaic.at(2 * i + 1, 2 * j),
+                   i135 = mosaic.at(2 * i, 2 * j + 1), i0 = mosaic.at(2 * i + 1, 2 * j + 1);
+      const double dop = stokes_from_intensities(i0, i45, i90, i135).dop();
+      departures += std::abs(dop - r.dop.at(i, j)) > 0.04;
+      ++n;
+    }
+  }
+  return departures;
+}
+
+// With pixel_rays every polarizer pixel sees its own point. Where the wall meets the ground a
+// superpixel's top pixels (90°, 45°) can see the wall and its bottom ones (135°, 0°) the ground,
+// and the 20 % step in radiance reads as polarization neither surface has (the instantaneous-
+// field-of-view error of a division-of-focal-plane sensor); with one ray per superpixel the
+// mosaic inverts to the render everywhere (MosaicInvertsToTheRenderedDopAndAop).
+TEST(PolarizationCamera, PixelRaysShowTheMosaicsFalsePolarizationAtEdges) {
+  int n = 0;
+  EXPECT_EQ(mosaic_dop_departures(false, n), 0);
+  const int departures = mosaic_dop_departures(true, n);
+  EXPECT_GE(departures, 20);      // along the edge (48 columns), and where texture is fine
+  EXPECT_LT(departures, n / 10);  // elsewhere the four pixels see nearly the same
+}
+
 TEST(FlowSimulator, MatchesTheTrueSensorVelocityAndHeight) {
   World w;
   Material m;

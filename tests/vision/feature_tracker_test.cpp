@@ -86,15 +86,61 @@ TEST(FeatureTracker, RejectsBadInput) {
   }
 }
 
+// A DoP image as the camera gives it: weak structure (a quarter of gray's contrast) under noise
+// drawn anew every frame (σ 4 DN; the simulated camera's DoP noise is ≈ 6.6 DN of the eq. 3
+// image at DoP ≈ 0.013), moving with the scene. Tracked on DoP alone KLT follows the noise,
+// tracked on gray and DoP together (klt_with_gray, the default) gray's structure
+// steadies it.
+double dop_track_error_px(bool with_gray) {
+  const int w = 320, h = 240;
+  FeatureTrackerConfig cfg;
+  cfg.use_aop = false;
+  cfg.equalize_gray = false;
+  cfg.quality_level = 0.9;  // about one new corner per channel and frame: DoP gets its own
+  cfg.klt_with_gray = with_gray;
+  FeatureTracker tracker(plain_camera(w, h), cfg);
+  const double dx = 1.5, dy = 0.7;  // px per frame
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 4.0);
+  double err_sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < 20; ++k) {
+    const ImageU8 gray = textured(w, h, dx * k, dy * k);
+    ImageU8 dop = textured(w, h, dx * k + 137, dy * k + 71);  // other content, same motion
+    for (auto& v : dop.data) {
+      v = cv::saturate_cast<std::uint8_t>(128.0 + 0.25 * (v - 120.0) + noise(rng));
+    }
+    const FeatureFrame f = tracker.track(k * 100'000'000LL, FeatureImages{&gray, &dop, nullptr});
+    for (const TrackedFeature& t : f.features) {
+      if (t.channel != FeatureChannel::kDop || t.track_length < 2) continue;
+      err_sum += (t.velocity_px_s * 0.1 - Eigen::Vector2d(dx, dy)).norm();
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 10);
+  return n > 0 ? err_sum / n : 1e9;
+}
+
+TEST(FeatureTracker, PolarizedFeaturesTrackedWithGrayAreSteadierOnANoisyDopImage) {
+  const double alone = dop_track_error_px(false), with_gray = dop_track_error_px(true);
+  std::printf("DoP track error per frame: DoP alone %.3f px, with gray %.3f px\n", alone,
+              with_gray);
+  EXPECT_LT(with_gray, 0.8 * alone);  // measured 0.107 against 0.151 px
+}
+
 TEST(FeatureTrackerConfig, LoadsAndValidates) {
   const auto r = ConfigReader::from_string(
-      "max_features: 200\nquality_level: 0.9\nuse_aop: false\nmin_distance_px: 15\n", "ft.yaml");
+      "max_features: 200\nquality_level: 0.9\nuse_aop: false\nmin_distance_px: 15\n"
+      "klt_with_gray: false\n",
+      "ft.yaml");
   const FeatureTrackerConfig c = FeatureTrackerConfig::load(r);
   r.check_no_unknown_keys();
   EXPECT_EQ(c.max_features, 200);
   EXPECT_DOUBLE_EQ(c.quality_level, 0.9);
   EXPECT_FALSE(c.use_aop);
   EXPECT_TRUE(c.use_dop);
+  EXPECT_FALSE(c.klt_with_gray);
+  EXPECT_TRUE(FeatureTrackerConfig{}.klt_with_gray);
   EXPECT_THROW(FeatureTrackerConfig::load(ConfigReader::from_string("quality_level: 1.5\n", "f")),
                ConfigError);
   EXPECT_THROW(FeatureTrackerConfig::load(ConfigReader::from_string("klt_window_px: 20\n", "f")),

@@ -1,8 +1,9 @@
 // Simulated Sony IMX250MZR-class polarization camera: a pinhole camera whose 2×2 superpixels
-// carry polarizers at the configured angles. Each superpixel's ray is cast into the world; the
-// surface's albedo, normal, view direction and material give the Stokes vector (diffuse and
-// specular Fresnel models, polarization_model.hpp); each polarizer pixel obeys Malus's law; then
-// shot noise, read noise, 8-bit quantization and saturation.
+// carry polarizers at the configured angles. Each superpixel's ray (or, with pixel_rays, each
+// pixel's) is cast into the world; the surface's albedo, normal, view direction and material
+// give the Stokes vector (diffuse and specular Fresnel models, polarization_model.hpp); each
+// polarizer pixel obeys Malus's law; then shot noise, read noise, 8-bit quantization and
+// saturation.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,6 +26,9 @@ struct PolarizationCameraConfig {
   double full_well_e = 10500.0;  ///< electrons at 255 DN
   double read_noise_e = 2.5;     ///< read noise std [e⁻]
   bool noise = true;             ///< shot + read noise (off: ideal quantized intensities)
+  /// One ray per polarizer pixel, through its own centre (each pixel sees its own point of the
+  /// scene, as on the real sensor), instead of one per superpixel through the superpixel centre.
+  bool pixel_rays = false;
   Eigen::Vector3d sun_dir_w{0.3, -0.5, 0.81};  ///< towards the sun (sky polarization) (normalized)
   double fx() const;                           ///< focal length [px]
 };

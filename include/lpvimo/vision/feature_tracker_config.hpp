@@ -16,6 +16,7 @@ struct FeatureTrackerConfig {
   double aop_min_dop = 0.05;         ///< AoP corners only where DoP ≥ this (AoP is noise below)
   bool equalize_gray = true;         ///< CLAHE (clip 3, 8×8 tiles) on gray before use (LVI-SAM)
   int klt_window_px = 21;            ///< KLT window side, px
+  bool klt_with_gray = true;         ///< KLT of DoP / AoP features on (gray, own image) jointly
   int klt_pyramid_levels = 3;        ///< KLT pyramid levels above the base image
   int klt_max_iterations = 30;       ///< KLT iterations per level
   double klt_epsilon = 0.01;         ///< KLT convergence threshold, px
