@@ -40,7 +40,7 @@ TEST(SurfacePanel, FixedOnTheSurfaceWithinTheLayingTolerances) {
   const World w = panelled_world(0.5, 0.1);
   const double tilt = w.materials[0].panel_tilt_rad;
   int joints = 0;
-  for (const Eigen::Vector3d target :
+  for (const Eigen::Vector3d& target :
        {Eigen::Vector3d(0.3, 4.6, 0.0), Eigen::Vector3d(-2.2, 7.1, 0.0),
         // on the box's face towards −y (its own −y face after the yaw)
         Eigen::Vector3d(w.primitives[0].center +
