@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   app.add_flag("--flow-angular", cfg.flow_config.angular, "flow0 as raw angular flow + range0");
   app.add_flag("--pixel-rays", cfg.camera_config.pixel_rays,
                "one camera ray per polarizer pixel (default: one per 2x2 superpixel)");
+  bool camera_noise_free = false;
+  app.add_flag("--camera-noise-free", camera_noise_free,
+               "no shot or read noise on the camera (the ideal quantized intensities)");
   app.add_flag("--no-camera", no_camera, "no camera frames");
   app.add_flag("--no-lidar", no_lidar, "no LiDAR scans");
   app.add_flag("--no-write", no_write, "stream to statistics only, write no dataset");
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
   app.add_option("--degenerate-threshold", degenerate_threshold,
                  "lambda_min per point below which a scan counts as degenerate");
   CLI11_PARSE(app, argc, argv);
+  if (camera_noise_free) cfg.camera_config.noise = false;
   if (paper_camera) {
     cfg.camera_config.width = 2448;
     cfg.camera_config.height = 2048;
