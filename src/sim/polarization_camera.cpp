@@ -104,32 +104,33 @@ ImageU8 PolarizationCamera::capture(const World& world, const SE3& T_w_c, double
   r.low_texture = ImageU8(W, H);
   // With pixel_rays each polarizer pixel gets its own ray and the render holds the superpixel's
   // mean Stokes vector; otherwise one ray through the superpixel's centre serves all four.
-  std::vector<Stokes> pixel_stokes;
+  std::vector<Stokes> pixel_stokes;  // 4 per superpixel, row-major within it
   if (config_.pixel_rays) pixel_stokes.resize(static_cast<std::size_t>(W) * H * 4);
+  // The ray through the mosaic point (x, y) [px].
+  auto shade_at = [&](double x, double y, double& s0, double& dop, double& aop, bool& low) {
+    const Eigen::Vector3d d_c((x - cx) / f, (y - cy) / f, 1.0);
+    shade(world, o, (R_w_c * d_c).normalized(), R_c_w, t_s, config_.sun_dir_w, s0, dop, aop, low);
+  };
   auto rows = [&](int y0, int y1) {
     for (int j = y0; j < y1; ++j) {
       for (int i = 0; i < W; ++i) {
         double s0, dop, aop;
         bool low;
         if (!config_.pixel_rays) {
-          const Eigen::Vector3d d_c((2 * i + 0.5 - cx) / f, (2 * j + 0.5 - cy) / f, 1.0);
-          shade(world, o, (R_w_c * d_c).normalized(), R_c_w, t_s, config_.sun_dir_w, s0, dop, aop,
-                low);
+          shade_at(2 * i + 0.5, 2 * j + 0.5, s0, dop, aop, low);
           r.s0.at(i, j) = static_cast<float>(s0 * config_.exposure);
           r.dop.at(i, j) = static_cast<float>(dop);
           r.aop.at(i, j) = static_cast<float>(aop);
           r.low_texture.at(i, j) = low ? 255 : 0;
           continue;
         }
+        Stokes* px = pixel_stokes.data() + (static_cast<std::size_t>(j) * W + i) * 4;
         Stokes mean;
         bool low_all = true;
-        for (int k = 0; k < 4; ++k) {  // pixel k of the superpixel, row-major
-          const Eigen::Vector3d d_c((2 * i + k % 2 - cx) / f, (2 * j + k / 2 - cy) / f, 1.0);
-          shade(world, o, (R_w_c * d_c).normalized(), R_c_w, t_s, config_.sun_dir_w, s0, dop, aop,
-                low);
-          const Stokes s = Stokes::from(s0 * config_.exposure, dop, aop);
-          pixel_stokes[(static_cast<std::size_t>(j) * W + i) * 4 + static_cast<std::size_t>(k)] = s;
-          mean = mean + s;
+        for (int k = 0; k < 4; ++k) {
+          shade_at(2 * i + k % 2, 2 * j + k / 2, s0, dop, aop, low);
+          px[k] = Stokes::from(s0 * config_.exposure, dop, aop);
+          mean = mean + px[k];
           low_all = low_all && low;
         }
         mean = {mean.s0 / 4, mean.s1 / 4, mean.s2 / 4};
@@ -156,12 +157,16 @@ ImageU8 PolarizationCamera::capture(const World& world, const SE3& T_w_c, double
   }
   for (int j = 0; j < H; ++j) {
     for (int i = 0; i < W; ++i) {
-      const Stokes shared = Stokes::from(r.s0.at(i, j), r.dop.at(i, j), r.aop.at(i, j));
+      // One Stokes vector per pixel (pixel_rays) or the superpixel's for all four.
+      std::array<Stokes, 4> shared{};
+      const Stokes* px = shared.data();
+      if (config_.pixel_rays) {
+        px = pixel_stokes.data() + (static_cast<std::size_t>(j) * W + i) * 4;
+      } else {
+        shared.fill(Stokes::from(r.s0.at(i, j), r.dop.at(i, j), r.aop.at(i, j)));
+      }
       for (int k = 0; k < 4; ++k) {
-        const Stokes& s = config_.pixel_rays
-                              ? pixel_stokes[(static_cast<std::size_t>(j) * W + i) * 4 +
-                                             static_cast<std::size_t>(k)]
-                              : shared;
+        const Stokes& s = px[k];
         const int x = 2 * i + k % 2, y = 2 * j + k / 2;
         // Malus: I = ½·(S0 + S1·cos2θ + S2·sin2θ)  (polarizer_intensity(), unrolled).
         double dn = 0.5 * (s.s0 + s.s1 * c2[static_cast<std::size_t>(k)] +

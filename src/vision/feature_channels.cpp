@@ -1,6 +1,7 @@
 #include "feature_channels.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include "lpvimo/adapters/opencv_image.hpp"
 #include "lpvimo/polarization/polarization_converter.hpp"
@@ -51,6 +52,13 @@ ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerCon
     ch.detect_mask[ci] = mask;
     ch.detect_mask[si] = mask;
     ch.enabled[ci] = ch.enabled[si] = true;
+  }
+  for (int c = 0; c < kFeatureChannelCount; ++c) {
+    if (!ch.enabled[c]) continue;
+    ch.klt_image[c] = ch.image[c];
+    if (c != gi && config.klt_with_gray) {
+      cv::merge(std::vector<cv::Mat>{ch.image[gi], ch.image[c]}, ch.klt_image[c]);
+    }
   }
   return ch;
 }

@@ -13,6 +13,10 @@ namespace lpvimo::vision_detail {
 struct ChannelImages {
   std::array<cv::Mat, kFeatureChannelCount> image;
   std::array<cv::Mat, kFeatureChannelCount> detect_mask;  ///< empty = everywhere
+  /// What KLT follows a channel's features on: the channel itself, or for DoP / AoP with
+  /// klt_with_gray the 2-channel (gray, channel) image (Lucas-Kanade sums the two channels'
+  /// gradient products and differences, so either channel's structure counts).
+  std::array<cv::Mat, kFeatureChannelCount> klt_image;
   std::array<bool, kFeatureChannelCount> enabled{};
 };
 

@@ -5,7 +5,6 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <string>
-#include <vector>
 
 #include "epipolar_inliers.hpp"
 #include "feature_channels.hpp"
@@ -71,15 +70,7 @@ struct FeatureTracker::Impl {
       if (p0.empty()) continue;
       std::vector<std::uint8_t> status;
       std::vector<float> err;
-      // A polarization-channel feature: optionally on (gray, own image) together; LK sums the
-      // two channels' gradient products and differences, so either channel's structure counts.
-      cv::Mat from_img = previous.image[c], to_img = cur.image[c];
-      const auto gi = static_cast<int>(FeatureChannel::kGray);
-      if (c != gi && config.klt_with_gray) {
-        cv::merge(std::vector<cv::Mat>{previous.image[gi], previous.image[c]}, from_img);
-        cv::merge(std::vector<cv::Mat>{cur.image[gi], cur.image[c]}, to_img);
-      }
-      cv::calcOpticalFlowPyrLK(from_img, to_img, p0, p1, status, err,
+      cv::calcOpticalFlowPyrLK(previous.klt_image[c], cur.klt_image[c], p0, p1, status, err,
                                cv::Size(config.klt_window_px, config.klt_window_px),
                                config.klt_pyramid_levels, criteria);
       for (std::size_t k = 0; k < idx.size(); ++k) {
