@@ -277,7 +277,11 @@ class Estimator::Impl {
                     sample.t_ns);
     }
     if (calib) sample.t_ns += s_to_ns(calib->time_offset_s);
-    const TimeNs newest = buffer.empty() ? last_aiding_ns_[name] : buffer.back().t_ns;
+    // A stream's first message has no lower bound (a stamp of 0 ns is a valid first stamp).
+    const auto taken = last_aiding_ns_.find(name);
+    const TimeNs newest = !buffer.empty()                  ? buffer.back().t_ns
+                          : taken != last_aiding_ns_.end() ? taken->second
+                                                           : std::numeric_limits<TimeNs>::min();
     if (sample.t_ns <= newest) {
       return reject(
           h, MessageStatus::kRejectedOrder,

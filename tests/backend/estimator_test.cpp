@@ -287,6 +287,30 @@ TEST(Estimator, RejectsInvalidInputWithReasonsAndCounts) {
   EXPECT_FALSE(est.latest_state().has_value());  // not initialized yet
 }
 
+// A stream's first stamp has no lower bound: 0 ns (or a negative stamp after a time offset) is a
+// valid first message, not a "duplicate" of a default; only the repeat is one.
+TEST(Estimator, AnAidingStreamsFirstMessageAtStampZeroIsAccepted) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  const SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/liomo.yaml"), simulator.calib());
+  ASSERT_TRUE(simulator.calib().mag && simulator.calib().flow);
+  MagSample mag;
+  mag.t_ns = -s_to_ns(simulator.calib().mag->base.time_offset_s);  // exactly 0 ns on the IMU clock
+  mag.field_uT = {20.0, 0.0, -40.0};
+  EXPECT_EQ(est.add_magnetometer(mag), MessageStatus::kAccepted) << est.health().mag.last_error;
+  EXPECT_EQ(est.add_magnetometer(mag), MessageStatus::kRejectedOrder);
+  EXPECT_NE(est.health().mag.last_error.find("duplicate"), std::string::npos);
+  FlowSample flow;  // a first stamp before 0 on the IMU clock
+  flow.t_ns = -s_to_ns(1.0) - s_to_ns(simulator.calib().flow->base.time_offset_s);
+  flow.height_m = 0.3;
+  EXPECT_EQ(est.add_optical_flow(flow), MessageStatus::kAccepted) << est.health().flow.last_error;
+  flow.t_ns -= 1;
+  EXPECT_EQ(est.add_optical_flow(flow), MessageStatus::kRejectedOrder);
+  EXPECT_NE(est.health().flow.last_error.find("going back"), std::string::npos);
+  EXPECT_EQ(est.health().mag.rejected_order, 1u);
+  EXPECT_EQ(est.health().flow.rejected_order, 1u);
+}
+
 TEST(Estimator, ReportsANonStaticStartInsteadOfInitializing) {
   SimulationConfig sim = SimulationConfig::defaults();
   const SceneSimulator simulator(make_scene('a'), sim);
