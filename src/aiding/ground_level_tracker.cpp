@@ -24,6 +24,9 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double ground_z)
     : config_(config), ground_z_(ground_z) {}
 
+GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config)
+    : config_(config), ground_z_(0.0), anchored_(false) {}
+
 std::optional<std::size_t> GroundLevelTracker::known_level_near(double z) const {
   std::optional<std::size_t> nearest;
   double nearest_m = config_.level_snap_m;
@@ -50,6 +53,12 @@ void GroundLevelTracker::move_ground_to(double z) {
 }
 
 GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanchor) {
+  if (!anchored_) {
+    // The first reading says where the ground is; against it the innovation is 0.
+    ground_z_ += e;
+    e = 0.0;
+    anchored_ = true;
+  }
   if (!has_mean_) {
     mean_ = e;
     has_mean_ = true;

@@ -41,7 +41,7 @@ AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& ca
     } else if (!flow_ || flow_->angular) {
       throw ConfigError("Estimator: use_range but neither range0 nor a height-reporting flow0");
     }
-    ground_.emplace(cfg_.range.ground, 0.0);
+    ground_.emplace(cfg_.range.ground);  // anchored by the first reading
     range_loss_ = make_robust_loss(cfg_.range.loss);
   }
   if (cfg_.acc_fault.enabled) {

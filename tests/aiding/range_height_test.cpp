@@ -219,5 +219,28 @@ TEST(GroundLevelTracker, LevelMemoryKeepsNewLevels) {
   EXPECT_EQ(tracker.counts().reanchors, 4u);
 }
 
+// Without a given ground the first reading anchors it: a vehicle starting 0.9 m above its floor
+// (ground at z = −0.9 in a world whose origin is the first pose). With max_mean_offset_m = 0
+// (no other height sensor) a ground guessed at 0 would have stayed there and every fused reading
+// would have pulled the state 0.9 m up.
+TEST(GroundLevelTracker, FirstReadingAnchorsAnUnknownGround) {
+  GroundLevelConfig cfg;
+  cfg.max_mean_offset_m = 0.0;
+  GroundLevelTracker tracker(cfg);
+  const double floor_z = -0.9;
+  EXPECT_EQ(tracker.update(floor_z - tracker.ground_z()), GroundLevelTracker::Decision::kFuse);
+  EXPECT_NEAR(tracker.ground_z(), floor_z, 1e-12);
+  EXPECT_EQ(tracker.level_id(), 0);
+  EXPECT_EQ(tracker.counts().reanchors, 0u);  // the initial level, not a change of level
+  // The state's height 1 cm off: a reading's innovation against the anchored ground, fused.
+  EXPECT_EQ(tracker.update(floor_z + 0.01 - tracker.ground_z()),
+            GroundLevelTracker::Decision::kFuse);
+  EXPECT_NEAR(tracker.ground_z(), floor_z, 1e-12);
+  // A given ground is kept: the same first reading is a 0.9 m offset, fused as the state's.
+  GroundLevelTracker given(cfg, 0.0);
+  EXPECT_EQ(given.update(floor_z), GroundLevelTracker::Decision::kFuse);
+  EXPECT_EQ(given.ground_z(), 0.0);
+}
+
 }  // namespace
 }  // namespace lpvimo

@@ -311,6 +311,46 @@ TEST(Estimator, AnAidingStreamsFirstMessageAtStampZeroIsAccepted) {
   EXPECT_EQ(est.health().flow.rejected_order, 1u);
 }
 
+// IMU + range alone on the simulated cart, whose body starts ≈ 0.9 m above its floor: the first
+// reading anchors the ground (the world origin is the first pose, not a point on the floor), so
+// the height factors hold the true height. With the ground taken at z = 0 they pulled the state
+// up by the body's height (z +2.4 m after 3 s).
+TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 8.0;
+  sim.camera = false;
+  sim.lidar = false;
+  sim.mag = false;
+  sim.flow_config.angular = true;  // raw flow + a range sensor (range0)
+  const SceneSimulator simulator(make_scene('a'), sim);
+  ASSERT_TRUE(simulator.calib().range);
+  const EstimatorConfig config = EstimatorConfig::load(ConfigReader::from_string(
+      "use_lidar: false\nstate_rate_hz: 20.0\nuse_flow: false\nuse_range: true\n", "imu_range"));
+  Estimator est(config, simulator.calib());
+  Harness h(est, simulator.calib());
+  simulator.run(h);
+  est.flush();
+  ASSERT_TRUE(est.initialized()) << est.health().init_report;
+  ASSERT_GT(h.results.size(), 100u);
+  EXPECT_GT(est.health().range.used, 300u);
+  EXPECT_EQ(est.health().ground.reanchors, 0u);  // flat floor: no change of level
+  const auto truth_z_at = [&h](TimeNs t) {
+    const NavState* best = &h.truth.front();
+    for (const auto& s : h.truth) {
+      if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
+    }
+    return best->p_w_b.z();
+  };
+  const double z0_true = truth_z_at(h.results.front().t_ns);
+  double max_z_error = 0.0;
+  for (const auto& r : h.results) {
+    const double dz = (r.T_w_b.translation().z() - h.results.front().T_w_b.translation().z()) -
+                      (truth_z_at(r.t_ns) - z0_true);
+    max_z_error = std::max(max_z_error, std::abs(dz));
+  }
+  EXPECT_LT(max_z_error, 0.05);
+}
+
 TEST(Estimator, ReportsANonStaticStartInsteadOfInitializing) {
   SimulationConfig sim = SimulationConfig::defaults();
   const SceneSimulator simulator(make_scene('a'), sim);

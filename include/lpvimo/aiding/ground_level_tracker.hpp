@@ -15,8 +15,9 @@
 // a level that is off by the sum of those errors. A level the tracker has stayed on for
 // `level_memory_readings` fused readings is remembered; a re-anchor that lands within
 // `level_snap_m` of a remembered level takes that level, and the difference goes to the mean m
-// (it is the state's error, not the ground's). The initial ground_z is a guess (the Estimator
-// starts at 0 and lets the first readings re-anchor), so it is remembered like any other level.
+// (it is the state's error, not the ground's). The initial level is remembered like any other.
+// Initial ground: given, or (the Estimator) where the first reading puts it, since a vehicle may
+// start at any height above its ground.
 // With max_mean_offset_m > 0 a mean that puts the ground within level_snap_m of another
 // remembered level also re-anchors there: a ramp back onto a known floor ends with an offset
 // below max_mean_offset_m that would otherwise stay with the height factor.
@@ -58,7 +59,11 @@ class GroundLevelTracker {
     kReanchored,  ///< ground_z() just moved; fuse this reading against the new value
   };
 
-  explicit GroundLevelTracker(const GroundLevelConfig& config, double ground_z = 0.0);
+  /// Ground at world z = `ground_z` [m] from the start.
+  GroundLevelTracker(const GroundLevelConfig& config, double ground_z);
+  /// Ground unknown until the first reading: update() anchors it where that reading puts it
+  /// (ground_z += e, the state's height taken as right at that moment), then fuses it.
+  explicit GroundLevelTracker(const GroundLevelConfig& config);
 
   /// Feeds the innovation e [m] of one reading computed with the current ground_z().
   /// `may_reanchor` = false (the caller knows the state's height is not trustworthy, e.g. an
@@ -85,6 +90,7 @@ class GroundLevelTracker {
 
   double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
   bool has_mean_ = false;
+  bool anchored_ = true;  ///< false until the first reading when no initial ground was given
   std::vector<double> known_levels_;  ///< remembered ground levels [m]
   std::vector<int> known_level_ids_;  ///< their level_id()
   int level_id_ = 0, next_level_id_ = 1;
