@@ -111,7 +111,11 @@ std::string health_summary(const Health& h) {
   const FlowGateCounts& f = h.flow_gates;
   s << "  flow gates: evaluated " << f.evaluated << ", accepted " << f.accepted << ", quality "
     << f.quality << ", magnitude " << f.magnitude << ", distance " << f.distance << ", tilt "
-    << f.tilt << ", after dropped frames " << h.flow_after_dropped_frames << '\n';
+    << f.tilt << ", after dropped frames " << h.flow_after_dropped_frames
+    << (h.flow_frame_period_mismatch
+            ? " (optical_flow.frame_period_s does not fit the readings: rescaling off)"
+            : "")
+    << '\n';
   sensor("range", h.range);
   const GroundLevelCounts& g = h.ground;
   s << "  height: fused " << g.fused << ", held " << g.held << ", discarded " << g.discarded

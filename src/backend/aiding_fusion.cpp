@@ -217,8 +217,21 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     // Frames dropped before this reading (every reading counts for the gap, fused or not).
     FlowDroppedFrames dropped;
     if (c.frame_period_s > 0.0 && last_flow_t_ns_) {
-      dropped = flow_dropped_frames(ns_to_s(f.t_ns - *last_flow_t_ns_), c.frame_period_s,
-                                    c.max_dropped_frames);
+      const double gap_s = ns_to_s(f.t_ns - *last_flow_t_ns_);
+      if (!frame_period_check_) frame_period_check_.emplace(c.frame_period_s);
+      if (!frame_period_check_->add_gap(gap_s)) {
+        dropped = flow_dropped_frames(gap_s, c.frame_period_s, c.max_dropped_frames);
+      } else if (!health.flow_frame_period_mismatch) {
+        // Every reading would count as following dropped frames: reported, rescaling off.
+        health.flow_frame_period_mismatch = true;
+        health.flow.status = SubsystemStatus::kDegraded;
+        health.flow.last_error =
+            "optical_flow.frame_period_s = " + std::to_string(c.frame_period_s) +
+            " s, but no reading gap was shorter than " +
+            std::to_string(frame_period_check_->min_gap_s()) +
+            " s: the period is not this sensor's; dropped-frame rescaling switched off (t = " +
+            std::to_string(f.t_ns) + " ns)";
+      }
     }
     last_flow_t_ns_ = f.t_ns;
     // Distance to the ground along the view axis: the module's own height, the range sensor
@@ -279,7 +292,8 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
       cost = make_flow_velocity_factor(flow_mount_, z, omega, sigma, scale);
     }
     ++health.flow.used;
-    health.flow.status = SubsystemStatus::kOk;
+    health.flow.status =
+        health.flow_frame_period_mismatch ? SubsystemStatus::kDegraded : SubsystemStatus::kOk;
     window.add_factor({cost, flow_loss_, blocks});
   }
   if (acc_fault_ && innovations > 0) {

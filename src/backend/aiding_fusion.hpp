@@ -10,6 +10,7 @@
 #include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/flow_gate.hpp"
 #include "lpvimo/aiding/flow_model.hpp"
+#include "lpvimo/aiding/frame_period_check.hpp"
 #include "lpvimo/aiding/ground_level_tracker.hpp"
 #include "lpvimo/aiding/magnetometer_gate.hpp"
 #include "lpvimo/aiding/magnetometer_model.hpp"
@@ -94,8 +95,9 @@ class AidingFusion {
   std::optional<RangeCalib> range_;
   RangeBeam range_beam_;
   std::optional<GroundLevelTracker> ground_;
-  std::optional<RangeSample> last_range_;  // for the distance of raw angular flow
-  std::optional<TimeNs> last_flow_t_ns_;   // for the frames dropped before a reading
+  std::optional<RangeSample> last_range_;               // for the distance of raw angular flow
+  std::optional<TimeNs> last_flow_t_ns_;                // for the frames dropped before a reading
+  std::optional<FramePeriodCheck> frame_period_check_;  // of optical_flow.frame_period_s
   std::optional<AccelerometerFaultMonitor> acc_fault_;
   std::vector<PoseGraphHeight> fused_heights_;
 };

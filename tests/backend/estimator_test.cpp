@@ -351,6 +351,39 @@ TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
   EXPECT_LT(max_z_error, 0.05);
 }
 
+// A flow frame period written for another sensor (the PMW3901's 9.9 ms against a 50 Hz module)
+// is found out from the reading gaps and reported, and the dropped-frame rescaling stops; the
+// sensor's own period passes.
+TEST(Estimator, FlowFramePeriodThatDoesNotFitTheReadingsIsReported) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 4.0;
+  sim.camera = false;
+  sim.lidar = false;
+  sim.mag = false;
+  sim.flow_config.angular = true;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  for (const double period_s : {0.0099, 0.02}) {
+    const EstimatorConfig config = EstimatorConfig::load(ConfigReader::from_string(
+        "use_lidar: false\nuse_flow: true\nuse_range: true\noptical_flow:\n  frame_period_s: " +
+            std::to_string(period_s) + "\n",
+        "flow_period"));
+    Estimator est(config, simulator.calib());
+    Harness h(est, simulator.calib());
+    simulator.run(h);
+    est.flush();
+    const Health& health = est.health();
+    ASSERT_GT(health.flow.used, 100u);
+    if (period_s < 0.01) {
+      EXPECT_TRUE(health.flow_frame_period_mismatch);
+      EXPECT_LE(health.flow_after_dropped_frames, 50u);  // only before the verdict
+      EXPECT_EQ(health.flow.status, SubsystemStatus::kDegraded);
+    } else {
+      EXPECT_FALSE(health.flow_frame_period_mismatch);
+      EXPECT_EQ(health.flow_after_dropped_frames, 0u);
+    }
+  }
+}
+
 TEST(Estimator, ReportsANonStaticStartInsteadOfInitializing) {
   SimulationConfig sim = SimulationConfig::defaults();
   const SceneSimulator simulator(make_scene('a'), sim);

@@ -70,6 +70,9 @@ struct Health {
   MagnetometerGateCounts mag_gates;             ///< norm / dip / heading gates (docs/factors.md)
   FlowGateCounts flow_gates;                    ///< quality / magnitude / distance / tilt gates
   std::uint64_t flow_after_dropped_frames = 0;  ///< readings rescaled for frames missed before
+  /// optical_flow.frame_period_s does not fit the readings (none as close as 1.5 periods among
+  /// the first 50 gaps): the rescaling was switched off (aiding/frame_period_check.hpp).
+  bool flow_frame_period_mismatch = false;
   GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
   AccFaultCounts acc_fault;          ///< IMU-vs-flow consistency test (accelerometer fault)
   bool acc_fault_active = false;     ///< the accelerometer fault is declared now
