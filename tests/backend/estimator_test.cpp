@@ -311,18 +311,24 @@ TEST(Estimator, AnAidingStreamsFirstMessageAtStampZeroIsAccepted) {
   EXPECT_EQ(est.health().flow.rejected_order, 1u);
 }
 
+// The first `duration_s` of a scene with the IMU and the flow module in its raw form: angular
+// flow (50 Hz) and a separate range sensor (range0); no LiDAR, camera or magnetometer.
+SimulationConfig cart_with_raw_flow_and_range(double duration_s) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = duration_s;
+  sim.camera = false;
+  sim.lidar = false;
+  sim.mag = false;
+  sim.flow_config.angular = true;
+  return sim;
+}
+
 // IMU + range alone on the simulated cart, whose body starts ≈ 0.9 m above its floor: the first
 // reading anchors the ground (the world origin is the first pose, not a point on the floor), so
 // the height factors hold the true height. With the ground taken at z = 0 they pulled the state
 // up by the body's height (z +2.4 m after 3 s).
 TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
-  SimulationConfig sim = SimulationConfig::defaults();
-  sim.duration_s = 8.0;
-  sim.camera = false;
-  sim.lidar = false;
-  sim.mag = false;
-  sim.flow_config.angular = true;  // raw flow + a range sensor (range0)
-  const SceneSimulator simulator(make_scene('a'), sim);
+  const SceneSimulator simulator(make_scene('a'), cart_with_raw_flow_and_range(8.0));
   ASSERT_TRUE(simulator.calib().range);
   const EstimatorConfig config = EstimatorConfig::load(ConfigReader::from_string(
       "use_lidar: false\nstate_rate_hz: 20.0\nuse_flow: false\nuse_range: true\n", "imu_range"));
@@ -355,13 +361,7 @@ TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
 // is found out from the reading gaps and reported, and the dropped-frame rescaling stops; the
 // sensor's own period passes.
 TEST(Estimator, FlowFramePeriodThatDoesNotFitTheReadingsIsReported) {
-  SimulationConfig sim = SimulationConfig::defaults();
-  sim.duration_s = 4.0;
-  sim.camera = false;
-  sim.lidar = false;
-  sim.mag = false;
-  sim.flow_config.angular = true;
-  const SceneSimulator simulator(make_scene('a'), sim);
+  const SceneSimulator simulator(make_scene('a'), cart_with_raw_flow_and_range(4.0));
   for (const double period_s : {0.0099, 0.02}) {
     const EstimatorConfig config = EstimatorConfig::load(ConfigReader::from_string(
         "use_lidar: false\nuse_flow: true\nuse_range: true\noptical_flow:\n  frame_period_s: " +
