@@ -111,9 +111,9 @@ class Estimator::Impl {
   MessageStatus add_lidar_scan(const LidarScan& scan_in) {
     SensorHealth& h = health_.lidar;
     ++h.received;
-    if (!cfg_.use_lidar) {
-      return reject(h, MessageStatus::kRejectedInvalid, "LiDAR is disabled in the config",
-                    scan_in.t_ns);
+    if (!cfg_.use_lidar) {  // a valid scan this configuration does not fuse (like the aiding)
+      ++h.ignored;
+      return MessageStatus::kIgnored;
     }
     LidarScan scan = scan_in;
     scan.t_ns += lidar_offset_ns_;

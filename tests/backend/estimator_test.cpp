@@ -355,6 +355,13 @@ TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
     max_z_error = std::max(max_z_error, std::abs(dz));
   }
   EXPECT_LT(max_z_error, 0.05);
+  // A LiDAR scan given to this configuration is valid but not fused: ignored, not invalid.
+  LidarScan scan;
+  scan.t_ns = h.results.back().t_ns;
+  scan.points.push_back({5.0f, 0.0f, 0.0f, 0.0f, 8, 0.0f});
+  EXPECT_EQ(est.add_lidar_scan(scan), MessageStatus::kIgnored);
+  EXPECT_EQ(est.health().lidar.ignored, 1u);
+  EXPECT_EQ(est.health().lidar.rejected_invalid, 0u);
 }
 
 // A flow frame period written for another sensor (the PMW3901's 9.9 ms against a 50 Hz module)
