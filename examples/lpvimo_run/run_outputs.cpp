@@ -119,7 +119,7 @@ std::string health_summary(const Health& h) {
   sensor("range", h.range);
   const GroundLevelCounts& g = h.ground;
   s << "  height: fused " << g.fused << ", held " << g.held << ", discarded " << g.discarded
-    << ", ground-level changes " << g.reanchors << '\n';
+    << ", ground-level changes " << g.reanchors << ", fused after a long hold " << g.forced << '\n';
   return s.str();
 }
 

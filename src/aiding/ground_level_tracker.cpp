@@ -18,6 +18,7 @@ GroundLevelConfig GroundLevelConfig::load(const ConfigReader& s) {
   read_non_negative(s, "max_mean_offset_m", c.max_mean_offset_m);
   read_non_negative(s, "level_snap_m", c.level_snap_m);
   read_positive(s, "level_memory_readings", c.level_memory_readings);
+  read_positive(s, "max_held_readings", c.max_held_readings);
   return c;
 }
 
@@ -63,7 +64,12 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     mean_ = e;
     has_mean_ = true;
   }
-  if (!may_reanchor || std::abs(e - mean_) <= config_.jump_threshold_m) {
+  // Candidates that have not agreed for max_held_readings are no step (the state's own height
+  // runs away from the ground meanwhile): fuse, as when no re-anchor is allowed.
+  const bool held_too_long = held_in_a_row_ >= config_.max_held_readings;
+  if (!may_reanchor || held_too_long || std::abs(e - mean_) <= config_.jump_threshold_m) {
+    if (held_too_long) ++counts_.forced;
+    held_in_a_row_ = 0;
     counts_.discarded += candidates_.size();
     candidates_.clear();
     mean_ += config_.mean_alpha * (e - mean_);
@@ -98,8 +104,10 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
   candidates_.push_back(e);
   if (static_cast<int>(candidates_.size()) < config_.persist_count) {
     ++counts_.held;
+    ++held_in_a_row_;
     return Decision::kHold;
   }
+  held_in_a_row_ = 0;
   // The candidates before this one were held; this one is fused against the new level.
   std::vector<double> sorted = candidates_;
   std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),

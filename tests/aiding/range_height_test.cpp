@@ -242,5 +242,30 @@ TEST(GroundLevelTracker, FirstReadingAnchorsAnUnknownGround) {
   EXPECT_EQ(given.ground_z(), 0.0);
 }
 
+// A state whose height runs away from the ground (5 cm per reading: no two innovations agree
+// within consistency_m) gives candidates that never make a step. Held without end, the height
+// factors would never come back; after max_held_readings the next reading is fused.
+TEST(GroundLevelTracker, CandidatesThatNeverAgreeAreFusedAfterALongHold) {
+  GroundLevelConfig cfg;
+  cfg.max_held_readings = 25;
+  GroundLevelTracker tracker(cfg, 0.0);
+  for (int i = 0; i < 20; ++i) tracker.update(0.0);
+  int fused = 0;
+  for (int k = 1; k <= 100; ++k) {
+    if (tracker.update(0.05 * k) == GroundLevelTracker::Decision::kFuse) ++fused;
+  }
+  EXPECT_EQ(tracker.counts().reanchors, 0u);
+  // Reading 1 is within jump_threshold_m of the mean and fused; 2–26 held, 27 fused, and so on.
+  EXPECT_EQ(tracker.counts().forced, 3u);  // readings 27, 53, 79
+  EXPECT_EQ(fused, 4);
+  EXPECT_EQ(tracker.ground_z(), 0.0);
+  // A real step still re-anchors after persist_count agreeing readings.
+  GroundLevelTracker step(cfg, 0.0);
+  for (int i = 0; i < 20; ++i) step.update(0.0);
+  for (int i = 0; i < 4; ++i) step.update(0.15);
+  EXPECT_EQ(step.counts().reanchors, 1u);
+  EXPECT_EQ(step.counts().forced, 0u);
+}
+
 }  // namespace
 }  // namespace lpvimo

@@ -40,6 +40,9 @@ struct GroundLevelConfig {
   /// A re-anchor this close to a remembered level takes that level [m]; 0 = off.
   double level_snap_m = 0.04;
   int level_memory_readings = 100;  ///< fused readings on a level before it is remembered
+  /// Held readings in a row after which the next one is fused as the state's error: a run of
+  /// candidates that never agree is no step, and the state must not go without a height.
+  int max_held_readings = 25;
   /// Reads the keys above (optional); ConfigError for values out of range.
   static GroundLevelConfig load(const ConfigReader& section);
 };
@@ -49,6 +52,7 @@ struct GroundLevelCounts {
   std::size_t held = 0;       ///< readings held as candidates
   std::size_t discarded = 0;  ///< held readings that did not persist (outliers)
   std::size_t reanchors = 0;  ///< ground-level changes detected
+  std::size_t forced = 0;     ///< fused after max_held_readings held ones (no step found)
 };
 
 class GroundLevelTracker {
@@ -95,6 +99,7 @@ class GroundLevelTracker {
   std::vector<int> known_level_ids_;  ///< their level_id()
   int level_id_ = 0, next_level_id_ = 1;
   int readings_on_level_ = 0;  ///< fused readings since the last re-anchor
+  int held_in_a_row_ = 0;      ///< readings held since the last fused one
   std::vector<double> candidates_;
   GroundLevelCounts counts_;
 };
