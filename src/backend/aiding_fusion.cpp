@@ -44,6 +44,7 @@ AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& ca
     ground_.emplace(cfg_.range.ground);  // anchored by the first reading
     range_loss_ = make_robust_loss(cfg_.range.loss);
   }
+  if (cfg_.flow.frame_period_s > 0.0) frame_period_check_.emplace(cfg_.flow.frame_period_s);
   if (cfg_.acc_fault.enabled) {
     if (!flow_) throw ConfigError("Estimator: accelerometer_fault.enabled needs use_flow");
     acc_fault_.emplace(cfg_.acc_fault);
@@ -216,9 +217,8 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
   for (const auto& f : batch.flow) {
     // Frames dropped before this reading (every reading counts for the gap, fused or not).
     FlowDroppedFrames dropped;
-    if (c.frame_period_s > 0.0 && last_flow_t_ns_) {
+    if (frame_period_check_ && last_flow_t_ns_) {
       const double gap_s = ns_to_s(f.t_ns - *last_flow_t_ns_);
-      if (!frame_period_check_) frame_period_check_.emplace(c.frame_period_s);
       if (!frame_period_check_->add_gap(gap_s)) {
         dropped = flow_dropped_frames(gap_s, c.frame_period_s, c.max_dropped_frames);
       } else if (!health.flow_frame_period_mismatch) {

@@ -3,12 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <fstream>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/core/time.hpp"
+#include "lpvimo/io/dataset_reader.hpp"
 
 namespace lpvimo {
 namespace {
@@ -37,17 +38,16 @@ TEST(FramePeriodCheck, DroppedFramesDoNotDisproveThePeriod) {
 // The Crazyflie's logged readings (78.8 Hz on average, one in five after dropped frames) against
 // the PMW3901 period of configs/imu_flow.yaml: not disproved.
 TEST(FramePeriodCheck, CrazyflieFlightFitsThePmw3901Period) {
-  const std::string path = "../shared/data/util/0425-traj17/flow0/data.csv";
-  std::ifstream in(path);
-  if (!in) GTEST_SKIP() << path << " not found (run from the project root)";
-  std::vector<std::int64_t> stamps;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    stamps.push_back(std::stoll(line.substr(0, line.find(','))));
+  const std::string root = "../shared/data/util/0425-traj17";
+  if (!std::filesystem::is_directory(root)) {
+    GTEST_SKIP() << root << " not found (run from the project root)";
   }
-  ASSERT_GT(stamps.size(), 100u);
+  const DatasetReader reader(root);
+  const std::vector<FlowSample>& flow = reader.flow();
+  ASSERT_GT(flow.size(), 100u);
   FramePeriodCheck check(0.0099, 50);
-  for (std::size_t i = 1; i < stamps.size(); ++i) check.add_gap(1e-9 * (stamps[i] - stamps[i - 1]));
+  for (std::size_t i = 1; i < flow.size(); ++i)
+    check.add_gap(ns_to_s(flow[i].t_ns - flow[i - 1].t_ns));
   EXPECT_FALSE(check.disproved()) << "min gap " << check.min_gap_s();
 }
 

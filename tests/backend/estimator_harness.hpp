@@ -24,20 +24,22 @@ class Harness : public DatasetConsumer {
   void on_range(const RangeSample& r) override { est_.add_range(r); }
   void on_ground_truth(const GroundTruthSample& g) override { truth.push_back(g.state); }
 
+  // The ground-truth state nearest in time to t (truth must not be empty).
+  const NavState& truth_at(TimeNs t) const {
+    const NavState* best = &truth.front();
+    for (const auto& s : truth) {
+      if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
+    }
+    return *best;
+  }
+
   // Position error after aligning the first estimated pose with the ground truth at its stamp
   // (the paper's first-pose alignment): RMSE over all scans [m].
   double first_pose_aligned_rmse() const {
-    const auto truth_at = [this](TimeNs t) {
-      const NavState* best = &truth.front();
-      for (const auto& s : truth) {
-        if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
-      }
-      return best->T_w_b();
-    };
-    const SE3 align = truth_at(results.front().t_ns) * results.front().T_w_b.inverse();
+    const SE3 align = truth_at(results.front().t_ns).T_w_b() * results.front().T_w_b.inverse();
     double sum = 0.0;
     for (const auto& r : results) {
-      sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).translation()).squaredNorm();
+      sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).p_w_b).squaredNorm();
     }
     return std::sqrt(sum / results.size());
   }

@@ -340,18 +340,11 @@ TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
   ASSERT_GT(h.results.size(), 100u);
   EXPECT_GT(est.health().range.used, 300u);
   EXPECT_EQ(est.health().ground.reanchors, 0u);  // flat floor: no change of level
-  const auto truth_z_at = [&h](TimeNs t) {
-    const NavState* best = &h.truth.front();
-    for (const auto& s : h.truth) {
-      if (std::llabs(s.t_ns - t) < std::llabs(best->t_ns - t)) best = &s;
-    }
-    return best->p_w_b.z();
-  };
-  const double z0_true = truth_z_at(h.results.front().t_ns);
+  const double z0_true = h.truth_at(h.results.front().t_ns).p_w_b.z();
   double max_z_error = 0.0;
   for (const auto& r : h.results) {
     const double dz = (r.T_w_b.translation().z() - h.results.front().T_w_b.translation().z()) -
-                      (truth_z_at(r.t_ns) - z0_true);
+                      (h.truth_at(r.t_ns).p_w_b.z() - z0_true);
     max_z_error = std::max(max_z_error, std::abs(dz));
   }
   EXPECT_LT(max_z_error, 0.05);

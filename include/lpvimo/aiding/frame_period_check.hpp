@@ -21,7 +21,6 @@ class FramePeriodCheck {
   bool add_gap(double gap_s);
   bool disproved() const { return disproved_; }
   double min_gap_s() const { return min_gap_s_; }
-  double frame_period_s() const { return frame_period_s_; }
 
  private:
   double frame_period_s_;
