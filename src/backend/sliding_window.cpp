@@ -95,7 +95,11 @@ SolveReport SlidingWindow::optimize() {
   for (const auto& f : factors) problem.AddResidualBlock(f.cost.get(), f.loss.get(), f.blocks);
 
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  // The window is block-banded (the IMU factors tie neighbours, the prior only the states it
+  // was marginalized onto), so sparse normal equations are far cheaper than a dense Jacobian:
+  // traj17 with imu_flow.yaml (20 states of 16 parameters) 47 -> 6 ms per state, same result to
+  // 1e-6 m (docs/backend.md, per scan, step 6).
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   so.max_num_iterations = options_.max_iterations;
   so.function_tolerance = options_.function_tolerance;
   so.num_threads = 1;

@@ -10,13 +10,42 @@
 namespace lpvimo {
 
 namespace {
+// The LidarPoint member a PCD field fills; other fields are read past.
+enum class PointMember { x, y, z, intensity, ring, time, none };
+
+PointMember member_named(const std::string& name) {
+  if (name == "x") return PointMember::x;
+  if (name == "y") return PointMember::y;
+  if (name == "z") return PointMember::z;
+  if (name == "intensity") return PointMember::intensity;
+  if (name == "ring") return PointMember::ring;
+  if (name == "time") return PointMember::time;
+  return PointMember::none;
+}
+
 // One field of the PCD header: its name, byte size, type letter and byte offset in a record.
+// The name is resolved to a member once per file: per point it was a quarter of a LIOMO run.
 struct PcdField {
   std::string name;
   int size = 4;
   char type = 'F';
   int offset = 0;
+  PointMember member = PointMember::none;
 };
+
+// The type/size pairs read_value() decodes.
+bool readable(const PcdField& f) {
+  switch (f.type) {
+    case 'F':
+      return f.size == 4 || f.size == 8;
+    case 'U':
+      return f.size == 1 || f.size == 2 || f.size == 4;
+    case 'I':
+      return f.size == 2 || f.size == 4;
+    default:
+      return false;
+  }
+}
 
 double read_value(const unsigned char* p, const PcdField& f) {
   if (f.type == 'F' && f.size == 4) {
@@ -53,13 +82,29 @@ double read_value(const unsigned char* p, const PcdField& f) {
   return 0.0;
 }
 
-void assign(LidarPoint& pt, const std::string& name, double v) {
-  if (name == "x") pt.x = static_cast<float>(v);
-  if (name == "y") pt.y = static_cast<float>(v);
-  if (name == "z") pt.z = static_cast<float>(v);
-  if (name == "intensity") pt.intensity = static_cast<float>(v);
-  if (name == "ring") pt.ring = static_cast<std::uint16_t>(v);
-  if (name == "time") pt.time = static_cast<float>(v);
+void assign(LidarPoint& pt, PointMember member, double v) {
+  switch (member) {
+    case PointMember::x:
+      pt.x = static_cast<float>(v);
+      break;
+    case PointMember::y:
+      pt.y = static_cast<float>(v);
+      break;
+    case PointMember::z:
+      pt.z = static_cast<float>(v);
+      break;
+    case PointMember::intensity:
+      pt.intensity = static_cast<float>(v);
+      break;
+    case PointMember::ring:
+      pt.ring = static_cast<std::uint16_t>(v);
+      break;
+    case PointMember::time:
+      pt.time = static_cast<float>(v);
+      break;
+    case PointMember::none:
+      break;
+  }
 }
 }  // namespace
 
@@ -131,10 +176,15 @@ LidarScan read_pcd(const std::string& path, TimeNs t_ns) {
     fields[i].size = sizes[i];
     fields[i].type = types[i];
     fields[i].offset = offset;
+    fields[i].member = member_named(fields[i].name);
+    if (fields[i].member != PointMember::none && !readable(fields[i])) {
+      throw InputError(path + ": PCD field '" + fields[i].name + "' has unsupported type " +
+                       std::string(1, types[i]) + std::to_string(sizes[i]));
+    }
     offset += sizes[i];
-    has_x |= fields[i].name == "x";
-    has_ring |= fields[i].name == "ring";
-    has_time |= fields[i].name == "time";
+    has_x |= fields[i].member == PointMember::x;
+    has_ring |= fields[i].member == PointMember::ring;
+    has_time |= fields[i].member == PointMember::time;
   }
   if (!has_x) throw InputError(path + ": PCD has no x field");
   LidarScan scan;
@@ -151,7 +201,7 @@ LidarScan read_pcd(const std::string& path, TimeNs t_ns) {
     }
     for (std::size_t i = 0; i < points; ++i) {
       for (const PcdField& f : fields) {
-        assign(scan.points[i], f.name, read_value(buf.data() + i * offset + f.offset, f));
+        assign(scan.points[i], f.member, read_value(buf.data() + i * offset + f.offset, f));
       }
     }
   } else if (data_kind == "ascii") {
@@ -160,7 +210,7 @@ LidarScan read_pcd(const std::string& path, TimeNs t_ns) {
         double v;
         if (!(in >> v))
           throw InputError(path + ": PCD ascii data truncated at point " + std::to_string(i));
-        assign(scan.points[i], f.name, v);
+        assign(scan.points[i], f.member, v);
       }
     }
   } else {
