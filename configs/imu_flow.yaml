@@ -25,6 +25,9 @@ window:
 use_flow: true
 optical_flow:
   angular_noise_radps: 0.45    # PMW3901 per-reading σ [rad/s] (docs/factors.md §10)
+  # This σ was measured with the IMU noise inflation above and the scale state below: the three
+  # are one set, so a σ in the calibration does not replace it (docs/results.md §"Flow noise").
+  noise_from_calibration: false
   # Flow scale state (observable only through the accelerometer): held for the rest of the
   # run once an accelerometer fault has been declared (accelerometer_fault below); without
   # that hold it diverges on the faulty flights. Measured in docs/results.md.

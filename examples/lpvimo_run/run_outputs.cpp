@@ -115,6 +115,9 @@ std::string health_summary(const Health& h) {
     << (h.flow_frame_period_mismatch
             ? " (optical_flow.frame_period_s does not fit the readings: rescaling off)"
             : "")
+    << (h.flow.status == SubsystemStatus::kUnused ? ""
+        : h.flow_noise_from_calibration           ? ", noise from the calibration"
+                                                  : ", noise from the config")
     << '\n';
   sensor("range", h.range);
   const GroundLevelCounts& g = h.ground;

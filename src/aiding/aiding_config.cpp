@@ -30,6 +30,7 @@ FlowAidingConfig FlowAidingConfig::load(const ConfigReader& s) {
   read_positive(s, "angular_noise_radps", c.angular_noise_radps);
   read_positive(s, "velocity_noise_mps_per_m", c.velocity_noise_mps_per_m);
   read_positive(s, "min_velocity_noise_mps", c.min_velocity_noise_mps);
+  s.get("noise_from_calibration", c.noise_from_calibration);
   s.get("distance_from_state", c.distance_from_state);
   s.get("estimate_scale", c.estimate_scale);
   read_positive(s, "initial_scale", c.initial_scale);

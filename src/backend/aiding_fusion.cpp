@@ -30,6 +30,17 @@ AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& ca
   if (cfg_.use_flow && cfg_.flow.enabled) {
     if (!calib.flow) throw ConfigError("Estimator: use_flow but no flow0 calibration");
     flow_ = *calib.flow;
+    // The sensor's own noise, where its calibration states it, replaces the preset's (which
+    // describes the PMW3901 of configs/imu_flow.yaml); the floor stays the config's.
+    if (cfg_.flow.noise_from_calibration) {
+      double& preset =
+          flow_->angular ? cfg_.flow.angular_noise_radps : cfg_.flow.velocity_noise_mps_per_m;
+      const double stated = flow_->angular ? flow_->angular_noise_radps : flow_->velocity_noise_mps;
+      if (stated > 0.0) {
+        preset = stated;
+        flow_noise_from_calibration_ = true;
+      }
+    }
     flow_gate_.emplace(cfg_.flow.gate);
     flow_loss_ = make_robust_loss(cfg_.flow.loss);
   }

@@ -46,6 +46,9 @@ class AidingFusion {
   bool uses_flow() const { return flow_.has_value(); }
   bool uses_range() const { return range_.has_value(); }
   bool estimates_flow_scale() const;
+  /// The flow σ in use is the calibration's (optical_flow.noise_from_calibration), not the
+  /// config's.
+  bool flow_noise_from_calibration() const { return flow_noise_from_calibration_; }
 
   /// Completes the initial state: ENU yaw from the magnetometer readings of the static window
   /// (when configured) and the flow view axis (the sensor ±z pointing down at `s0`'s attitude).
@@ -90,6 +93,7 @@ class AidingFusion {
   bool heading_initialized_ = false;
   std::optional<MagnetometerDecision> mag_decision_;
   std::optional<FlowCalib> flow_;
+  bool flow_noise_from_calibration_ = false;
   FlowMount flow_mount_;
   std::optional<FlowGate> flow_gate_;
   std::optional<RangeCalib> range_;

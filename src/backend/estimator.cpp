@@ -67,6 +67,7 @@ class Estimator::Impl {
       cfg_.imu.noise = n.scaled(cfg_.imu_noise_scale);
     }
     cfg_.imu.noise.acc_noise_density *= cfg_.acc_noise_scale;
+    health_.flow_noise_from_calibration = aiding_.flow_noise_from_calibration();
     propagation_.gravity_mps2 = cfg_.imu.gravity_mps2;
     propagation_.max_sample_gap_s = cfg_.imu.max_sample_gap_s;
     if (cfg_.use_lidar) {

@@ -152,6 +152,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     f.angular = meas == "angular";
     s.get("velocity_noise_mps", f.velocity_noise_mps);
     s.get("height_noise_m", f.height_noise_m);
+    s.get("angular_noise_radps", f.angular_noise_radps);
     s.get("min_quality", f.min_quality);
     c.flow = f;
   }
@@ -220,10 +221,14 @@ std::string DatasetCalib::to_yaml() const {
   }
   if (flow) {
     write_base(o, "flow0", "optical_flow", flow->base);
-    o << "    measurement: " << (flow->angular ? "angular" : "velocity_height")
-      << "\n    velocity_noise_mps: " << flow->velocity_noise_mps
-      << "\n    height_noise_m: " << flow->height_noise_m
-      << "\n    min_quality: " << flow->min_quality << "\n";
+    o << "    measurement: " << (flow->angular ? "angular" : "velocity_height") << '\n';
+    if (flow->angular) {
+      o << "    angular_noise_radps: " << flow->angular_noise_radps << '\n';
+    } else {
+      o << "    velocity_noise_mps: " << flow->velocity_noise_mps
+        << "\n    height_noise_m: " << flow->height_noise_m << '\n';
+    }
+    o << "    min_quality: " << flow->min_quality << "\n";
   }
   if (range) {
     write_base(o, "range0", "range", range->base);

@@ -136,6 +136,7 @@ DatasetCalib SceneSimulator::calib() const {
     f.angular = c.flow_config.angular;
     f.velocity_noise_mps = c.flow_config.velocity_noise_mps;
     f.height_noise_m = c.flow_config.height_noise_m;
+    f.angular_noise_radps = c.flow_config.angular_noise_radps;
     f.min_quality = c.flow_config.min_quality;
     k.flow = f;
     if (c.flow_config.angular) {

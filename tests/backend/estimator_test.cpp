@@ -384,6 +384,43 @@ TEST(Estimator, FlowFramePeriodThatDoesNotFitTheReadingsIsReported) {
   }
 }
 
+// The flow σ comes from flow0's calibration where it states one (the simulated module's
+// 0.02 m/s per metre of height), not from the config; noise_from_calibration: false keeps the
+// config's. The config here states a σ 50× too large and the IMU is a noisy one (30× the
+// default densities, stated so in its calibration), so the velocity rests on the flow: weighted
+// by its own noise it is held closer to the truth.
+TEST(Estimator, FlowNoiseStatedByTheCalibrationIsUsed) {
+  SimulationConfig sim = cart_with_raw_flow_and_range(6.0);
+  sim.flow_config.angular = false;  // the module's velocity and height
+  sim.imu_config.noise = sim.imu_config.noise.scaled(30.0);
+  const SceneSimulator simulator(make_scene('a'), sim);
+  ASSERT_DOUBLE_EQ(simulator.calib().flow->velocity_noise_mps, 0.02);
+  double rms_velocity_error[2] = {0, 0};
+  for (const bool from_calibration : {true, false}) {
+    const EstimatorConfig config = EstimatorConfig::load(ConfigReader::from_string(
+        std::string("use_lidar: false\nuse_flow: true\nuse_range: true\n"
+                    "optical_flow:\n  velocity_noise_mps_per_m: 1.0\n  noise_from_calibration: ") +
+            (from_calibration ? "true" : "false") + "\n",
+        "flow_noise"));
+    Estimator est(config, simulator.calib());
+    Harness h(est, simulator.calib());
+    simulator.run(h);
+    est.flush();
+    EXPECT_EQ(est.health().flow_noise_from_calibration, from_calibration);
+    ASSERT_GT(est.health().flow.used, 200u);
+    ASSERT_GT(h.results.size(), 50u);
+    double sum = 0.0;
+    for (const auto& r : h.results) {  // in the body frame: the world yaw is the first pose's
+      const NavState& t = h.truth_at(r.t_ns);
+      sum +=
+          (r.state.R_w_b().transpose() * r.state.v_w - t.R_w_b().transpose() * t.v_w).squaredNorm();
+    }
+    rms_velocity_error[from_calibration ? 0 : 1] = std::sqrt(sum / h.results.size());
+  }
+  EXPECT_LT(rms_velocity_error[0], 0.7 * rms_velocity_error[1])
+      << rms_velocity_error[0] << " vs " << rms_velocity_error[1];
+}
+
 TEST(Estimator, ReportsANonStaticStartInsteadOfInitializing) {
   SimulationConfig sim = SimulationConfig::defaults();
   const SceneSimulator simulator(make_scene('a'), sim);

@@ -203,6 +203,25 @@ TEST(Dataset, WriterAndReaderRoundTrip) {
   EXPECT_EQ(rec.stamps[l - 1], 150'000'000);
 }
 
+// Each flow mode writes the noise that applies to it, and reads it back.
+TEST(Dataset, FlowCalibKeepsTheNoiseOfItsMode) {
+  for (const bool angular : {true, false}) {
+    DatasetCalib calib;
+    calib.flow = FlowCalib{};
+    calib.flow->angular = angular;
+    calib.flow->angular_noise_radps = 0.07;
+    calib.flow->velocity_noise_mps = 0.03;
+    calib.flow->height_noise_m = 0.01;
+    const std::string yaml = calib.to_yaml();
+    const DatasetCalib back = DatasetCalib::load(ConfigReader::from_string(yaml, "calib"));
+    ASSERT_TRUE(back.flow);
+    EXPECT_EQ(back.flow->angular, angular);
+    EXPECT_DOUBLE_EQ(back.flow->angular_noise_radps, angular ? 0.07 : 0.0) << yaml;
+    EXPECT_DOUBLE_EQ(back.flow->velocity_noise_mps, angular ? 0.0 : 0.03) << yaml;
+    EXPECT_DOUBLE_EQ(back.flow->height_noise_m, angular ? 0.0 : 0.01) << yaml;
+  }
+}
+
 TEST(Dataset, StrictCalibRejectsUnknownKeys) {
   EXPECT_THROW(
       DatasetCalib::load(ConfigReader::from_string(

@@ -73,9 +73,10 @@ struct Health {
   /// optical_flow.frame_period_s does not fit the readings (none as close as 1.5 periods among
   /// the first 50 gaps): the rescaling was switched off (aiding/frame_period_check.hpp).
   bool flow_frame_period_mismatch = false;
-  GroundLevelCounts ground;          ///< height readings fused, held, ground-level changes
-  AccFaultCounts acc_fault;          ///< IMU-vs-flow consistency test (accelerometer fault)
-  bool acc_fault_active = false;     ///< the accelerometer fault is declared now
+  bool flow_noise_from_calibration = false;  ///< the flow σ is flow0's, not the config's
+  GroundLevelCounts ground;                  ///< height readings fused, held, ground-level changes
+  AccFaultCounts acc_fault;                  ///< IMU-vs-flow consistency test (accelerometer fault)
+  bool acc_fault_active = false;             ///< the accelerometer fault is declared now
   double acc_fault_statistic = 0.0;  ///< the test's T at the newest tested state (χ²(2) under H0)
 };
 
