@@ -79,11 +79,13 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     // max_mean_offset_m, or once it reaches another remembered level (the end of a ramp back
     // onto a known floor leaves an offset below the threshold).
     const double seen_z = ground_z_ + mean_;
+    // The remembered level nearest to where the readings put the ground is another one. (Any
+    // other level within the snap was not enough: when the nearest was the current one, the
+    // re-anchor snapped back onto it, a no-op counted at every reading: scene d, seed 5, 1290
+    // of them.)
     const auto back_on_known_level = [&] {
-      return std::any_of(known_levels_.begin(), known_levels_.end(), [&](double level) {
-        return std::abs(level - ground_z_) > config_.level_snap_m &&
-               std::abs(level - seen_z) <= config_.level_snap_m;
-      });
+      const std::optional<std::size_t> nearest = known_level_near(seen_z);
+      return nearest && std::abs(known_levels_[*nearest] - ground_z_) > config_.level_snap_m;
     };
     if (config_.max_mean_offset_m > 0.0 &&
         (std::abs(mean_) > config_.max_mean_offset_m || back_on_known_level())) {

@@ -219,6 +219,32 @@ TEST(GroundLevelTracker, LevelMemoryKeepsNewLevels) {
   EXPECT_EQ(tracker.counts().reanchors, 4u);
 }
 
+// Two remembered levels 5 cm apart and the readings between them, within the snap of both but
+// nearer the current one: the ground stays, and it is no re-anchor. (It was counted as one at
+// every reading, each snapping back onto the current level.)
+TEST(GroundLevelTracker, ReadingsBetweenTwoKnownLevelsStayOnTheNearerOne) {
+  GroundLevelConfig cfg;
+  cfg.max_mean_offset_m = 0.05;
+  cfg.level_snap_m = 0.04;
+  GroundLevelTracker tracker(cfg, 0.0);
+  const auto feed = [&](double seen_z, int n) {
+    for (int i = 0; i < n; ++i) tracker.update(seen_z - tracker.ground_z());
+  };
+  feed(0.0, 120);                                       // the floor, remembered
+  for (int i = 1; i <= 200; ++i) feed(-0.0005 * i, 1);  // a slow ramp down to −0.1 m ...
+  ASSERT_EQ(tracker.counts().reanchors, 1u);            // ... re-anchored once (offset 5 cm)
+  const double lower = tracker.ground_z();
+  ASSERT_NEAR(lower, -0.05, 0.005);
+  feed(lower, 120);  // the lower level, remembered
+  feed(-0.018, 60);  // back up, nearer the floor: lands on it (the one re-anchor expected)
+  EXPECT_EQ(tracker.ground_z(), 0.0);
+  EXPECT_EQ(tracker.counts().reanchors, 2u);
+  // 1.8 cm from the floor, 3.2 cm from the lower level: within the snap of both.
+  feed(-0.018, 200);
+  EXPECT_EQ(tracker.ground_z(), 0.0);
+  EXPECT_EQ(tracker.counts().reanchors, 2u);
+}
+
 // Without a given ground the first reading anchors it: a vehicle starting 0.9 m above its floor
 // (ground at z = −0.9 in a world whose origin is the first pose). With max_mean_offset_m = 0
 // (no other height sensor) a ground guessed at 0 would have stayed there and every fused reading
