@@ -13,7 +13,8 @@ Eigen::Vector3d flow_sensor_velocity(const Kinematics& k, const SE3& T_b_f) {
 
 std::optional<FlowSample> simulate_flow(const FlowSimConfig& c, const World& world,
                                         const Kinematics& k, const SE3& T_b_f, TimeNs t_ns,
-                                        double t_s, std::mt19937_64& rng, double* height_out) {
+                                        double t_s, std::mt19937_64& rng, double* height_out,
+                                        double* range_out) {
   std::normal_distribution<double> g(0.0, 1.0);
   const double n1 = g(rng), n2 = g(rng), n3 = g(rng), nq = g(rng);  // fixed draws per sample
   const SE3 T_w_f = k.T_w_b * T_b_f;
@@ -41,6 +42,7 @@ std::optional<FlowSample> simulate_flow(const FlowSimConfig& c, const World& wor
     const double vx = v_f.x(), vy = -v_f.y(), wx = w_f.x(), wy = -w_f.y();
     s.flow_x_radps = vx / d - wy + c.angular_noise_radps * n1;
     s.flow_y_radps = vy / d + wx + c.angular_noise_radps * n2;
+    if (range_out) *range_out = d + c.range_noise_m * n3;
   } else {
     s.v_x_mps = v_f.x() + c.velocity_noise_mps * d * n1;
     s.v_y_mps = v_f.y() + c.velocity_noise_mps * d * n2;

@@ -143,7 +143,7 @@ DatasetCalib SceneSimulator::calib() const {
       RangeCalib r;
       r.base = f.base;
       r.direction_s = Eigen::Vector3d(0, 0, 1);
-      r.noise_m = c.flow_config.height_noise_m;
+      r.noise_m = c.flow_config.range_noise_m;
       k.range = r;
     }
   }
@@ -234,15 +234,15 @@ SimulationStats SceneSimulator::run(DatasetConsumer& out) const {
         break;
       }
       case 3: {
-        double height = 0.0;
-        const auto f =
-            simulate_flow(c.flow_config, scene_.world, traj.at(t_best), c.flow_mount.T_b_s,
-                          t_best - s_to_ns(c.flow_mount.time_offset_s), t_s, rng_flow, &height);
+        double range = 0.0;
+        const auto f = simulate_flow(
+            c.flow_config, scene_.world, traj.at(t_best), c.flow_mount.T_b_s,
+            t_best - s_to_ns(c.flow_mount.time_offset_s), t_s, rng_flow, nullptr, &range);
         if (f) {
           out.on_flow(*f);
           ++stats.flow;
           if (c.flow_config.angular) {
-            out.on_range({f->t_ns, height});
+            out.on_range({f->t_ns, range});
             ++stats.range;
           }
         } else {

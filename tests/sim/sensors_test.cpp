@@ -217,6 +217,19 @@ TEST(FlowSimulator, MatchesTheTrueSensorVelocityAndHeight) {
     ++n;
   }
   EXPECT_GT(n, 5);
+  // Angular mode: the separate range sensor reads the same distance, with its own noise.
+  cfg.angular = true;
+  double sum = 0.0, sum_sq = 0.0;
+  const int readings = 400;
+  for (int i = 0; i < readings; ++i) {
+    double d = 0.0, range = 0.0;
+    ASSERT_TRUE(simulate_flow(cfg, w, path.at(s_to_ns(2.0)), T_b_f, 0, 0.0, rng, &d, &range));
+    sum += range - d;
+    sum_sq += (range - d) * (range - d);
+  }
+  EXPECT_NEAR(sum / readings, 0.0, 4.0 * cfg.range_noise_m / std::sqrt(readings));
+  EXPECT_NEAR(std::sqrt(sum_sq / readings), cfg.range_noise_m, 0.15 * cfg.range_noise_m);
+  cfg.angular = false;
   // Poor texture: the module drops out.
   w.materials[0].texture_contrast = 0.0005;
   EXPECT_FALSE(simulate_flow(cfg, w, path.at(s_to_ns(2.0)), T_b_f, 0, 0.0, rng).has_value());

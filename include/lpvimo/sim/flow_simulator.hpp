@@ -24,6 +24,7 @@ struct FlowSimConfig {
   double velocity_noise_mps = 0.02;   ///< velocity noise std per metre of height [m/s per m]
   double height_noise_m = 0.01;       ///< height noise std per metre of height [m per m]
   double angular_noise_radps = 0.05;  ///< angular-flow noise std [rad/s] (angular mode)
+  double range_noise_m = 0.01;        ///< angular mode: the separate range sensor's noise std [m]
   double max_height_m = 4.0;          ///< beyond: no measurement [m]
   int min_quality = 60;               ///< dropouts below this quality
 };
@@ -32,10 +33,12 @@ struct FlowSimConfig {
 Eigen::Vector3d flow_sensor_velocity(const Kinematics& k, const SE3& T_b_f);
 
 /// One reading at IMU-clock time t_ns (stamped t_ns); nullopt = dropout (quality too low or no
-/// ground in range). `t_s` is the scene time for the moving objects.
+/// ground in range). `t_s` is the scene time for the moving objects. `height_m`: the true
+/// distance to the ground along the view axis; `range_m` (angular mode): the separate range
+/// sensor's reading of it, with range_noise_m.
 std::optional<FlowSample> simulate_flow(const FlowSimConfig& config, const World& world,
                                         const Kinematics& k, const SE3& T_b_f, TimeNs t_ns,
                                         double t_s, std::mt19937_64& rng,
-                                        double* height_m = nullptr);
+                                        double* height_m = nullptr, double* range_m = nullptr);
 
 }  // namespace lpvimo
