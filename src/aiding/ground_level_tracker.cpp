@@ -28,9 +28,9 @@ GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config, double g
 GroundLevelTracker::GroundLevelTracker(const GroundLevelConfig& config)
     : config_(config), ground_z_(0.0), anchored_(false) {}
 
-std::optional<std::size_t> GroundLevelTracker::known_level_near(double z) const {
+std::optional<std::size_t> GroundLevelTracker::known_level_near(double z, double radius_m) const {
   std::optional<std::size_t> nearest;
-  double nearest_m = config_.level_snap_m;
+  double nearest_m = radius_m;
   for (std::size_t i = 0; i < known_levels_.size(); ++i) {
     if (std::abs(z - known_levels_[i]) <= nearest_m) {
       nearest_m = std::abs(z - known_levels_[i]);
@@ -41,7 +41,7 @@ std::optional<std::size_t> GroundLevelTracker::known_level_near(double z) const 
 }
 
 void GroundLevelTracker::move_ground_to(double z) {
-  const std::optional<std::size_t> known = known_level_near(z);
+  const std::optional<std::size_t> known = known_level_near(z, config_.level_snap_m);
   const double snapped = known ? known_levels_[*known] : z;
   level_id_ = known ? known_level_ids_[*known] : next_level_id_++;
   // The innovation against the new ground grows by what the snap moved: that part is the
@@ -79,13 +79,14 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
     // max_mean_offset_m, or once it reaches another remembered level (the end of a ramp back
     // onto a known floor leaves an offset below the threshold).
     const double seen_z = ground_z_ + mean_;
-    // The remembered level nearest to where the readings put the ground is another one. (Any
-    // other level within the snap was not enough: when the nearest was the current one, the
-    // re-anchor snapped back onto it, a no-op counted at every reading: scene d, seed 5, 1290
-    // of them.)
+    // The readings put the ground within half the snap of another remembered level. Levels are
+    // more than a snap apart, so that level is the nearest, and between two levels less than
+    // two snaps apart a dead band is left: with any level within the snap, readings between
+    // two such levels re-anchored at every reading (onto the nearer one, often the current),
+    // and hovering at the midpoint flipped between them (scene d, seed 5: 1290 changes).
     const auto back_on_known_level = [&] {
-      const std::optional<std::size_t> nearest = known_level_near(seen_z);
-      return nearest && std::abs(known_levels_[*nearest] - ground_z_) > config_.level_snap_m;
+      const std::optional<std::size_t> near = known_level_near(seen_z, 0.5 * config_.level_snap_m);
+      return near && std::abs(known_levels_[*near] - ground_z_) > config_.level_snap_m;
     };
     if (config_.max_mean_offset_m > 0.0 &&
         (std::abs(mean_) > config_.max_mean_offset_m || back_on_known_level())) {
@@ -93,7 +94,8 @@ GroundLevelTracker::Decision GroundLevelTracker::update(double e, bool may_reanc
       move_ground_to(seen_z);
       return Decision::kReanchored;
     }
-    if (++readings_on_level_ == config_.level_memory_readings && !known_level_near(ground_z_)) {
+    if (++readings_on_level_ == config_.level_memory_readings &&
+        !known_level_near(ground_z_, config_.level_snap_m)) {
       known_levels_.push_back(ground_z_);
       known_level_ids_.push_back(level_id_);
     }

@@ -220,8 +220,9 @@ TEST(GroundLevelTracker, LevelMemoryKeepsNewLevels) {
 }
 
 // Two remembered levels 5 cm apart and the readings between them, within the snap of both but
-// nearer the current one: the ground stays, and it is no re-anchor. (It was counted as one at
-// every reading, each snapping back onto the current level.)
+// nearer the current one, or at the midpoint: the ground stays, and it is no re-anchor. (It was
+// counted as one at every reading, snapping back onto the current level, or flipping between
+// the two at the midpoint.) Within half a snap of the other level the ground moves there.
 TEST(GroundLevelTracker, ReadingsBetweenTwoKnownLevelsStayOnTheNearerOne) {
   GroundLevelConfig cfg;
   cfg.max_mean_offset_m = 0.05;
@@ -243,6 +244,13 @@ TEST(GroundLevelTracker, ReadingsBetweenTwoKnownLevelsStayOnTheNearerOne) {
   feed(-0.018, 200);
   EXPECT_EQ(tracker.ground_z(), 0.0);
   EXPECT_EQ(tracker.counts().reanchors, 2u);
+  // Hovering at the midpoint (2.5 ± 0.3 cm from each) flips nothing: a dead band between them.
+  for (int i = 0; i < 400; ++i) feed(i % 2 ? -0.022 : -0.028, 1);
+  EXPECT_EQ(tracker.ground_z(), 0.0);
+  EXPECT_EQ(tracker.counts().reanchors, 2u);
+  feed(lower + 0.01, 60);  // within half a snap of the lower level: back on it
+  EXPECT_EQ(tracker.ground_z(), lower);
+  EXPECT_EQ(tracker.counts().reanchors, 3u);
 }
 
 // Without a given ground the first reading anchors it: a vehicle starting 0.9 m above its floor

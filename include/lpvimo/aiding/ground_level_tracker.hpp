@@ -89,8 +89,8 @@ class GroundLevelTracker {
   GroundLevelConfig config_;
   /// Moves the ground to `z` (a re-anchor), or to a remembered level within level_snap_m.
   void move_ground_to(double z);
-  /// Index (into known_levels_) of the remembered level nearest to z within level_snap_m.
-  std::optional<std::size_t> known_level_near(double z) const;
+  /// Index (into known_levels_) of the remembered level nearest to z within `radius_m`.
+  std::optional<std::size_t> known_level_near(double z, double radius_m) const;
 
   double ground_z_, mean_ = 0.0, last_step_m_ = 0.0;
   bool has_mean_ = false;
