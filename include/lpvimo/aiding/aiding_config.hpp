@@ -28,7 +28,8 @@ struct FlowAidingConfig {
   double angular_noise_radps = 0.45;       ///< σ of raw angular flow per axis [rad/s]
   double velocity_noise_mps_per_m = 0.05;  ///< σ of module velocity per metre of height [m/s/m]
   double min_velocity_noise_mps = 0.02;    ///< floor of that σ [m/s]
-  /// Take the two σ above from the flow0 calibration where it states them (> 0).
+  /// angular_noise_radps / velocity_noise_mps_per_m from flow0's calibration where it states
+  /// them (> 0); the floor stays.
   bool noise_from_calibration = true;
   bool distance_from_state = false;  ///< angular mode: d from the state height (else the range)
   bool estimate_scale = false;       ///< add a flow-scale block per state

@@ -61,14 +61,14 @@ struct MagCalib {
   double inclination_deg = 0.0;                             ///< dip below horizontal [deg]
 };
 
+/// A noise of 0 is "not stated": the estimator then takes its config's value.
 struct FlowCalib {
   SensorCalib base;
   bool angular = false;              ///< raw angular flow (with range0) instead of v + height
   double velocity_noise_mps = 0.0;   ///< velocity noise std at 1 m height [m/s]; grows ∝ height
   double height_noise_m = 0.0;       ///< height noise std [m] at 1 m; grows ∝ height
   double angular_noise_radps = 0.0;  ///< angular mode: flow noise std per axis [rad/s]
-  // A noise of 0 is "not stated": the estimator then takes its config's value.
-  int min_quality = 0;  ///< samples below are dropped by the module
+  int min_quality = 0;               ///< samples below are dropped by the module
 };
 
 struct RangeCalib {
