@@ -223,9 +223,16 @@ RawCloud read_pcd(std::istream& in, const std::string& path) {
     fail(path, "PCD header FIELDS/SIZE/TYPE/COUNT disagree");
   }
   for (std::size_t i = 0; i < names.size(); ++i) {
+    const char kind = types[i].empty() ? '?' : types[i][0];
+    const bool known = (kind == 'F' && (sizes[i] == 4 || sizes[i] == 8)) ||
+                       ((kind == 'I' || kind == 'U') &&
+                        (sizes[i] == 1 || sizes[i] == 2 || sizes[i] == 4 || sizes[i] == 8));
+    if (!known) {
+      fail(path, "PCD field '" + names[i] + "' has unsupported type " + types[i] +
+                     std::to_string(sizes[i]));
+    }
     for (std::size_t c = 0; c < counts[i]; ++c) {
-      cloud.add_field(c == 0 ? names[i] : names[i] + "_" + std::to_string(c), types[i][0],
-                      sizes[i]);
+      cloud.add_field(c == 0 ? names[i] : names[i] + "_" + std::to_string(c), kind, sizes[i]);
     }
   }
   if (data == "ascii") {

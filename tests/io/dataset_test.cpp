@@ -87,7 +87,7 @@ TEST(Pcd, FieldsAreFoundByNameInAnyOrderAndUnknownOnesSkipped) {
   // A coordinate of a type the reader cannot decode is an error, not a zero.
   write("4", "I");
   EXPECT_EQ(read_pcd((dir / "a.pcd").string(), 7).points[1].x, 4.0f);
-  write("8", "U");
+  write("2", "F");
   EXPECT_THROW(read_pcd((dir / "a.pcd").string(), 7), InputError);
 }
 

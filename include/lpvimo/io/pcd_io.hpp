@@ -1,6 +1,6 @@
 // Binary PCD (v0.7) scans with fields x y z intensity (float32), ring (uint16), time (float32),
-// written and read without PCL. The reader also accepts ASCII data and any subset/order of
-// those fields as long as x y z are present.
+// written and read without PCL. The reader is load_point_cloud (lidar/cloud_io.hpp): ASCII or
+// binary data, any order of fields, unknown ones skipped, x y z required.
 #pragma once
 
 #include <string>
@@ -13,7 +13,8 @@ namespace lpvimo {
 void write_pcd(const std::string& path, const LidarScan& scan);
 
 /// Reads a PCD file into a scan with stamp `t_ns`; has_ring / has_time tell which fields were
-/// present. Throws InputError naming the file on a malformed header or truncated data.
+/// present. Throws InputError naming the file on a malformed header, a field type it cannot
+/// decode or truncated data.
 LidarScan read_pcd(const std::string& path, TimeNs t_ns);
 
 }  // namespace lpvimo
