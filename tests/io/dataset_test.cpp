@@ -66,31 +66,6 @@ TEST(Pcd, RoundTripKeepsEveryField) {
   EXPECT_THROW(read_pcd((dir / "s.pcd").string(), 42), InputError);
 }
 
-TEST(Pcd, FieldsAreFoundByNameInAnyOrderAndUnknownOnesSkipped) {
-  const fs::path dir = temp_dir("pcd_fields");
-  fs::create_directories(dir);
-  const auto write = [&](const std::string& x_size, const std::string& x_type) {
-    std::ofstream(dir / "a.pcd") << "VERSION 0.7\nFIELDS time extra z y x\nSIZE 4 4 4 4 " << x_size
-                                 << "\nTYPE F F F F " << x_type
-                                 << "\nCOUNT 1 1 1 1 1\nPOINTS 2\nDATA ascii\n"
-                                 << "0.05 9 3 2 1\n0.06 9 6 5 4\n";
-  };
-  write("4", "F");
-  const LidarScan scan = read_pcd((dir / "a.pcd").string(), 7);
-  ASSERT_EQ(scan.points.size(), 2u);
-  EXPECT_TRUE(scan.has_time);
-  EXPECT_FALSE(scan.has_ring);
-  EXPECT_EQ(scan.points[1].x, 4.0f);
-  EXPECT_EQ(scan.points[1].y, 5.0f);
-  EXPECT_EQ(scan.points[1].z, 6.0f);
-  EXPECT_EQ(scan.points[1].time, 0.06f);
-  // A coordinate of a type the reader cannot decode is an error, not a zero.
-  write("4", "I");
-  EXPECT_EQ(read_pcd((dir / "a.pcd").string(), 7).points[1].x, 4.0f);
-  write("2", "F");
-  EXPECT_THROW(read_pcd((dir / "a.pcd").string(), 7), InputError);
-}
-
 // Records the order of callbacks.
 struct Recorder : DatasetConsumer {
   std::string order;

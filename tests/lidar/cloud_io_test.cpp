@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
@@ -78,6 +79,25 @@ TEST(CloudIo, ReadsBinaryPcd) {
   const LidarScan scan = load_point_cloud(temp_file("lpvimo_io_test_bin.pcd", s));
   ASSERT_EQ(scan.points.size(), 1u);
   EXPECT_EQ(scan.points[0].y, -0.5f);
+}
+
+// The dataset's scans are read by this reader too: fields by name in any order, unknown ones
+// skipped, and a type it cannot decode (here x as a 2-byte float) an error, not a zero.
+TEST(CloudIo, PcdFieldsInAnyOrderUnknownOnesSkippedUndecodableRefused) {
+  const auto pcd = [](const std::string& x_type) {
+    return temp_file("lpvimo_io_fields.pcd",
+                     "VERSION 0.7\nFIELDS time extra z y x\nSIZE 4 4 4 4 " + x_type.substr(1) +
+                         "\nTYPE F F F F " + x_type.substr(0, 1) +
+                         "\nPOINTS 2\nDATA ascii\n0.05 9 3 2 1\n0.06 9 6 5 4\n");
+  };
+  for (const std::string x_type : {"F4", "I4", "U8"}) {
+    const LidarScan scan = load_point_cloud(pcd(x_type));
+    ASSERT_EQ(scan.points.size(), 2u) << x_type;
+    EXPECT_TRUE(scan.has_time && !scan.has_ring);
+    const LidarPoint& p = scan.points[1];
+    EXPECT_EQ(std::vector<float>({p.x, p.y, p.z, p.time}), std::vector<float>({4, 5, 6, 0.06f}));
+  }
+  EXPECT_THROW(load_point_cloud(pcd("F2")), InputError);
 }
 
 TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
