@@ -11,7 +11,7 @@
 // marked by channel: gray white, DoP red, AoP cos yellow, AoP sin cyan.
 //
 //   lpvimo_track --dataset DIR [--quality 0.9] [--max-features 150] [--min-distance 20]
-//                [--no-ransac] [--overlay DIR [--overlay-every 50]]
+//                [--aop-dop-gain G] [--no-ransac] [--overlay DIR [--overlay-every 50]]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   app.add_option("--min-distance", base.min_distance_px, "minimum feature distance [px]");
   app.add_option("--ransac-threshold", base.ransac_threshold_px, "epipolar threshold [px]");
   app.add_option("--ransac-focal", base.ransac_focal_px, "virtual focal of the threshold [px]");
+  app.add_option("--aop-dop-gain", base.aop_dop_gain,
+                 "weight the AoP images by min(1, G·DoP); 0 = unweighted");
   bool no_ransac = false;
   std::string overlay_dir;
   int overlay_every = 50;

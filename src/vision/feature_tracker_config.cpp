@@ -19,6 +19,7 @@ void FeatureTrackerConfig::validate() const {
   require_range(min_distance_px >= 0.0, "min_distance_px must be >= 0");
   require_range(quality_level > 0.0 && quality_level <= 1.0, "quality_level must be in (0, 1]");
   require_range(aop_min_dop >= 0.0 && aop_min_dop <= 1.0, "aop_min_dop must be in [0, 1]");
+  require_range(aop_dop_gain >= 0.0, "aop_dop_gain must be >= 0");
   require_range(klt_window_px >= 3 && klt_window_px % 2 == 1, "klt_window_px must be odd >= 3");
   require_range(klt_pyramid_levels >= 0, "klt_pyramid_levels must be >= 0");
   require_range(klt_max_iterations > 0 && klt_epsilon > 0.0, "KLT criteria must be positive");
@@ -37,6 +38,7 @@ FeatureTrackerConfig FeatureTrackerConfig::load(const ConfigReader& r) {
   r.get("use_dop", c.use_dop);
   r.get("use_aop", c.use_aop);
   r.get("aop_min_dop", c.aop_min_dop);
+  r.get("aop_dop_gain", c.aop_dop_gain);
   r.get("equalize_gray", c.equalize_gray);
   r.get("klt_window_px", c.klt_window_px);
   r.get("klt_with_gray", c.klt_with_gray);

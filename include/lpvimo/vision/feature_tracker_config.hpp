@@ -8,12 +8,14 @@ class ConfigReader;
 /// Detection, KLT and RANSAC settings. Gray-only (the LVI-SAM baseline) = use_dop and use_aop
 /// both false; everything else is the same code.
 struct FeatureTrackerConfig {
-  int max_features = 150;            ///< max_cnt: tracked + new features per frame
-  double min_distance_px = 20.0;     ///< minimum distance between features (all channels), px
-  double quality_level = 0.01;       ///< Shi-Tomasi quality relative to the image's best corner
-  bool use_dop = true;               ///< detect (and track) corners on the DoP image too
-  bool use_aop = true;               ///< detect (and track) corners on the AoP cos/sin images too
-  double aop_min_dop = 0.05;         ///< AoP corners only where DoP ≥ this (AoP is noise below)
+  int max_features = 150;         ///< max_cnt: tracked + new features per frame
+  double min_distance_px = 20.0;  ///< minimum distance between features (all channels), px
+  double quality_level = 0.01;    ///< Shi-Tomasi quality relative to the image's best corner
+  bool use_dop = true;            ///< detect (and track) corners on the DoP image too
+  bool use_aop = true;            ///< detect (and track) corners on the AoP cos/sin images too
+  double aop_min_dop = 0.05;      ///< AoP corners only where DoP ≥ this (AoP is noise below)
+  /// > 0: the AoP cos/sin images weighted by min(1, gain·DoP) (docs/vision.md); 0 = unweighted
+  double aop_dop_gain = 5.0;
   bool equalize_gray = true;         ///< CLAHE (clip 3, 8×8 tiles) on gray before use (LVI-SAM)
   int klt_window_px = 21;            ///< KLT window side, px
   bool klt_with_gray = true;         ///< KLT of DoP / AoP features on (gray, own image) jointly
