@@ -23,7 +23,8 @@ struct ChannelImages {
 /// Builds the channels the configuration enables. AoP is circular (g = 0 and g = 255 are both
 /// θ = ∓π/2), so corners are not taken on it directly: with φ = 2θ + π = g·2π/255 the two
 /// images 127.5·(1 + cos φ) and 127.5·(1 + sin φ) are continuous across the wrap and together
-/// keep every AoP edge. They are masked to DoP ≥ aop_min_dop, where AoP is not noise.
+/// keep every AoP edge. With aop_dop_gain > 0 both are weighted about mid-gray by
+/// min(1, gain·DoP). They are masked to DoP ≥ aop_min_dop, where AoP is not noise.
 ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerConfig& config,
                             cv::CLAHE* clahe);
 

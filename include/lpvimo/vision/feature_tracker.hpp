@@ -21,8 +21,8 @@ namespace lpvimo {
 enum class FeatureChannel : std::uint8_t {
   kGray = 0,    ///< gray (eq. 1)
   kDop = 1,     ///< DoP image (eq. 3)
-  kAopCos = 2,  ///< 127.5·(1 + cos 2θ) from the AoP image: continuous where AoP wraps
-  kAopSin = 3,  ///< 127.5·(1 + sin 2θ)
+  kAopCos = 2,  ///< 127.5·(1 + w·cos 2θ) from the AoP image, w from the DoP: no wrap
+  kAopSin = 3,  ///< 127.5·(1 + w·sin 2θ)
 };
 constexpr int kFeatureChannelCount = 4;
 
