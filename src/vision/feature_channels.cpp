@@ -28,16 +28,18 @@ struct AopTrigTables {
 // The AoP's noise grows as 1/DoP (σ_θ ≈ σ_DoP / (2·DoP)), so unweighted the strongest corners
 // of these images are noise blobs on weakly polarizing surfaces; weighted, every part of the
 // image carries about the same noise.
-void weight_by_dop(const cv::Mat& dop_u8, double gain, cv::Mat& image) {
+void weight_by_dop(const cv::Mat& dop_u8, double gain, cv::Mat& cos_image, cv::Mat& sin_image) {
   std::array<float, 256> w{};
   for (int g = 0; g < 256; ++g) {
     w[g] = static_cast<float>(std::min(1.0, gain * u8_to_dop(static_cast<std::uint8_t>(g))));
   }
-  for (int r = 0; r < image.rows; ++r) {
-    const std::uint8_t* d = dop_u8.ptr<std::uint8_t>(r);
-    std::uint8_t* px = image.ptr<std::uint8_t>(r);
-    for (int c = 0; c < image.cols; ++c) {
-      px[c] = cv::saturate_cast<std::uint8_t>(127.5f + (px[c] - 127.5f) * w[d[c]]);
+  for (cv::Mat* image : {&cos_image, &sin_image}) {
+    for (int r = 0; r < image->rows; ++r) {
+      const std::uint8_t* d = dop_u8.ptr<std::uint8_t>(r);
+      std::uint8_t* px = image->ptr<std::uint8_t>(r);
+      for (int c = 0; c < image->cols; ++c) {
+        px[c] = cv::saturate_cast<std::uint8_t>(127.5f + (px[c] - 127.5f) * w[d[c]]);
+      }
     }
   }
 }
@@ -68,8 +70,7 @@ ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerCon
     cv::LUT(aop, tables.cos_lut, ch.image[ci]);
     cv::LUT(aop, tables.sin_lut, ch.image[si]);
     if (config.aop_dop_gain > 0.0) {
-      for (const int c : {ci, si})
-        weight_by_dop(as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[c]);
+      weight_by_dop(as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[ci], ch.image[si]);
     }
     cv::Mat mask;
     cv::compare(as_cv_mat(*images.dop), cv::Scalar(dop_to_u8(config.aop_min_dop)), mask,
