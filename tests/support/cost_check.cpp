@@ -10,9 +10,9 @@ namespace lpvimo::test {
 
 double expect_jacobians_match(const ceres::CostFunction& cost, const std::vector<double*>& params,
                               const std::vector<const ceres::Manifold*>& manifolds,
-                              double tolerance) {
+                              double tolerance, double initial_step) {
   ceres::NumericDiffOptions options;
-  options.ridders_relative_initial_step_size = 1e-3;
+  options.ridders_relative_initial_step_size = initial_step;
   const ceres::GradientChecker checker(&cost, &manifolds, options);
   ceres::GradientChecker::ProbeResults results;
   std::vector<const double*> p(params.begin(), params.end());
