@@ -132,19 +132,7 @@ int main(int argc, char** argv) {
                                "ground truth");
     }
     // The polarized images have one pixel per 2×2 superpixel: half the mosaic's intrinsics.
-    lpvimo::PinholeRadtanCamera camera;
-    camera.width = cam->width / 2;
-    camera.height = cam->height / 2;
-    camera.fx = cam->intrinsics[0] / 2.0;
-    camera.fy = cam->intrinsics[1] / 2.0;
-    camera.cx = (cam->intrinsics[2] + 0.5) / 2.0 - 0.5;
-    camera.cy = (cam->intrinsics[3] + 0.5) / 2.0 - 0.5;
-    if (cam->distortion.size() == 4) {
-      camera.k1 = cam->distortion[0];
-      camera.k2 = cam->distortion[1];
-      camera.p1 = cam->distortion[2];
-      camera.p2 = cam->distortion[3];
-    }
+    const lpvimo::PinholeRadtanCamera camera = lpvimo::PinholeRadtanCamera::of_front_end_images(*cam);
     lpvimo::PolarizationConfig pol;
     for (int i = 0; i < 4; ++i) {
       pol.pattern.angles_deg[i] = static_cast<int>(cam->polarizer_pattern_deg[i]);

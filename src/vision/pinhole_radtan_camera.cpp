@@ -6,6 +6,7 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/config_reader.hpp"
+#include "lpvimo/io/dataset_calib.hpp"
 
 namespace lpvimo {
 
@@ -111,6 +112,30 @@ PinholeRadtanCamera PinholeRadtanCamera::load(const ConfigReader& reader) {
   } catch (const ConfigError& e) {
     throw ConfigError(reader.where("intrinsics") + ": " + e.what());
   }
+  return cam;
+}
+
+PinholeRadtanCamera PinholeRadtanCamera::of_front_end_images(const CameraCalib& calib) {
+  PinholeRadtanCamera cam;
+  const double scale = calib.polarization_mosaic ? 0.5 : 1.0;
+  cam.width = calib.polarization_mosaic ? calib.width / 2 : calib.width;
+  cam.height = calib.polarization_mosaic ? calib.height / 2 : calib.height;
+  cam.fx = calib.intrinsics[0] * scale;
+  cam.fy = calib.intrinsics[1] * scale;
+  cam.cx = (calib.intrinsics[2] + 0.5) * scale - 0.5;
+  cam.cy = (calib.intrinsics[3] + 0.5) * scale - 0.5;
+  if (calib.distortion_model != "none") {
+    if (calib.distortion.size() != 4) {
+      throw ConfigError("camera calibration: distortion model '" + calib.distortion_model +
+                        "' needs 4 coefficients (k1 k2 p1 p2), got " +
+                        std::to_string(calib.distortion.size()));
+    }
+    cam.k1 = calib.distortion[0];
+    cam.k2 = calib.distortion[1];
+    cam.p1 = calib.distortion[2];
+    cam.p2 = calib.distortion[3];
+  }
+  cam.validate();
   return cam;
 }
 

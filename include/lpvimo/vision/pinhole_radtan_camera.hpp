@@ -11,6 +11,7 @@
 namespace lpvimo {
 
 class ConfigReader;
+struct CameraCalib;
 
 /// Intrinsics of one camera image (for a polarization camera: of the half-resolution outputs).
 struct PinholeRadtanCamera {
@@ -35,6 +36,12 @@ struct PinholeRadtanCamera {
 
   /// A distortion-free camera of `width`×`height` px, focal `f_px`, principal point at the centre.
   static PinholeRadtanCamera ideal(int width, int height, double f_px);
+
+  /// The camera of the images a calibrated camera delivers to the front end: a gray camera's
+  /// own; for a polarization mosaic the half-resolution camera of the gray / DoP / AoP images
+  /// (one pixel per 2×2 superpixel, centred on it: c' = (c + 0.5)/2 − 0.5, f' = f/2). The
+  /// distortion coefficients act on normalized coordinates and stay. ConfigError as validate().
+  static PinholeRadtanCamera of_front_end_images(const CameraCalib& calib);
 
   /// Throws ConfigError unless focal lengths are positive and the size is set.
   void validate() const;
