@@ -34,6 +34,7 @@
 #include "lpvimo/vision/feature_tracker.hpp"
 #include "lpvimo/vision/feature_tracker_config.hpp"
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
+#include "lpvimo/vision/triangulation.hpp"
 #include "true_body_pose.hpp"
 
 namespace {
@@ -54,7 +55,23 @@ struct ModeStats {
   double klt_lost = 0, border = 0, ransac = 0, spacing = 0;  // losses summed over the sequence
   // Distance of each tracked feature from its true epipolar line [px], by channel.
   std::array<std::vector<double>, lpvimo::kFeatureChannelCount> epipolar_px;
+  // With the truth: every live track's true camera poses and points, and by channel the
+  // triangulation status of each finished track of at least kLandmarkViews frames.
+  std::map<std::uint64_t, std::vector<lpvimo::BearingView>> views;
+  std::array<std::map<lpvimo::TriangulationStatus, int>, lpvimo::kFeatureChannelCount> landmarks;
 };
+
+// A track becomes a landmark candidate after this many frames (a window of a few keyframes).
+constexpr std::size_t kLandmarkViews = 3;
+
+void finish_track(ModeStats& m, std::uint64_t id, int channel) {
+  const auto it = m.views.find(id);
+  if (it == m.views.end()) return;
+  if (it->second.size() >= kLandmarkViews) {
+    ++m.landmarks[static_cast<std::size_t>(channel)][lpvimo::triangulate(it->second).status];
+  }
+  m.views.erase(it);
+}
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -132,7 +149,8 @@ int main(int argc, char** argv) {
                                "ground truth");
     }
     // The polarized images have one pixel per 2×2 superpixel: half the mosaic's intrinsics.
-    const lpvimo::PinholeRadtanCamera camera = lpvimo::PinholeRadtanCamera::of_front_end_images(*cam);
+    const lpvimo::PinholeRadtanCamera camera =
+        lpvimo::PinholeRadtanCamera::of_front_end_images(*cam);
     lpvimo::PolarizationConfig pol;
     for (int i = 0; i < 4; ++i) {
       pol.pattern.angles_deg[i] = static_cast<int>(cam->polarizer_pattern_deg[i]);
@@ -152,7 +170,7 @@ int main(int argc, char** argv) {
       if (!T_w_b) return std::nullopt;
       return *T_w_b * T_b_c;
     };
-    std::optional<lpvimo::SE3> T_w_c_previous;
+    std::optional<lpvimo::SE3> T_w_c_previous, T_w_c_current;
     std::optional<lpvimo::SE3> T_c1_c2;  // true motion from the previous frame to this one
     double dt_s = 0.0;
     const auto record = [&](ModeStats& m, const lpvimo::FeatureFrame& f, bool first) {
@@ -171,10 +189,12 @@ int main(int argc, char** argv) {
         const int c = static_cast<int>(t.channel);
         if (t.track_length > 1) ++m.tracked_by_channel[static_cast<std::size_t>(c)];
         live[t.id] = {c, t.track_length};
+        if (T_w_c_current) m.views[t.id].push_back({*T_w_c_current, t.xy_norm});
       }
       for (const auto& [id, cl] : m.live) {
-        if (!live.count(id))
-          m.final_length[static_cast<std::size_t>(cl.first)].push_back(cl.second);
+        if (live.count(id)) continue;
+        m.final_length[static_cast<std::size_t>(cl.first)].push_back(cl.second);
+        finish_track(m, id, cl.first);
       }
       m.live.swap(live);
       m.klt_lost += f.klt_lost;
@@ -190,10 +210,10 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < n; ++i) {
       const lpvimo::CameraFrame frame = reader.camera(i);
       lpvimo::convert_mosaic(frame.image, pol, img);
-      const std::optional<lpvimo::SE3> T_w_c = true_camera_pose(frame.t_ns);
+      T_w_c_current = true_camera_pose(frame.t_ns);
       T_c1_c2.reset();
-      if (T_w_c && T_w_c_previous) T_c1_c2 = T_w_c_previous->inverse() * *T_w_c;
-      T_w_c_previous = T_w_c;
+      if (T_w_c_current && T_w_c_previous) T_c1_c2 = T_w_c_previous->inverse() * *T_w_c_current;
+      T_w_c_previous = T_w_c_current;
       if (i > 0) dt_s = lpvimo::ns_to_s(frame.t_ns - reader.camera_stamps()[i - 1]);
       std::optional<lpvimo::CameraMotionPrior> given;
       if (T_c1_c2 && (true_motion || true_rotation)) given = {*T_c1_c2, true_motion};
@@ -209,6 +229,9 @@ int main(int argc, char** argv) {
       if (i % 200 == 0) std::fprintf(stderr, "\rframe %zu / %zu", i + 1, n);
     }
     std::fprintf(stderr, "\n");
+    for (ModeStats* m : {&gray, &polarized}) {
+      for (const auto& [id, cl] : m->live) finish_track(*m, id, cl.first);
+    }
     std::printf("%zu frames, quality %.2f, max %d features, min distance %.0f px\n", n,
                 base.quality_level, base.max_features, base.min_distance_px);
     std::printf("%-10s %22s %16s %20s\n", "mode", "tracked from previous", "features/frame",
@@ -244,6 +267,30 @@ int main(int argc, char** argv) {
                       median(m->epipolar_px[c]), percentile(m->epipolar_px[c], 0.9),
                       m->epipolar_px[c].size());
         }
+      }
+    }
+    if (!reader.ground_truth().empty()) {
+      // What a VIO could use: tracks of >= kLandmarkViews frames triangulated with the true
+      // camera poses (lpvimo/vision/triangulation.hpp, default limits).
+      std::printf(
+          "landmarks from tracks of >= %zu frames, true poses: ok / low parallax / large "
+          "error / other\n",
+          kLandmarkViews);
+      for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
+        int total_ok = 0;
+        for (std::size_t c = 0; c < lpvimo::kFeatureChannelCount; ++c) {
+          std::map<lpvimo::TriangulationStatus, int> st = m->landmarks[c];
+          if (st.empty()) continue;
+          using S = lpvimo::TriangulationStatus;
+          const int ok = st[S::kOk], low = st[S::kLowParallax], err = st[S::kLargeError];
+          int all = 0;
+          for (const auto& kv : st) all += kv.second;
+          total_ok += ok;
+          std::printf("  %-10s %-8s %6d %6d %6d %6d\n", name, channel_names[c], ok, low, err,
+                      all - ok - low - err);
+        }
+        std::printf("  %-10s landmarks %d (%.2f per frame)\n", name, total_ok,
+                    total_ok / static_cast<double>(n));
       }
     }
     const double g = median(gray.tracked);

@@ -97,10 +97,11 @@ bool finite(const SE3& T) {
 Eigen::Matrix2d reprojection_sqrt_information(double fx_px, double fy_px, double sigma_px) {
   for (const double v : {fx_px, fy_px, sigma_px}) {
     if (!(v > 0.0) || !std::isfinite(v)) {
-      throw InputError("reprojection_sqrt_information: focal lengths and sigma must be positive "
-                       "and finite (fx " +
-                       std::to_string(fx_px) + ", fy " + std::to_string(fy_px) + ", sigma " +
-                       std::to_string(sigma_px) + " px)");
+      throw InputError(
+          "reprojection_sqrt_information: focal lengths and sigma must be positive "
+          "and finite (fx " +
+          std::to_string(fx_px) + ", fy " + std::to_string(fy_px) + ", sigma " +
+          std::to_string(sigma_px) + " px)");
     }
   }
   return Eigen::Vector2d(fx_px / sigma_px, fy_px / sigma_px).asDiagonal();
@@ -119,11 +120,11 @@ std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const Reprojection
   return std::make_shared<ReprojectionFactor>(obs, T_b_c, sqrt_info);
 }
 
-Eigen::Vector3d landmark_in_observing_camera(const Eigen::Vector2d& xy_anchor,
-                                             double inverse_depth, const SE3& T_w_bi,
-                                             const SE3& T_w_bj, const SE3& T_b_c) {
-  return chain(xy_anchor, inverse_depth, T_w_bi.rotation(), T_w_bi.translation(),
-               T_w_bj.rotation(), T_w_bj.translation(), T_b_c.rotation(), T_b_c.translation())
+Eigen::Vector3d landmark_in_observing_camera(const Eigen::Vector2d& xy_anchor, double inverse_depth,
+                                             const SE3& T_w_bi, const SE3& T_w_bj,
+                                             const SE3& T_b_c) {
+  return chain(xy_anchor, inverse_depth, T_w_bi.rotation(), T_w_bi.translation(), T_w_bj.rotation(),
+               T_w_bj.translation(), T_b_c.rotation(), T_b_c.translation())
       .P_cj;
 }
 

@@ -41,18 +41,26 @@ void validate(const std::vector<BearingView>& views, const TriangulationConfig& 
 
 const char* to_string(TriangulationStatus status) {
   switch (status) {
-    case TriangulationStatus::kOk: return "ok";
-    case TriangulationStatus::kTooFewViews: return "fewer than two views";
-    case TriangulationStatus::kDegenerate: return "degenerate (parallel rays)";
-    case TriangulationStatus::kLowParallax: return "parallax too low";
-    case TriangulationStatus::kBehindCamera: return "behind or too close to a camera";
-    case TriangulationStatus::kTooFar: return "farther than max_depth_m";
-    case TriangulationStatus::kLargeError: return "reprojection error too large";
+    case TriangulationStatus::kOk:
+      return "ok";
+    case TriangulationStatus::kTooFewViews:
+      return "fewer than two views";
+    case TriangulationStatus::kDegenerate:
+      return "degenerate (parallel rays)";
+    case TriangulationStatus::kLowParallax:
+      return "parallax too low";
+    case TriangulationStatus::kBehindCamera:
+      return "behind or too close to a camera";
+    case TriangulationStatus::kTooFar:
+      return "farther than max_depth_m";
+    case TriangulationStatus::kLargeError:
+      return "reprojection error too large";
   }
   return "unknown";
 }
 
-Triangulation triangulate(const std::vector<BearingView>& views, const TriangulationConfig& config) {
+Triangulation triangulate(const std::vector<BearingView>& views,
+                          const TriangulationConfig& config) {
   validate(views, config);
   Triangulation out;
   if (views.size() < 2) return out;

@@ -28,7 +28,8 @@ SE3 camera_extrinsic() {
 
 std::vector<double> pose_block(const SE3& T) {
   const Eigen::Quaterniond& q = T.quaternion();
-  return {T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w()};
+  return {
+      T.translation().x(), T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w()};
 }
 
 SE3 pose_from_block(const std::vector<double>& x) {
@@ -55,7 +56,8 @@ TEST(ReprojectionFactor, VanishesAtTheTruthAndMatchesTheCameraModel) {
   const ReprojectionObservation obs{observe(p_w, kPoseI, T_b_c), observe(p_w, kPoseJ, T_b_c)};
   const double rho = inverse_depth(p_w, kPoseI, T_b_c);
   ASSERT_GT(rho, 0.0);
-  const auto cost = make_reprojection_factor(obs, T_b_c, reprojection_sqrt_information(400, 410, 1));
+  const auto cost =
+      make_reprojection_factor(obs, T_b_c, reprojection_sqrt_information(400, 410, 1));
   std::vector<double> xi = pose_block(kPoseI), xj = pose_block(kPoseJ);
   const double* args[3] = {xi.data(), xj.data(), &rho};
   Eigen::Vector2d r;
@@ -123,10 +125,10 @@ TEST(ReprojectionFactor, RefusesLandmarksBehindTheCameraAndBadInput) {
   EXPECT_THROW(make_reprojection_factor({Eigen::Vector2d(nan, 0), Eigen::Vector2d::Zero()}, T_b_c,
                                         Eigen::Matrix2d::Identity()),
                InputError);
-  EXPECT_THROW(make_reprojection_factor(obs, SE3(Eigen::Matrix3d::Identity(),
-                                                 Eigen::Vector3d(nan, 0, 0)),
-                                        Eigen::Matrix2d::Identity()),
-               InputError);
+  EXPECT_THROW(
+      make_reprojection_factor(obs, SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(nan, 0, 0)),
+                               Eigen::Matrix2d::Identity()),
+      InputError);
   EXPECT_THROW(reprojection_sqrt_information(400, 0, 1), InputError);
   EXPECT_THROW(reprojection_sqrt_information(400, 400, nan), InputError);
 }
@@ -140,8 +142,8 @@ TEST(ReprojectionFactor, RecoversAPoseAndInverseDepthsInASolve) {
   std::vector<std::vector<double>> poses;
   for (const SE3& T : truth) poses.push_back(pose_block(T));
   // Pose k started 0.3 m and 3° away.
-  poses[2] = pose_block(SE3::exp((Vector6d() << 0.2, -0.2, 0.1, 0.03, -0.03, 0.03).finished()) *
-                        T_k);
+  poses[2] =
+      pose_block(SE3::exp((Vector6d() << 0.2, -0.2, 0.1, 0.03, -0.03, 0.03).finished()) * T_k);
 
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> lateral(-3.0, 3.0), ahead(4.0, 15.0);
@@ -159,7 +161,8 @@ TEST(ReprojectionFactor, RecoversAPoseAndInverseDepthsInASolve) {
   const Eigen::Matrix2d W = reprojection_sqrt_information(300, 300, 1.0);
   for (int l = 0; l < kLandmarks; ++l) {
     // Ahead of the middle pose, within a few metres of its optical axis.
-    const Eigen::Vector3d p_w = kPoseJ * Eigen::Vector3d(ahead(rng), lateral(rng), lateral(rng) / 3);
+    const Eigen::Vector3d p_w =
+        kPoseJ * Eigen::Vector3d(ahead(rng), lateral(rng), lateral(rng) / 3);
     rho_true[l] = inverse_depth(p_w, truth[0], T_b_c);
     rho[l] = 0.5 * rho_true[l];
     for (int j = 1; j < 3; ++j) {

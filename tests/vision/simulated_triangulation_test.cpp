@@ -81,8 +81,13 @@ ChainStats evaluate(const std::vector<Track>& tracks, const SE3& T_b_c, const Wo
     // The factor on the true body poses and the triangulated inverse depth.
     const auto block = [](const SE3& T) {
       const Eigen::Quaterniond& q = T.quaternion();
-      return std::vector<double>{T.translation().x(), T.translation().y(), T.translation().z(),
-                                 q.x(), q.y(), q.z(), q.w()};
+      return std::vector<double>{T.translation().x(),
+                                 T.translation().y(),
+                                 T.translation().z(),
+                                 q.x(),
+                                 q.y(),
+                                 q.z(),
+                                 q.w()};
     };
     const std::vector<double> xi = block(track.T_w_b.front());
     const double rho = 1.0 / t.anchor_depth_m;
@@ -121,7 +126,8 @@ TEST(SimulatedTriangulation, TrackedCornersTriangulateOntoTheSceneWithTheTruePos
     const auto T_w_b = lpvimo_track::true_body_pose(rec.gt, t_imu_ns);
     ASSERT_TRUE(T_w_b.has_value());
     convert_mosaic(frame.image, pol, img);
-    for (const TrackedFeature& f : tracker.track(frame.t_ns, {&img.gray, nullptr, nullptr}).features) {
+    for (const TrackedFeature& f :
+         tracker.track(frame.t_ns, {&img.gray, nullptr, nullptr}).features) {
       Track& t = by_id[f.id];
       if (t.xy.empty()) t.anchor_t_imu_ns = t_imu_ns;
       t.T_w_b.push_back(*T_w_b);
@@ -133,13 +139,14 @@ TEST(SimulatedTriangulation, TrackedCornersTriangulateOntoTheSceneWithTheTruePos
 
   const SE3 T_b_c = calib.cam->base.T_b_s;
   const ChainStats s = evaluate(tracks, T_b_c, sim.scene().world, camera);
-  std::printf("tracks of >= 5 frames %d, triangulated %d; anchor depth error median %.3f, p90 "
-              "%.3f (parallax >= 0.05 rad: %zu, median %.3f); reprojection median %.3f px, p90 "
-              "%.3f px\n",
-              s.candidates, s.triangulated, percentile(s.depth_error_rel, 0.5),
-              percentile(s.depth_error_rel, 0.9), s.depth_error_rel_wide.size(),
-              percentile(s.depth_error_rel_wide, 0.5), percentile(s.residual_px, 0.5),
-              percentile(s.residual_px, 0.9));
+  std::printf(
+      "tracks of >= 5 frames %d, triangulated %d; anchor depth error median %.3f, p90 "
+      "%.3f (parallax >= 0.05 rad: %zu, median %.3f); reprojection median %.3f px, p90 "
+      "%.3f px\n",
+      s.candidates, s.triangulated, percentile(s.depth_error_rel, 0.5),
+      percentile(s.depth_error_rel, 0.9), s.depth_error_rel_wide.size(),
+      percentile(s.depth_error_rel_wide, 0.5), percentile(s.residual_px, 0.5),
+      percentile(s.residual_px, 0.9));
   // Seed 1 measured 152 / 49 tracks, median 10 % (6 % where the parallax is ≥ 0.05 rad),
   // 0.10 px: the rest of the depth error is the short baselines of a cart driving forward
   // and KLT's drift along the epipolar lines, which no epipolar test sees.

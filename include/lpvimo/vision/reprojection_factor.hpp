@@ -17,7 +17,8 @@
 //   ∂P_cj/∂P_bj = R_bcᵀ
 //   ∂P_bj/∂δp_j = −R_jᵀ,   ∂P_bj/∂δθ_j = [P_bj]×   (Exp(−δθ)·P_bj ≈ P_bj + [P_bj]×·δθ)
 //   ∂P_bj/∂P_w  = R_jᵀ
-//   ∂P_w/∂δp_i  = I,        ∂P_w/∂δθ_i  = −R_i·[P_bi]×  (R_i·Exp(δθ)·P_bi ≈ R_i·P_bi − R_i[P_bi]×δθ)
+//   ∂P_w/∂δp_i  = I
+//   ∂P_w/∂δθ_i  = −R_i·[P_bi]×   (R_i·Exp(δθ)·P_bi ≈ R_i·P_bi − R_i·[P_bi]×·δθ)
 //   ∂P_w/∂ρ     = −R_i·R_bc·x̄_i/ρ²
 // A landmark at ρ → 0 (far away) stays well defined: P_cj/‖P_cj‖ tends to the rotated ray, and
 // the pose-i translation's influence vanishes with ρ, as it should.
@@ -55,8 +56,8 @@ std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const Reprojection
 
 /// The same model as the factor for one landmark, without Ceres: the camera-j point
 /// (P_cj above) of a landmark at inverse depth ρ along the anchor ray `xy_anchor`.
-Eigen::Vector3d landmark_in_observing_camera(const Eigen::Vector2d& xy_anchor,
-                                             double inverse_depth, const SE3& T_w_bi,
-                                             const SE3& T_w_bj, const SE3& T_b_c);
+Eigen::Vector3d landmark_in_observing_camera(const Eigen::Vector2d& xy_anchor, double inverse_depth,
+                                             const SE3& T_w_bi, const SE3& T_w_bj,
+                                             const SE3& T_b_c);
 
 }  // namespace lpvimo

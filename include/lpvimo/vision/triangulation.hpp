@@ -34,12 +34,12 @@ struct TriangulationConfig {
 
 enum class TriangulationStatus {
   kOk,
-  kTooFewViews,       ///< fewer than two views
-  kDegenerate,        ///< the linear system has no finite solution (all rays parallel)
-  kLowParallax,       ///< parallax below min_parallax_rad
-  kBehindCamera,      ///< some view sees the point closer than min_depth_m or behind it
-  kTooFar,            ///< anchor depth above max_depth_m
-  kLargeError,        ///< some view's angular error above max_error_rad
+  kTooFewViews,   ///< fewer than two views
+  kDegenerate,    ///< the linear system has no finite solution (all rays parallel)
+  kLowParallax,   ///< parallax below min_parallax_rad
+  kBehindCamera,  ///< some view sees the point closer than min_depth_m or behind it
+  kTooFar,        ///< anchor depth above max_depth_m
+  kLargeError,    ///< some view's angular error above max_error_rad
 };
 
 const char* to_string(TriangulationStatus status);
