@@ -274,7 +274,7 @@ int main(int argc, char** argv) {
       // camera poses (lpvimo/vision/triangulation.hpp, default limits).
       std::printf(
           "landmarks from tracks of >= %zu frames, true poses: ok / low parallax / large "
-          "error / other\n",
+          "error / behind or too close / too far / degenerate\n",
           kLandmarkViews);
       for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
         int total_ok = 0;
@@ -282,12 +282,10 @@ int main(int argc, char** argv) {
           std::map<lpvimo::TriangulationStatus, int> st = m->landmarks[c];
           if (st.empty()) continue;
           using S = lpvimo::TriangulationStatus;
-          const int ok = st[S::kOk], low = st[S::kLowParallax], err = st[S::kLargeError];
-          int all = 0;
-          for (const auto& kv : st) all += kv.second;
-          total_ok += ok;
-          std::printf("  %-10s %-8s %6d %6d %6d %6d\n", name, channel_names[c], ok, low, err,
-                      all - ok - low - err);
+          total_ok += st[S::kOk];
+          std::printf("  %-10s %-8s %6d %6d %6d %6d %6d %6d\n", name, channel_names[c], st[S::kOk],
+                      st[S::kLowParallax], st[S::kLargeError], st[S::kBehindCamera], st[S::kTooFar],
+                      st[S::kDegenerate]);
         }
         std::printf("  %-10s landmarks %d (%.2f per frame)\n", name, total_ok,
                     total_ok / static_cast<double>(n));

@@ -1,7 +1,7 @@
 #include "lpvimo/vision/triangulation.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -73,24 +73,27 @@ Triangulation triangulate(const std::vector<BearingView>& views,
                     Eigen::Vector3d(v.xy.x(), v.xy.y(), 1.0), v.xy});
   }
 
-  // DLT: two rows per view; the right singular vector of the smallest singular value.
-  Eigen::MatrixXd A(2 * cams.size(), 4);
-  for (std::size_t k = 0; k < cams.size(); ++k) {
-    Eigen::Matrix<double, 3, 4> P;
-    P << cams[k].R_cw, cams[k].t_cw;
-    A.row(2 * k) = cams[k].xy.x() * P.row(2) - P.row(0);
-    A.row(2 * k + 1) = cams[k].xy.y() * P.row(2) - P.row(1);
+  // The point closest to all rays: Σ_k (I − b_k b_kᵀ)(p − c_k) = 0 with b_k the unit ray in the
+  // world. (A DLT weights each view's algebraic error by the point's depth in it; its smallest
+  // singular vector can end at a camera centre when the rays do not meet well.)
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (const CameraView& c : cams) {
+    const Eigen::Vector3d b = (c.R_cw.transpose() * c.ray_c).normalized();
+    const Eigen::Matrix3d N = Eigen::Matrix3d::Identity() - b * b.transpose();
+    M += N;
+    v += N * c.centre_w;
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::Vector4d h = svd.matrixV().col(3);
-  // A homogeneous scale far below the point's extent: the rays meet at infinity.
-  if (!h.allFinite() || std::abs(h(3)) < 1e-12 * h.head<3>().norm()) {
+  // All rays parallel leave M singular along them: the point is at infinity.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(M);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2))) {
     out.status = TriangulationStatus::kDegenerate;
     return out;
   }
-  Eigen::Vector3d p = h.head<3>() / h(3);
+  Eigen::Vector3d p =
+      eig.eigenvectors() * (eig.eigenvectors().transpose() * v).cwiseQuotient(eig.eigenvalues());
 
-  // Gauss-Newton on the normalized-plane error (the DLT minimizes an algebraic one).
+  // Gauss-Newton on the normalized-plane error (the start minimizes distances in 3-D).
   for (int it = 0; it < config.gauss_newton_iterations; ++it) {
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();

@@ -1,9 +1,10 @@
 // Triangulation of one landmark from its normalized observations in several camera poses
 // (docs/vision.md §"Triangulation"), the initial value of a reprojection factor's inverse depth.
 //
-// Linear (DLT) solution, then Gauss-Newton on the normalized-plane error:
-//   each view k, camera point P_k = R_ckw·p + t_ckw = (X, Y, Z), observed (x_k, y_k):
-//   DLT rows   x_k·(row 3 of [R|t]) − row 1,  y_k·(row 3) − row 2, applied to (p, 1);
+// The point closest to all rays, then Gauss-Newton on the normalized-plane error:
+//   each view k, centre c_k, unit world ray b_k, camera point P_k = R_ckw·p + t_ckw = (X, Y, Z),
+//   observed (x_k, y_k):
+//   start      Σ_k (I − b_k·b_kᵀ)·p = Σ_k (I − b_k·b_kᵀ)·c_k   (singular: all rays parallel);
 //   GN         r_k = (X/Z − x_k, Y/Z − y_k),  ∂r_k/∂p = Jπ(P_k)·R_ckw.
 // Then the checks, each with its own status: every view sees the point in front (Z ≥
 // min_depth_m), the anchor (first view) depth at most max_depth_m, the parallax (the largest
@@ -35,7 +36,7 @@ struct TriangulationConfig {
 enum class TriangulationStatus {
   kOk,
   kTooFewViews,   ///< fewer than two views
-  kDegenerate,    ///< the linear system has no finite solution (all rays parallel)
+  kDegenerate,    ///< the rays are parallel: no finite closest point
   kLowParallax,   ///< parallax below min_parallax_rad
   kBehindCamera,  ///< some view sees the point closer than min_depth_m or behind it
   kTooFar,        ///< anchor depth above max_depth_m
