@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 #include "lpvimo/core/error.hpp"
 
@@ -53,8 +54,10 @@ std::vector<ParameterBlock> SlidingWindow::blocks_of(const WindowState& s) const
   return b;
 }
 
+// Landmarks first, so that the newest state's blocks stay the last columns (newest_covariance).
 std::vector<ParameterBlock> SlidingWindow::all_blocks() const {
   std::vector<ParameterBlock> out;
+  for (const auto& l : landmarks_) out.push_back({l->inverse_depth.data(), 1, nullptr});
   for (const auto& s : states_) {
     const auto b = blocks_of(*s);
     out.insert(out.end(), b.begin(), b.end());
@@ -62,12 +65,60 @@ std::vector<ParameterBlock> SlidingWindow::all_blocks() const {
   return out;
 }
 
+WindowLandmark& SlidingWindow::add_landmark(std::uint64_t id, const WindowState& anchor,
+                                            double inverse_depth) {
+  if (landmark(id)) throw Error("SlidingWindow::add_landmark: duplicate landmark id");
+  if (std::none_of(states_.begin(), states_.end(),
+                   [&](const auto& s) { return s.get() == &anchor; })) {
+    throw Error("SlidingWindow::add_landmark: the anchor is not a state of the window");
+  }
+  if (!(inverse_depth > 0.0) || !std::isfinite(inverse_depth)) {
+    throw InputError("SlidingWindow::add_landmark: inverse depth must be positive and finite");
+  }
+  landmarks_.push_back(std::make_unique<WindowLandmark>());
+  WindowLandmark& l = *landmarks_.back();
+  l.id = id;
+  l.anchor = &anchor;
+  l.inverse_depth[0] = inverse_depth;
+  return l;
+}
+
+WindowLandmark* SlidingWindow::landmark(std::uint64_t id) {
+  for (auto& l : landmarks_) {
+    if (l->id == id) return l.get();
+  }
+  return nullptr;
+}
+
+std::vector<std::uint64_t> SlidingWindow::landmark_ids() const {
+  std::vector<std::uint64_t> ids;
+  for (const auto& l : landmarks_) ids.push_back(l->id);
+  return ids;
+}
+
+bool SlidingWindow::remove_landmark(std::uint64_t id) {
+  const auto it = std::find_if(landmarks_.begin(), landmarks_.end(),
+                               [id](const auto& l) { return l->id == id; });
+  if (it == landmarks_.end()) return false;
+  double* block = (*it)->inverse_depth.data();
+  factors_.erase(std::remove_if(factors_.begin(), factors_.end(),
+                                [block](const Factor& f) {
+                                  return std::find(f.blocks.begin(), f.blocks.end(), block) !=
+                                         f.blocks.end();
+                                }),
+                 factors_.end());
+  landmarks_.erase(it);
+  return true;
+}
+
 void SlidingWindow::add_factor(Factor factor) {
   const auto blocks = all_blocks();
   for (double* p : factor.blocks) {
     const bool known = std::any_of(blocks.begin(), blocks.end(),
                                    [p](const ParameterBlock& b) { return b.data == p; });
-    if (!known) throw Error("SlidingWindow::add_factor: block is not part of the window");
+    if (!known) {
+      throw Error("SlidingWindow::add_factor: block is not part of the window (state or landmark)");
+    }
   }
   factors_.push_back(std::move(factor));
 }
@@ -119,6 +170,11 @@ void SlidingWindow::marginalize_oldest() {
   const WindowState& oldest = *states_.front();
   std::vector<double*> drop;
   for (const auto& b : blocks_of(oldest)) drop.push_back(b.data);
+  // A landmark anchored at the oldest state has no ray left to hang on: it goes too, its
+  // observations from the other states into the prior (VINS-Mono marginalizes them likewise).
+  for (const auto& l : landmarks_) {
+    if (l->anchor == &oldest) drop.push_back(l->inverse_depth.data());
+  }
   const auto touches_oldest = [&](const Factor& f) {
     return std::any_of(f.blocks.begin(), f.blocks.end(), [&](double* p) {
       return std::find(drop.begin(), drop.end(), p) != drop.end();
@@ -130,6 +186,9 @@ void SlidingWindow::marginalize_oldest() {
     prior_.reset();
   }
   factors_.erase(std::remove_if(factors_.begin(), factors_.end(), touches_oldest), factors_.end());
+  landmarks_.erase(std::remove_if(landmarks_.begin(), landmarks_.end(),
+                                  [&](const auto& l) { return l->anchor == &oldest; }),
+                   landmarks_.end());
   states_.pop_front();
 }
 
@@ -170,6 +229,7 @@ Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
 }
 
 void SlidingWindow::clear() {
+  landmarks_.clear();
   states_.clear();
   factors_.clear();
   prior_.reset();

@@ -20,23 +20,29 @@ struct LandmarkChain {
   Eigen::Vector3d ray_ci, P_bi, P_bj, P_cj;
 };
 
+// A camera's extrinsic as a rotation matrix and a translation.
+struct Extrinsic {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  explicit Extrinsic(const SE3& T) : R(T.rotation()), p(T.translation()) {}
+};
+
 LandmarkChain chain(const Eigen::Vector2d& xy_anchor, double rho, const Eigen::Matrix3d& R_i,
                     const Eigen::Vector3d& p_i, const Eigen::Matrix3d& R_j,
-                    const Eigen::Vector3d& p_j, const Eigen::Matrix3d& R_bc,
-                    const Eigen::Vector3d& p_bc) {
+                    const Eigen::Vector3d& p_j, const Extrinsic& ci, const Extrinsic& cj) {
   LandmarkChain c;
   c.ray_ci = Eigen::Vector3d(xy_anchor.x(), xy_anchor.y(), 1.0);
-  c.P_bi = R_bc * (c.ray_ci / rho) + p_bc;
+  c.P_bi = ci.R * (c.ray_ci / rho) + ci.p;
   c.P_bj = R_j.transpose() * (R_i * c.P_bi + p_i - p_j);
-  c.P_cj = R_bc.transpose() * (c.P_bj - p_bc);
+  c.P_cj = cj.R.transpose() * (c.P_bj - cj.p);
   return c;
 }
 
 class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 1> {
  public:
-  ReprojectionFactor(const ReprojectionObservation& obs, const SE3& T_b_c,
+  ReprojectionFactor(const ReprojectionObservation& obs, const SE3& T_bi_ci, const SE3& T_bj_cj,
                      const Eigen::Matrix2d& sqrt_info)
-      : obs_(obs), R_bc_(T_b_c.rotation()), p_bc_(T_b_c.translation()), W_(sqrt_info) {}
+      : obs_(obs), ci_(T_bi_ci), cj_(T_bj_cj), W_(sqrt_info) {}
 
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
     const Eigen::Map<const Eigen::Vector3d> p_i(x[0]), p_j(x[1]);
@@ -44,7 +50,7 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 1> {
     const Eigen::Matrix3d R_j = Eigen::Map<const Eigen::Quaterniond>(x[1] + 3).toRotationMatrix();
     const double rho = x[2][0];
     if (!(rho > 0.0)) return false;
-    const LandmarkChain c = chain(obs_.xy_anchor, rho, R_i, p_i, R_j, p_j, R_bc_, p_bc_);
+    const LandmarkChain c = chain(obs_.xy_anchor, rho, R_i, p_i, R_j, p_j, ci_, cj_);
     const double Z = c.P_cj.z();
     if (!(Z > 1e-6 * c.P_cj.norm())) return false;  // behind or beside camera j
     Eigen::Map<Eigen::Vector2d> r(residuals);
@@ -53,7 +59,7 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 1> {
 
     Matrix23d J_proj;
     J_proj << 1.0 / Z, 0.0, -c.P_cj.x() / (Z * Z), 0.0, 1.0 / Z, -c.P_cj.y() / (Z * Z);
-    const Matrix23d d_r_d_Pbj = W_ * J_proj * R_bc_.transpose();
+    const Matrix23d d_r_d_Pbj = W_ * J_proj * cj_.R.transpose();
     const Matrix23d d_r_d_Pw = d_r_d_Pbj * R_j.transpose();
     // Tangent Jacobians [δp, δθ], mapped to the 7 ambient coordinates by MinusJacobian (the
     // left inverse of the PoseManifold's PlusJacobian, which Ceres multiplies by).
@@ -76,15 +82,14 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 1> {
     }
     if (jacobians[2]) {
       Eigen::Map<Eigen::Vector2d> J_rho(jacobians[2]);
-      J_rho = d_r_d_Pw * (R_i * R_bc_ * c.ray_ci) * (-1.0 / (rho * rho));
+      J_rho = d_r_d_Pw * (R_i * ci_.R * c.ray_ci) * (-1.0 / (rho * rho));
     }
     return true;
   }
 
  private:
   ReprojectionObservation obs_;
-  Eigen::Matrix3d R_bc_;
-  Eigen::Vector3d p_bc_;
+  Extrinsic ci_, cj_;  // the anchor's and the observing camera's T_b_c
   Eigen::Matrix2d W_;
 };
 
@@ -108,23 +113,33 @@ Eigen::Matrix2d reprojection_sqrt_information(double fx_px, double fy_px, double
 }
 
 std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const ReprojectionObservation& obs,
-                                                              const SE3& T_b_c,
+                                                              const SE3& T_bi_ci,
+                                                              const SE3& T_bj_cj,
                                                               const Eigen::Matrix2d& sqrt_info) {
   if (!obs.xy_anchor.allFinite() || !obs.xy_observed.allFinite()) {
     throw InputError("make_reprojection_factor: non-finite observation");
   }
-  if (!finite(T_b_c)) throw InputError("make_reprojection_factor: non-finite camera extrinsic");
+  if (!finite(T_bi_ci) || !finite(T_bj_cj)) {
+    throw InputError("make_reprojection_factor: non-finite camera extrinsic");
+  }
   if (!sqrt_info.allFinite()) {
     throw InputError("make_reprojection_factor: non-finite square-root information");
   }
-  return std::make_shared<ReprojectionFactor>(obs, T_b_c, sqrt_info);
+  return std::make_shared<ReprojectionFactor>(obs, T_bi_ci, T_bj_cj, sqrt_info);
+}
+
+std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const ReprojectionObservation& obs,
+                                                              const SE3& T_b_c,
+                                                              const Eigen::Matrix2d& sqrt_info) {
+  return make_reprojection_factor(obs, T_b_c, T_b_c, sqrt_info);
 }
 
 Eigen::Vector3d landmark_in_observing_camera(const Eigen::Vector2d& xy_anchor, double inverse_depth,
                                              const SE3& T_w_bi, const SE3& T_w_bj,
                                              const SE3& T_b_c) {
+  const Extrinsic c(T_b_c);
   return chain(xy_anchor, inverse_depth, T_w_bi.rotation(), T_w_bi.translation(), T_w_bj.rotation(),
-               T_w_bj.translation(), T_b_c.rotation(), T_b_c.translation())
+               T_w_bj.translation(), c, c)
       .P_cj;
 }
 

@@ -1,6 +1,6 @@
 lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_factor_test.cpp
                 pose_graph_test.cpp
-                sliding_window_test.cpp lidar_measurement_test.cpp
+                sliding_window_test.cpp sliding_window_landmark_test.cpp lidar_measurement_test.cpp
                 state_propagation_covariance_test.cpp)
 lpvimo_add_test(lpvimo_estimator_test SOURCES estimator_test.cpp)
 # 100 s of scene c in LIO mode (about a minute in Release): covered by the release run only.

@@ -100,6 +100,35 @@ TEST(ReprojectionFactor, AnalyticJacobiansMatchNumericDifferentiation) {
   }
 }
 
+TEST(ReprojectionFactor, EachSideMayHaveItsOwnExtrinsic) {
+  // The anchor seen 30 ms before its state, the observation 20 ms after its own: each side's
+  // camera is the body's motion to the frame composed with the mounting.
+  const SE3 T_b_c = camera_extrinsic();
+  const SE3 T_bi_ci =
+      SE3(quat_exp(Eigen::Vector3d(0, 0, -0.006)), Eigen::Vector3d(-0.03, 0, 0)) * T_b_c;
+  const SE3 T_bj_cj =
+      SE3(quat_exp(Eigen::Vector3d(0.001, 0, 0.004)), Eigen::Vector3d(0.02, 0.001, 0)) * T_b_c;
+  const Eigen::Vector3d p_w = kPoseI * Eigen::Vector3d(5.0, -0.6, 0.4);
+  const ReprojectionObservation obs{observe(p_w, kPoseI, T_bi_ci), observe(p_w, kPoseJ, T_bj_cj)};
+  const auto cost =
+      make_reprojection_factor(obs, T_bi_ci, T_bj_cj, reprojection_sqrt_information(300, 300, 1));
+  std::vector<double> xi = pose_block(kPoseI), xj = pose_block(kPoseJ);
+  double rho = inverse_depth(p_w, kPoseI, T_bi_ci);
+  const double* args[3] = {xi.data(), xj.data(), &rho};
+  Eigen::Vector2d r;
+  ASSERT_TRUE(cost->Evaluate(args, r.data(), nullptr));
+  EXPECT_LT(r.norm(), 1e-9);
+  // With one extrinsic for both the 20–30 ms of motion show as a residual.
+  const auto same =
+      make_reprojection_factor(obs, T_b_c, reprojection_sqrt_information(300, 300, 1));
+  ASSERT_TRUE(same->Evaluate(args, r.data(), nullptr));
+  EXPECT_GT(r.norm(), 1.0);
+  rho *= 0.8;
+  const PoseManifold manifold;
+  test::expect_jacobians_match(*cost, {xi.data(), xj.data(), &rho}, {&manifold, &manifold, nullptr},
+                               1e-6, 1e-5);
+}
+
 TEST(ReprojectionFactor, RefusesLandmarksBehindTheCameraAndBadInput) {
   const SE3 T_b_c = camera_extrinsic();
   const ReprojectionObservation obs{Eigen::Vector2d(0.1, 0.0), Eigen::Vector2d(0.1, 0.0)};

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -34,6 +35,14 @@ struct WindowState {
 
   NavState nav_state() const;
   void set(const NavState& s);
+};
+
+/// A visual landmark of the window: its inverse depth along the ray of its first observation,
+/// made by the camera of its anchor state (vision/reprojection_factor.hpp).
+struct WindowLandmark {
+  std::uint64_t id = 0;                      ///< the feature track's id
+  const WindowState* anchor = nullptr;       ///< the state of the first observation
+  std::array<double, 1> inverse_depth{1.0};  ///< [1/m]
 };
 
 /// Iteration and cost report of one optimize() call.
@@ -68,7 +77,19 @@ class SlidingWindow {
   WindowState& newest() { return *states_.back(); }
   const WindowState& newest() const { return *states_.back(); }
 
-  /// Adds a factor; every block it reads must belong to a state in the window.
+  /// Adds a landmark anchored at `anchor` (a state of the window). Its block stays valid until
+  /// the landmark is removed or marginalized with its anchor. Error for a duplicate id, an
+  /// anchor outside the window or an inverse depth that is not positive and finite.
+  WindowLandmark& add_landmark(std::uint64_t id, const WindowState& anchor, double inverse_depth);
+  /// The landmark of track `id`, or null.
+  WindowLandmark* landmark(std::uint64_t id);
+  std::size_t num_landmarks() const { return landmarks_.size(); }
+  /// Removes a landmark and every factor that reads it (an outlier); false if unknown.
+  bool remove_landmark(std::uint64_t id);
+  /// Ids of the landmarks, in creation order.
+  std::vector<std::uint64_t> landmark_ids() const;
+
+  /// Adds a factor; every block it reads must belong to a state or a landmark in the window.
   void add_factor(Factor factor);
   std::size_t num_factors() const { return factors_.size(); }
   bool has_prior() const { return prior_.has_value(); }
@@ -76,7 +97,8 @@ class SlidingWindow {
   /// Optimizes all states with at most Options::max_iterations iterations.
   SolveReport optimize();
 
-  /// Folds the oldest state into the prior and removes it with its factors.
+  /// Folds the oldest state, and the landmarks anchored at it, into the prior and removes them
+  /// with their factors.
   void marginalize_oldest();
 
   /// 15×15 covariance of the newest state in [δp, δθ, δv, δb_a, δb_g]: the inverse of its
@@ -97,6 +119,7 @@ class SlidingWindow {
   Options options_;
   PoseManifold pose_manifold_;
   std::deque<std::unique_ptr<WindowState>> states_;
+  std::deque<std::unique_ptr<WindowLandmark>> landmarks_;
   std::vector<Factor> factors_;
   std::optional<MarginalizationPrior> prior_;
 };

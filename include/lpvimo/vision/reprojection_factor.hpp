@@ -3,7 +3,8 @@
 //
 // Parameters: T_w_bi, T_w_bj (PoseManifold blocks, 7 doubles each) and ρ, the landmark's
 // inverse depth [1/m] along the anchor observation's ray x̄_i = (x_i, y_i, 1) (undistorted
-// normalized coordinates). With the fixed camera extrinsic T_b_c = (R_bc, p_bc):
+// normalized coordinates). With the fixed camera extrinsic T_b_c = (R_bc, p_bc) (in the
+// two-extrinsic form below, the anchor's in the first two lines, the observer's in the fourth):
 //   P_ci = x̄_i / ρ                       anchor camera frame
 //   P_bi = R_bc·P_ci + p_bc               anchor body frame
 //   P_w  = R_i·P_bi + p_i                 world
@@ -52,6 +53,15 @@ Eigen::Matrix2d reprojection_sqrt_information(double fx_px, double fy_px, double
 /// ρ ≤ 0. InputError for non-finite observations, extrinsic or weights.
 std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const ReprojectionObservation& obs,
                                                               const SE3& T_b_c,
+                                                              const Eigen::Matrix2d& sqrt_info);
+
+/// The same with a camera pose of its own in each body frame: T_bi_ci at the anchor, T_bj_cj at
+/// the observation (R_bc, p_bc of the chain above taken from each). An observation made at a
+/// stamp near but not at its window state's uses T_b_bframe·T_b_c, the body's motion from the
+/// state to the frame (IMU-predicted) folded into the extrinsic.
+std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const ReprojectionObservation& obs,
+                                                              const SE3& T_bi_ci,
+                                                              const SE3& T_bj_cj,
                                                               const Eigen::Matrix2d& sqrt_info);
 
 /// The same model as the factor for one landmark, without Ceres: the camera-j point
