@@ -42,14 +42,9 @@ class Feeder final : public lpvimo::DatasetConsumer {
   void on_mag(const lpvimo::MagSample& m) override { est_.add_magnetometer(m); }
   void on_flow(const lpvimo::FlowSample& f) override { est_.add_optical_flow(f); }
   void on_range(const lpvimo::RangeSample& r) override { est_.add_range(r); }
-  void on_camera(const lpvimo::CameraFrame&) override { ++unused_camera_; }
+  void on_camera(const lpvimo::CameraFrame& f) override { est_.add_polarization_image(f); }
 
   double data_duration_s() const { return lpvimo::ns_to_s(last_ns_ - first_ns_); }
-  void report_unused(std::ostream& os) const {
-    if (unused_camera_) {
-      os << "  cam0: " << unused_camera_ << " frames not fused (no visual factors yet)\n";
-    }
-  }
 
  private:
   void print_progress() {
@@ -69,7 +64,6 @@ class Feeder final : public lpvimo::DatasetConsumer {
   Clock::time_point t0_;
   std::size_t imu_ = 0;
   lpvimo::TimeNs first_ns_ = -1, last_ns_ = 0;
-  std::size_t unused_camera_ = 0;
 };
 
 double median(std::vector<double> v) {
@@ -160,7 +154,6 @@ int main(int argc, char** argv) {
             << '\n'
             << "per-scan pipeline: median " << median(scan_ms) << " ms\n"
             << graph_summary << lpvimo::run::health_summary(est.health());
-    feeder.report_unused(summary);
     std::cout << summary.str();
     std::ofstream(out_dir + "/summary.txt") << summary.str();
     if (!est.health().initialized) {

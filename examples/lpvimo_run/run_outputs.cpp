@@ -123,6 +123,16 @@ std::string health_summary(const Health& h) {
   const GroundLevelCounts& g = h.ground;
   s << "  height: fused " << g.fused << ", held " << g.held << ", discarded " << g.discarded
     << ", ground-level changes " << g.reanchors << ", fused after a long hold " << g.forced << '\n';
+  sensor("camera", h.camera);
+  const VisionHealth& v = h.vision;
+  s << "  vision: frames tracked " << v.frames_tracked << ", unattached " << v.frames_unattached
+    << ", observations " << v.observations << ", landmarks created " << v.landmarks_created
+    << ", not triangulated " << v.triangulation_failed << " (low parallax "
+    << v.triangulation_low_parallax << ", large error " << v.triangulation_large_error
+    << "), outliers " << v.landmarks_outliers << ", marginalized " << v.landmarks_marginalized
+    << ", dropped " << v.landmarks_dropped << ", at the cap " << v.landmark_cap_reached
+    << ", reprojection factors " << v.factors_added << ", in the window now " << v.active_landmarks
+    << ", zero-velocity updates " << v.zero_velocity_updates << '\n';
   return s.str();
 }
 

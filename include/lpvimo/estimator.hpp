@@ -7,8 +7,7 @@
 //   est.flush();                  // at the end of the data
 //
 // Synchronous: no threads of its own; every call processes what has become processable. Results
-// never depend on the wall clock (it is read for the timing report only). The polarization
-// camera will plug in as add_polarization_image (docs/architecture.md).
+// never depend on the wall clock (it is read for the timing report only).
 #pragma once
 
 #include <Eigen/Core>
@@ -97,6 +96,11 @@ class Estimator {
   MessageStatus add_optical_flow(const FlowSample& sample);
   /// One range (ToF) reading along the sensor's beam.
   MessageStatus add_range(const RangeSample& sample);
+  /// One camera frame on the camera clock (cam0: a raw polarization mosaic, or for a gray camera
+  /// the gray image, of the calibration's size, 1 channel, 8 bit). Fused with use_camera
+  /// (docs/backend.md §"Visual landmarks"); a frame of the wrong size or without pixels is rejected
+  /// as invalid.
+  MessageStatus add_polarization_image(const CameraFrame& frame);
   /// Processes everything still buffered (end of data); what no IMU data covers is counted as
   /// unprocessed in health().
   void flush();

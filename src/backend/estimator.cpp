@@ -28,6 +28,7 @@
 #include "lpvimo/imu/static_init.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
 #include "stage_clock.hpp"
+#include "visual_fusion.hpp"
 
 namespace lpvimo {
 namespace {
@@ -78,6 +79,12 @@ class Estimator::Impl {
       lidar_offset_ns_ = s_to_ns(calib_.lidar->base.time_offset_s);
       lidar_.emplace(cfg_.lidar, T_b_l_, propagation_);
       health_.lidar.status = SubsystemStatus::kOk;
+    }
+    if (cfg_.use_camera) {
+      if (!calib_.cam) {
+        throw ConfigError("Estimator: use_camera is true but the calibration has no cam0");
+      }
+      visual_.emplace(cfg_.camera, *calib_.cam);
     }
   }
 
@@ -145,7 +152,8 @@ class Estimator::Impl {
   }
 
   MessageStatus add_magnetometer(const MagSample& m) {
-    return buffer_aiding(m, m.field_uT.allFinite(), aiding_.uses_magnetometer(),
+    return buffer_aiding(m, m.field_uT.allFinite() ? "" : "non-finite magnetometer",
+                         aiding_.uses_magnetometer(),
                          calib_.mag ? std::optional<SensorCalib>(calib_.mag->base) : std::nullopt,
                          mag_, health_.mag, "magnetometer");
   }
@@ -153,19 +161,40 @@ class Estimator::Impl {
     const bool finite = std::isfinite(f.v_x_mps) && std::isfinite(f.v_y_mps) &&
                         std::isfinite(f.height_m) && std::isfinite(f.flow_x_radps) &&
                         std::isfinite(f.flow_y_radps);
-    return buffer_aiding(f, finite, aiding_.uses_flow(),
+    return buffer_aiding(f, finite ? "" : "non-finite flow", aiding_.uses_flow(),
                          calib_.flow ? std::optional<SensorCalib>(calib_.flow->base) : std::nullopt,
                          flow_, health_.flow, "flow");
   }
   MessageStatus add_range(const RangeSample& r) {
     return buffer_aiding(
-        r, std::isfinite(r.range_m), aiding_.uses_range() && calib_.range.has_value(),
+        r, std::isfinite(r.range_m) ? "" : "non-finite range",
+        aiding_.uses_range() && calib_.range.has_value(),
         calib_.range ? std::optional<SensorCalib>(calib_.range->base) : std::nullopt, range_,
         health_.range, "range");
   }
 
+  MessageStatus add_polarization_image(const CameraFrame& frame) {
+    std::string invalid;
+    if (calib_.cam) {
+      const CameraCalib& c = *calib_.cam;
+      const ImageU8& im = frame.image;
+      if (im.width != c.width || im.height != c.height || im.channels != 1 ||
+          im.data.size() != static_cast<std::size_t>(c.width) * c.height) {
+        invalid = "camera frame of " + std::to_string(im.width) + "x" + std::to_string(im.height) +
+                  "x" + std::to_string(im.channels) + ", the calibration says " +
+                  std::to_string(c.width) + "x" + std::to_string(c.height) + "x1";
+      }
+    }
+    return buffer_aiding(frame, invalid, visual_.has_value(),
+                         calib_.cam ? std::optional<SensorCalib>(calib_.cam->base) : std::nullopt,
+                         cam_, health_.camera, "camera");
+  }
+
   void flush() {
     process(true);
+    health_.camera.unprocessed += cam_.size();
+    health_.camera.pending -= cam_.size();
+    cam_.clear();
     health_.lidar.unprocessed += scans_.size();
     health_.lidar.pending -= scans_.size();
     scans_.clear();
@@ -262,10 +291,11 @@ class Estimator::Impl {
     return o;
   }
 
-  // Validation shared by the aiding streams: finite values, strictly increasing stamps; the
-  // sensor's time offset is applied; an unconfigured sensor is counted, not silently dropped.
+  // Validation shared by the aiding and camera streams: valid content (`invalid` says what is
+  // wrong, empty if nothing), strictly increasing stamps; the sensor's time offset is applied;
+  // an unconfigured sensor is counted, not silently dropped.
   template <typename Sample>
-  MessageStatus buffer_aiding(Sample sample, bool finite_values, bool used,
+  MessageStatus buffer_aiding(Sample sample, const std::string& invalid, bool used,
                               const std::optional<SensorCalib>& calib, std::deque<Sample>& buffer,
                               SensorHealth& h, const char* name) {
     ++h.received;
@@ -273,10 +303,7 @@ class Estimator::Impl {
       ++h.ignored;
       return MessageStatus::kIgnored;
     }
-    if (!finite_values) {
-      return reject(h, MessageStatus::kRejectedInvalid, std::string("non-finite ") + name,
-                    sample.t_ns);
-    }
+    if (!invalid.empty()) return reject(h, MessageStatus::kRejectedInvalid, invalid, sample.t_ns);
     if (calib) sample.t_ns += s_to_ns(calib->time_offset_s);
     // A stream's first message has no lower bound (a stamp of 0 ns is a valid first stamp).
     const auto taken = last_aiding_ns_.find(name);
@@ -290,7 +317,7 @@ class Estimator::Impl {
           sample.t_ns);
     }
     if (h.status == SubsystemStatus::kUnused) h.status = SubsystemStatus::kOk;
-    buffer.push_back(sample);
+    buffer.push_back(std::move(sample));
     ++h.pending;
     process(false);
     return MessageStatus::kAccepted;
@@ -464,6 +491,7 @@ class Estimator::Impl {
       ++health_.mag.skipped;
     }
     health_.flow.skipped += take_until(flow_, t_ns, health_.flow, "flow").size();
+    health_.camera.skipped += take_until(cam_, t_ns, health_.camera, "camera").size();
     health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
     const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
@@ -559,6 +587,13 @@ class Estimator::Impl {
       if (lidar && lidar->reg) record_registration(*lidar->reg, update);
       add_aiding(prev_state, *state, predicted, P_predicted.block<3, 3>(6, 6));
       update->magnetometer = aiding_.take_mag_decision();
+      if (visual_) {
+        const std::vector<CameraFrame> frames = take_until(cam_, t_ns, health_.camera, "camera");
+        if (!frames.empty()) {
+          visual_->add_frames(window_, prev_state, prev, *state, predicted, frames,
+                              imu_between(prev.t_ns, t_ns), aiding_.imu_params(cfg_.imu), health_);
+        }
+      }
       if (registered) {
         const BodyPoseMeasurement m =
             body_pose_from_lidar(lidar->reg->measurement_T_m_l, lidar->reg->information, T_b_l_);
@@ -577,6 +612,7 @@ class Estimator::Impl {
       reinitialize(t_ns, why);
       return false;
     }
+    if (visual_) visual_->after_solve(window_, health_);
     health_.last_update_ns = estimate.t_ns;
     if (health_.estimator == SubsystemStatus::kReinit) health_.estimator = SubsystemStatus::kOk;
     update->state = estimate;
@@ -603,6 +639,7 @@ class Estimator::Impl {
     t = StageClock::now();
     while (static_cast<int>(window_.size()) > cfg_.window.size) {
       record_graph_node(window_.state(0));
+      if (visual_) visual_->before_marginalize(window_, window_.state(0), health_);
       window_.marginalize_oldest();
     }
     newest_covariance_ = window_.newest_covariance();
@@ -677,6 +714,7 @@ class Estimator::Impl {
     // graph's chain restarts after them.
     graph_chain_broken_ = true;
     window_.clear();
+    if (visual_) visual_->clear();
     if (!good.is_valid() || good.t_ns == 0) {
       initialized_ = false;
       health_.initialized = false;
@@ -730,6 +768,8 @@ class Estimator::Impl {
   PropagationParams propagation_;
   SlidingWindow window_;
   std::optional<LidarFrontend> lidar_;
+  std::optional<VisualFusion> visual_;
+  std::deque<CameraFrame> cam_;
   std::deque<ImuSample> imu_;
   std::deque<LidarScan> scans_;
   std::deque<MagSample> mag_;
@@ -761,6 +801,9 @@ MessageStatus Estimator::add_optical_flow(const FlowSample& sample) {
   return impl_->add_optical_flow(sample);
 }
 MessageStatus Estimator::add_range(const RangeSample& sample) { return impl_->add_range(sample); }
+MessageStatus Estimator::add_polarization_image(const CameraFrame& frame) {
+  return impl_->add_polarization_image(frame);
+}
 void Estimator::flush() { impl_->flush(); }
 bool Estimator::initialized() const { return impl_->initialized(); }
 std::optional<StateEstimate> Estimator::latest_state() const { return impl_->latest_state(); }

@@ -96,6 +96,8 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   if (root.has("magnetometer")) {
     c.magnetometer = MagnetometerAidingConfig::load(root.section("magnetometer"));
   }
+  root.get("use_camera", c.use_camera);
+  if (root.has("camera")) c.camera = VisualConfig::load(root.section("camera"));
   root.get("use_flow", c.use_flow);
   if (root.has("optical_flow")) c.flow = FlowAidingConfig::load(root.section("optical_flow"));
   root.get("use_range", c.use_range);

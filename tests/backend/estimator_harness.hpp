@@ -22,6 +22,7 @@ class Harness : public DatasetConsumer {
   void on_mag(const MagSample& m) override { est_.add_magnetometer(m); }
   void on_flow(const FlowSample& f) override { est_.add_optical_flow(f); }
   void on_range(const RangeSample& r) override { est_.add_range(r); }
+  void on_camera(const CameraFrame& f) override { est_.add_polarization_image(f); }
   void on_ground_truth(const GroundTruthSample& g) override { truth.push_back(g.state); }
 
   // The ground-truth state nearest in time to t (truth must not be empty).

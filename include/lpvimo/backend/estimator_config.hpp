@@ -8,6 +8,7 @@
 #include "lpvimo/aiding/aiding_config.hpp"
 #include "lpvimo/backend/pose_graph.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
+#include "lpvimo/backend/visual_config.hpp"
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
 #include "lpvimo/lidar/feature_extractor.hpp"
@@ -96,6 +97,10 @@ struct EstimatorConfig {
   FlowAidingConfig flow;
   bool use_range = false;  ///< range (ToF) height factors
   RangeAidingConfig range;
+  /// The camera (cam0): feature tracks as landmarks with reprojection factors (section
+  /// `camera`, docs/backend.md §"Visual landmarks").
+  bool use_camera = false;
+  VisualConfig camera;
   /// IMU-vs-flow consistency test and the response to an accelerometer fault (section
   /// `accelerometer_fault`, docs/factors.md §6.4); needs use_flow.
   AccFaultConfig acc_fault;

@@ -52,6 +52,26 @@ struct LidarHealth {
   std::string last_message;
 };
 
+/// The visual front end and its landmarks (docs/backend.md §"Visual landmarks").
+struct VisionHealth {
+  std::uint64_t frames_tracked = 0;     ///< camera frames through the feature tracker
+  std::uint64_t frames_unattached = 0;  ///< no window state within max_frame_offset_s
+  int last_features = 0;                ///< features of the last tracked frame
+  int last_tracked_from_previous = 0;   ///< of them, followed from the frame before
+  std::uint64_t observations = 0;       ///< feature observations attached to window states
+  std::uint64_t landmarks_created = 0;
+  std::uint64_t triangulation_failed = 0;        ///< attempts on tracks long enough that failed:
+  std::uint64_t triangulation_low_parallax = 0;  ///< ... of them for too little parallax
+  std::uint64_t triangulation_large_error = 0;   ///< ... for a view's error above the limit
+  std::uint64_t landmarks_outliers = 0;          ///< removed after a solve (residual, depth)
+  std::uint64_t landmarks_marginalized = 0;      ///< into the prior with their anchor state
+  std::uint64_t landmarks_dropped = 0;           ///< left with their anchor, too little parallax
+  std::uint64_t factors_added = 0;               ///< reprojection factors
+  std::uint64_t landmark_cap_reached = 0;        ///< tracks not made landmarks: max_landmarks
+  std::uint64_t zero_velocity_updates = 0;       ///< states held at rest by a still image
+  int active_landmarks = 0;                      ///< in the window now
+};
+
 struct Health {
   SubsystemStatus estimator = SubsystemStatus::kUnused;
   bool initialized = false;
@@ -67,6 +87,8 @@ struct Health {
   SensorHealth mag;
   SensorHealth flow;
   SensorHealth range;
+  SensorHealth camera;
+  VisionHealth vision;
   MagnetometerGateCounts mag_gates;             ///< norm / dip / heading gates (docs/factors.md)
   FlowGateCounts flow_gates;                    ///< quality / magnitude / distance / tilt gates
   std::uint64_t flow_after_dropped_frames = 0;  ///< readings rescaled for frames missed before

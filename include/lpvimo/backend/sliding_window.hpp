@@ -98,7 +98,7 @@ class SlidingWindow {
   SolveReport optimize();
 
   /// Folds the oldest state, and the landmarks anchored at it, into the prior and removes them
-  /// with their factors.
+  /// with their factors. (A caller that wants a landmark dropped instead removes it first.)
   void marginalize_oldest();
 
   /// 15×15 covariance of the newest state in [δp, δθ, δv, δb_a, δb_g]: the inverse of its

@@ -1,0 +1,51 @@
+// Settings of the visual part of the Estimator (config section `camera`, docs/configuration.md):
+// the feature front end and how its tracks become landmarks with reprojection factors in the
+// window (docs/backend.md §"Visual landmarks").
+#pragma once
+
+#include "lpvimo/aiding/robust_loss.hpp"
+#include "lpvimo/vision/feature_tracker_config.hpp"
+#include "lpvimo/vision/triangulation.hpp"
+
+namespace lpvimo {
+
+class ConfigReader;
+
+struct VisualConfig {
+  FeatureTrackerConfig tracker;  ///< section `tracker` (gray-only: use_dop, use_aop false)
+  /// Give the tracker the IMU's rotation since the previous frame, so that its outlier test
+  /// is the gyro-aided 2-point test (works from 3 tracks) instead of the F-RANSAC.
+  bool gyro_aided_outliers = true;
+  double pixel_sigma_px = 1.0;          ///< σ of a reprojection residual [px]
+  RobustLossConfig loss{"huber", 2.0};  ///< section `loss`, in units of pixel_sigma_px
+  int min_observations = 3;  ///< frames of a track in the window before it becomes a landmark
+  int max_landmarks = 120;   ///< landmarks in the window at most (solve time bound)
+  /// After each solve, a landmark with a residual above this many σ (or a non-positive inverse
+  /// depth) is removed with its factors and its track is not used again.
+  double outlier_sigma = 5.0;
+  /// A frame is attached to the window state nearest in time, at most this far from it [s].
+  double max_frame_offset_s = 0.06;
+  TriangulationConfig triangulation;  ///< section `triangulation`
+  /// Standing still, seen by camera and IMU together: at least zupt_min_features tracks moved
+  /// by less than zupt_max_median_px (median) since the previous frame, the mean specific force
+  /// over that interval is within zupt_max_acc_change_mps2 of its value at the last rest (the
+  /// first still frame sets it), and the state's current velocity is below zupt_max_speed_mps:
+  /// the frame's state gets a zero-velocity prior of σ zupt_sigma_mps. Without it nothing holds
+  /// the position at rest (no parallax, no landmarks). The image alone cannot tell rest from
+  /// slow motion past far features, the IMU alone rest from constant velocity, and both
+  /// together not from cruising past far features: hence the speed bound.
+  bool zero_velocity_update = true;
+  double zupt_max_median_px = 0.15;
+  int zupt_min_features = 10;
+  double zupt_max_acc_change_mps2 = 0.05;
+  double zupt_max_speed_mps = 0.1;
+  double zupt_sigma_mps = 0.01;
+  /// A landmark whose anchor state leaves the window is marginalized into the prior with it
+  /// when its parallax (over its observations, at the current estimates) is at least this,
+  /// and dropped otherwise: a depth from a short baseline is too poorly linearized to freeze
+  /// (docs/backend.md §"Visual landmarks"). 0 marginalizes all [rad].
+  double marginalize_min_parallax_rad = 0.05;
+  static VisualConfig load(const ConfigReader& section);
+};
+
+}  // namespace lpvimo

@@ -1,0 +1,39 @@
+#include "lpvimo/backend/visual_config.hpp"
+
+#include "../aiding/positive_key.hpp"
+#include "lpvimo/io/config_reader.hpp"
+
+namespace lpvimo {
+
+VisualConfig VisualConfig::load(const ConfigReader& s) {
+  VisualConfig c;
+  if (s.has("tracker")) c.tracker = FeatureTrackerConfig::load(s.section("tracker"));
+  s.get("gyro_aided_outliers", c.gyro_aided_outliers);
+  read_positive(s, "pixel_sigma_px", c.pixel_sigma_px);
+  if (s.has("loss")) c.loss = RobustLossConfig::load(s.section("loss"));
+  read_positive(s, "min_observations", c.min_observations);
+  if (c.min_observations < 2) throw ConfigError(s.where("min_observations") + ": must be >= 2");
+  read_positive(s, "max_landmarks", c.max_landmarks);
+  read_positive(s, "outlier_sigma", c.outlier_sigma);
+  read_positive(s, "max_frame_offset_s", c.max_frame_offset_s);
+  s.get("zero_velocity_update", c.zero_velocity_update);
+  read_positive(s, "zupt_max_median_px", c.zupt_max_median_px);
+  read_positive(s, "zupt_min_features", c.zupt_min_features);
+  read_positive(s, "zupt_max_acc_change_mps2", c.zupt_max_acc_change_mps2);
+  read_positive(s, "zupt_max_speed_mps", c.zupt_max_speed_mps);
+  read_positive(s, "zupt_sigma_mps", c.zupt_sigma_mps);
+  read_non_negative(s, "marginalize_min_parallax_rad", c.marginalize_min_parallax_rad);
+  if (s.has("triangulation")) {
+    const ConfigReader t = s.section("triangulation");
+    read_non_negative(t, "min_parallax_rad", c.triangulation.min_parallax_rad);
+    read_positive(t, "min_depth_m", c.triangulation.min_depth_m);
+    read_positive(t, "max_depth_m", c.triangulation.max_depth_m);
+    read_positive(t, "max_error_rad", c.triangulation.max_error_rad);
+    if (!(c.triangulation.max_depth_m > c.triangulation.min_depth_m)) {
+      throw ConfigError(t.where("max_depth_m") + ": must be > min_depth_m");
+    }
+  }
+  return c;
+}
+
+}  // namespace lpvimo

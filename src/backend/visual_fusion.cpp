@@ -1,0 +1,282 @@
+#include "visual_fusion.hpp"
+
+#include <ceres/cost_function.h>
+#include <ceres/normal_prior.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "lpvimo/core/error.hpp"
+#include "lpvimo/vision/reprojection_factor.hpp"
+#include "lpvimo/vision/triangulation.hpp"
+
+namespace lpvimo {
+
+VisualFusion::VisualFusion(const VisualConfig& config, const CameraCalib& calib)
+    : cfg_(config),
+      mosaic_(calib.polarization_mosaic),
+      camera_(PinholeRadtanCamera::of_front_end_images(calib)),
+      T_b_c_(calib.base.T_b_s),
+      sqrt_info_(reprojection_sqrt_information(camera_.fx, camera_.fy, config.pixel_sigma_px)),
+      loss_(make_robust_loss(config.loss)) {
+  if (!mosaic_ && (cfg_.tracker.use_dop || cfg_.tracker.use_aop)) {
+    throw ConfigError(
+        "camera.tracker: use_dop / use_aop need a polarization mosaic camera (cam0 "
+        "polarization_mosaic: true); set both false for a gray camera");
+  }
+  for (int i = 0; i < 4; ++i) {
+    polarization_.pattern.angles_deg[i] = static_cast<int>(calib.polarizer_pattern_deg[i]);
+  }
+  tracker_ = std::make_unique<FeatureTracker>(camera_, cfg_.tracker);
+}
+
+// Whether the mean specific force over (t0, t1] matches the last rest's; the first call sets
+// the reference (the Estimator starts from a static window).
+bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const ImuSample& s : imu) {
+    if (s.t_ns > t0_ns && s.t_ns <= t1_ns) {
+      sum += s.acc_mps2;
+      ++n;
+    }
+  }
+  if (n == 0) return false;
+  const Eigen::Vector3d mean = sum / n;
+  if (!rest_acc_mps2_) {
+    rest_acc_mps2_ = mean;
+    return true;
+  }
+  if ((mean - *rest_acc_mps2_).norm() > cfg_.zupt_max_acc_change_mps2) return false;
+  rest_acc_mps2_ = mean;  // follows the bias' slow walk while at rest
+  return true;
+}
+
+bool VisualFusion::track_frame(const CameraFrame& frame, const SE3& T_w_c, Health& health,
+                               std::vector<std::uint64_t>& ids, std::vector<Eigen::Vector2d>& xy) {
+  FeatureImages images{&frame.image, nullptr, nullptr};
+  if (mosaic_) {
+    convert_mosaic(frame.image, polarization_, images_);
+    images = {&images_.gray, &images_.dop, &images_.aop};
+  }
+  // The gyro's rotation since the previous frame (through the window's estimates): the 2-point
+  // outlier test of docs/vision.md step 3, which needs no 8 tracks.
+  std::optional<CameraMotionPrior> prior;
+  if (cfg_.gyro_aided_outliers && last_T_w_c_) {
+    prior = CameraMotionPrior{last_T_w_c_->inverse() * T_w_c, false};
+  }
+  last_T_w_c_ = T_w_c;
+  const FeatureFrame f = tracker_->track(frame.t_ns, images, prior);
+  ++health.vision.frames_tracked;
+  health.vision.last_features = static_cast<int>(f.features.size());
+  health.vision.last_tracked_from_previous = f.tracked_from_previous;
+  std::vector<double> moved_px;
+  const double dt_s = last_frame_ns_ ? ns_to_s(frame.t_ns - *last_frame_ns_) : 0.0;
+  last_frame_ns_ = frame.t_ns;
+  for (const TrackedFeature& t : f.features) {
+    ids.push_back(t.id);
+    xy.push_back(t.xy_norm);
+    if (t.track_length > 1) moved_px.push_back(t.velocity_px_s.norm() * dt_s);
+  }
+  if (static_cast<int>(moved_px.size()) < cfg_.zupt_min_features) return false;
+  std::nth_element(moved_px.begin(), moved_px.begin() + moved_px.size() / 2, moved_px.end());
+  return moved_px[moved_px.size() / 2] < cfg_.zupt_max_median_px;
+}
+
+void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
+                              const NavState& prev_estimate, const WindowState& state,
+                              const NavState& predicted, const std::vector<CameraFrame>& frames,
+                              const std::vector<ImuSample>& imu,
+                              const PreintegrationParams& imu_params, Health& health) {
+  std::set<std::uint64_t> touched;
+  for (const CameraFrame& frame : frames) {
+    // Only after a reinitialization can a frame predate the previous state: there is no
+    // propagation to it.
+    if (frame.t_ns <= prev.t_ns) {
+      ++health.vision.frames_unattached;
+      continue;
+    }
+    const TimeNs since_ns = last_frame_ns_.value_or(prev.t_ns);
+    // The body at the frame's stamp, propagated from prev through the IMU.
+    ImuPreintegration pim(imu_params, prev_estimate.b_a, prev_estimate.b_g);
+    pim.add_range(imu, prev.t_ns, frame.t_ns);
+    const SE3 T_w_bf = pim.predict(prev_estimate).T_w_b();
+    std::vector<std::uint64_t> ids;
+    std::vector<Eigen::Vector2d> xy;
+    const bool still = track_frame(frame, T_w_bf * T_b_c_, health, ids, xy);
+    ++health.camera.used;
+
+    std::set<std::uint64_t> alive(ids.begin(), ids.end());
+    for (auto it = tracks_.begin(); it != tracks_.end();) {
+      it->second.alive = alive.count(it->first) > 0;
+      // A finished track without a landmark has nothing left to give.
+      if (!it->second.alive && !it->second.landmark) {
+        it = tracks_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+
+    const double dt_prev_s = ns_to_s(frame.t_ns - prev.t_ns);
+    const double dt_state_s = ns_to_s(state.t_ns - frame.t_ns);
+    if (std::min(dt_prev_s, dt_state_s) > cfg_.max_frame_offset_s) {
+      ++health.vision.frames_unattached;
+      continue;
+    }
+    const bool to_prev = dt_prev_s < dt_state_s;
+    const WindowState* at = to_prev ? &prev : &state;
+    const SE3 T_w_bs = to_prev ? prev_estimate.T_w_b() : predicted.T_w_b();
+    // Both poses come from the same IMU propagation from prev, so their relative pose is the
+    // IMU's short-term motion (error: velocity error × ≤ 60 ms).
+    const SE3 T_bs_c = T_w_bs.inverse() * T_w_bf * T_b_c_;
+    const double speed_mps = (to_prev ? prev_estimate.v_w : predicted.v_w).norm();
+    if (still && cfg_.zero_velocity_update && speed_mps < cfg_.zupt_max_speed_mps &&
+        imu_at_rest(imu, since_ns, frame.t_ns) && at->t_ns != last_zupt_state_ns_) {
+      WindowState& s = const_cast<WindowState&>(*at);
+      const Eigen::Matrix3d W = Eigen::Matrix3d::Identity() / cfg_.zupt_sigma_mps;
+      window.add_factor({std::make_shared<ceres::NormalPrior>(W, Eigen::Vector3d::Zero()),
+                         nullptr,
+                         {s.v_w.data()}});
+      last_zupt_state_ns_ = at->t_ns;
+      ++health.vision.zero_velocity_updates;
+    }
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      Track& t = tracks_[ids[k]];
+      if (t.outlier) continue;
+      t.obs.push_back({at, T_bs_c, xy[k], false});
+      ++health.vision.observations;
+      touched.insert(ids[k]);
+    }
+  }
+  for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
+  health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
+}
+
+Factor VisualFusion::make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
+                                 const Observation& o) const {
+  WindowLandmark* l = window.landmark(id);
+  WindowState& a = const_cast<WindowState&>(*anchor.state);  // blocks are mutable for Ceres
+  WindowState& s = const_cast<WindowState&>(*o.state);
+  return {make_reprojection_factor({anchor.xy, o.xy}, anchor.T_b_c, o.T_b_c, sqrt_info_),
+          loss_,
+          {a.pose.data(), s.pose.data(), l->inverse_depth.data()}};
+}
+
+void VisualFusion::fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health) {
+  if (t.outlier || t.obs.empty()) return;
+  if (!t.landmark) {
+    if (static_cast<int>(t.obs.size()) < cfg_.min_observations) return;
+    if (t.obs.back().state == t.obs.front().state) return;  // no baseline yet
+    if (static_cast<int>(window.num_landmarks()) >= cfg_.max_landmarks) {
+      ++health.vision.landmark_cap_reached;
+      return;
+    }
+    std::vector<BearingView> views;
+    for (const Observation& o : t.obs) {
+      views.push_back({o.state->nav_state().T_w_b() * o.T_b_c, o.xy});
+    }
+    const Triangulation tri = triangulate(views, cfg_.triangulation);
+    if (!tri.ok()) {
+      ++health.vision.triangulation_failed;
+      if (tri.status == TriangulationStatus::kLowParallax)
+        ++health.vision.triangulation_low_parallax;
+      if (tri.status == TriangulationStatus::kLargeError) ++health.vision.triangulation_large_error;
+      return;
+    }
+    window.add_landmark(id, *t.obs.front().state, 1.0 / tri.anchor_depth_m);
+    t.landmark = true;
+    t.obs.front().fused = true;
+    ++health.vision.landmarks_created;
+  }
+  const Observation& anchor = t.obs.front();
+  for (Observation& o : t.obs) {
+    if (o.fused) continue;
+    o.fused = true;
+    // Ceres takes a block once per residual: an observation on the anchor's own state (two
+    // frames for one state) has no factor of this form; it is left out.
+    if (o.state == anchor.state) continue;
+    Factor f = make_factor(window, id, anchor, o);
+    window.add_factor(f);
+    t.factors.push_back(std::move(f));
+    ++health.vision.factors_added;
+  }
+}
+
+void VisualFusion::after_solve(SlidingWindow& window, Health& health) {
+  for (auto& [id, t] : tracks_) {
+    if (!t.landmark) continue;
+    const WindowLandmark* l = window.landmark(id);
+    bool bad = !l || !(l->inverse_depth[0] > 0.0) || !std::isfinite(l->inverse_depth[0]);
+    for (std::size_t k = 0; !bad && k < t.factors.size(); ++k) {
+      Eigen::Vector2d r;
+      const Factor& f = t.factors[k];
+      bad = !f.cost->Evaluate(f.blocks.data(), r.data(), nullptr) || !r.allFinite() ||
+            r.norm() > cfg_.outlier_sigma;
+    }
+    if (!bad) continue;
+    window.remove_landmark(id);
+    t.landmark = false;
+    t.outlier = true;
+    t.obs.clear();
+    t.factors.clear();
+    ++health.vision.landmarks_outliers;
+  }
+  health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
+}
+
+double VisualFusion::parallax_rad(const SlidingWindow& window, std::uint64_t id,
+                                  const Track& t) const {
+  const WindowLandmark* l = const_cast<SlidingWindow&>(window).landmark(id);
+  if (!l || t.obs.size() < 2 || !(l->inverse_depth[0] > 0.0)) return 0.0;
+  const Observation& a = t.obs.front();
+  const SE3 T_w_ca = a.state->nav_state().T_w_b() * a.T_b_c;
+  const Eigen::Vector3d p_w =
+      T_w_ca * (Eigen::Vector3d(a.xy.x(), a.xy.y(), 1.0) / l->inverse_depth[0]);
+  double best = 0.0;
+  for (const Observation& o : t.obs) {
+    const Eigen::Vector3d c = (o.state->nav_state().T_w_b() * o.T_b_c).translation();
+    const Eigen::Vector3d u = T_w_ca.translation() - p_w, v = c - p_w;
+    best = std::max(best, std::atan2(u.cross(v).norm(), u.dot(v)));
+  }
+  return best;
+}
+
+void VisualFusion::before_marginalize(SlidingWindow& window, const WindowState& oldest,
+                                      Health& health) {
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    Track& t = it->second;
+    if (t.landmark && !t.obs.empty() && t.obs.front().state == &oldest) {
+      // Well-conditioned landmarks go into the prior with their anchor (the window does it);
+      // the others are dropped. Later frames of the track may make a new landmark from new
+      // observations only (the old ones are in the prior or gone).
+      if (parallax_rad(window, it->first, t) < cfg_.marginalize_min_parallax_rad) {
+        window.remove_landmark(it->first);
+        ++health.vision.landmarks_dropped;
+      } else {
+        ++health.vision.landmarks_marginalized;
+      }
+      t.landmark = false;
+      t.obs.clear();
+      t.factors.clear();
+    } else if (!t.landmark) {
+      t.obs.erase(std::remove_if(t.obs.begin(), t.obs.end(),
+                                 [&](const Observation& o) { return o.state == &oldest; }),
+                  t.obs.end());
+    }
+    if (!t.alive && !t.landmark) {
+      it = tracks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void VisualFusion::clear() {
+  tracks_.clear();
+  last_T_w_c_.reset();
+  last_zupt_state_ns_.reset();
+  rest_acc_mps2_.reset();
+}
+
+}  // namespace lpvimo

@@ -1,0 +1,95 @@
+// The Estimator's camera (docs/backend.md §"Visual landmarks"): each frame is tracked
+// (lpvimo/vision/feature_tracker.hpp; for a polarization mosaic on gray, DoP and AoP), attached
+// to the window state nearest in time with the IMU's motion from that state to the frame folded
+// into the camera extrinsic, and a track seen in enough frames becomes a landmark: triangulated
+// on the window's poses, one inverse depth anchored at its first observation's state, one
+// reprojection factor per further observation (lpvimo/vision/reprojection_factor.hpp).
+// A landmark leaves with its anchor state (marginalized into the prior) or as an outlier.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "lpvimo/backend/factor.hpp"
+#include "lpvimo/backend/health.hpp"
+#include "lpvimo/backend/sliding_window.hpp"
+#include "lpvimo/backend/visual_config.hpp"
+#include "lpvimo/imu/imu_sample.hpp"
+#include "lpvimo/imu/preintegration.hpp"
+#include "lpvimo/io/dataset.hpp"
+#include "lpvimo/io/dataset_calib.hpp"
+#include "lpvimo/polarization/polarization_config.hpp"
+#include "lpvimo/polarization/polarization_converter.hpp"
+#include "lpvimo/vision/feature_tracker.hpp"
+#include "lpvimo/vision/pinhole_radtan_camera.hpp"
+
+namespace lpvimo {
+
+class VisualFusion {
+ public:
+  /// ConfigError when the tracker wants DoP / AoP images from a camera that is not a
+  /// polarization mosaic, or the camera calibration is unusable.
+  VisualFusion(const VisualConfig& config, const CameraCalib& calib);
+
+  /// Tracks `frames` (stamps on the IMU clock, in (prev.t, state.t]) and adds the observations,
+  /// landmarks and factors they make. `prev_estimate` is prev's current value, `predicted` the
+  /// new state's initial value; `imu` covers [prev.t, state.t].
+  void add_frames(SlidingWindow& window, const WindowState& prev, const NavState& prev_estimate,
+                  const WindowState& state, const NavState& predicted,
+                  const std::vector<CameraFrame>& frames, const std::vector<ImuSample>& imu,
+                  const PreintegrationParams& imu_params, Health& health);
+  /// After a solve: removes the landmarks whose inverse depth is not positive or whose largest
+  /// whitened residual exceeds outlier_sigma.
+  void after_solve(SlidingWindow& window, Health& health);
+  /// Before the window marginalizes `oldest`: removes the landmarks anchored there whose
+  /// parallax is below marginalize_min_parallax_rad (the rest go into the prior with it) and
+  /// forgets what is attached to it.
+  void before_marginalize(SlidingWindow& window, const WindowState& oldest, Health& health);
+  /// After a reinitialization (the window was cleared); the tracker keeps its tracks.
+  void clear();
+
+ private:
+  struct Observation {
+    const WindowState* state = nullptr;
+    SE3 T_b_c;  ///< the camera in the state's body frame at the frame's stamp
+    Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+    bool fused = false;  ///< has its reprojection factor (or is the anchor)
+  };
+  struct Track {
+    std::vector<Observation> obs;  ///< in the window, oldest first
+    bool landmark = false;         ///< a window landmark with this id exists
+    bool outlier = false;          ///< removed once: never made a landmark again
+    bool alive = true;             ///< seen in the last tracked frame
+    std::vector<Factor> factors;   ///< its reprojection factors (for the outlier check)
+  };
+
+  /// Returns whether the image stood still since the previous frame (zero-velocity test).
+  bool track_frame(const CameraFrame& frame, const SE3& T_w_c, Health& health,
+                   std::vector<std::uint64_t>& ids, std::vector<Eigen::Vector2d>& xy);
+  /// The largest angle at the landmark between its anchor's and another observation's camera.
+  double parallax_rad(const SlidingWindow& window, std::uint64_t id, const Track& t) const;
+  bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
+  void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
+  Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
+                     const Observation& o) const;
+
+  VisualConfig cfg_;
+  bool mosaic_ = false;
+  PolarizationConfig polarization_;
+  PolarizedImages images_;
+  PinholeRadtanCamera camera_;
+  SE3 T_b_c_;
+  Eigen::Matrix2d sqrt_info_;
+  std::shared_ptr<ceres::LossFunction> loss_;
+  std::unique_ptr<FeatureTracker> tracker_;
+  std::optional<SE3> last_T_w_c_;  // the previous frame's camera, for the gyro-aided test
+  std::optional<TimeNs> last_frame_ns_;
+  std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
+  std::optional<Eigen::Vector3d> rest_acc_mps2_;  // mean specific force at the last rest
+  std::map<std::uint64_t, Track> tracks_;
+};
+
+}  // namespace lpvimo

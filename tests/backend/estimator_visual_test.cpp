@@ -1,0 +1,70 @@
+// The Estimator with the camera (docs/backend.md §"Visual landmarks"): the camera's input
+// checks, and a short visual-inertial run (the long comparison: estimator_vio_test.cpp).
+#include <gtest/gtest.h>
+
+#include "lpvimo/core/error.hpp"
+#include "visual_run.hpp"
+
+namespace lpvimo {
+namespace {
+
+// 5 s of scene a: 3.3 s at rest, then the start of the drive.
+TEST(EstimatorVisual, AShortRunHoldsTheRestAndMakesLandmarks) {
+  const SceneSimulator sim(make_scene('a'), test::camera_imu_only(5.0));
+  test::Recording data;
+  sim.run(data);
+  const test::VisualRun vio = test::run(data, sim.calib(), true);
+  const VisionHealth& v = vio.health.vision;
+  std::printf("VIO %.4f m over %.2f m; landmarks %llu, zero-velocity updates %llu\n", vio.rmse_m,
+              vio.path_m, static_cast<unsigned long long>(v.landmarks_created),
+              static_cast<unsigned long long>(v.zero_velocity_updates));
+  EXPECT_EQ(vio.health.reinitializations, 0u);
+  EXPECT_GT(v.zero_velocity_updates, 5u);
+  EXPECT_GT(v.landmarks_created, 10u);
+  EXPECT_GT(v.factors_added, 50u);
+  const SensorHealth& c = vio.health.camera;
+  EXPECT_EQ(c.used + c.skipped + c.unprocessed, c.received);  // every frame accounted for
+  EXPECT_LT(vio.rmse_m, 0.05);
+}
+
+TEST(EstimatorVisual, FramesOfTheWrongSizeOrOrderAreRejectedWithAReason) {
+  const SceneSimulator sim(make_scene('a'), test::camera_imu_only(1.0));
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+  const DatasetCalib calib = sim.calib();
+  Estimator est(cfg, calib);
+  const CameraCalib& cam = *calib.cam;
+  CameraFrame f;
+  f.t_ns = 1'000'000'000;
+  f.image = ImageU8(cam.width / 2, cam.height, 1);
+  EXPECT_EQ(est.add_polarization_image(f), MessageStatus::kRejectedInvalid);
+  EXPECT_NE(est.health().camera.last_error.find("the calibration says"), std::string::npos);
+  f.image = ImageU8(cam.width, cam.height, 1);
+  EXPECT_EQ(est.add_polarization_image(f), MessageStatus::kAccepted);
+  EXPECT_EQ(est.add_polarization_image(f), MessageStatus::kRejectedOrder);
+  f.t_ns -= 1000;
+  EXPECT_EQ(est.add_polarization_image(f), MessageStatus::kRejectedOrder);
+  EXPECT_EQ(est.health().camera.rejected_order, 2u);
+
+  // A gray camera cannot feed the DoP / AoP channels.
+  DatasetCalib gray = calib;
+  gray.cam->polarization_mosaic = false;
+  EXPECT_THROW(Estimator(cfg, gray), ConfigError);
+  DatasetCalib none = calib;
+  none.cam.reset();
+  EXPECT_THROW(Estimator(cfg, none), ConfigError);
+}
+
+// The camera presets load and say what their comments say.
+TEST(EstimatorVisual, TheCameraPresetsLoad) {
+  const EstimatorConfig vio = EstimatorConfig::load_file("configs/vio.yaml");
+  EXPECT_TRUE(vio.use_camera);
+  EXPECT_FALSE(vio.use_lidar);
+  EXPECT_TRUE(vio.camera.tracker.use_dop && vio.camera.tracker.use_aop);
+  const EstimatorConfig full = EstimatorConfig::load_file("configs/lpvimo.yaml");
+  EXPECT_TRUE(full.use_camera && full.use_lidar && full.use_magnetometer && full.use_flow &&
+              full.use_range);
+  EXPECT_DOUBLE_EQ(full.camera.tracker.quality_level, 0.01);
+}
+
+}  // namespace
+}  // namespace lpvimo
