@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "lpvimo/core/error.hpp"
 
@@ -84,10 +85,26 @@ WindowLandmark& SlidingWindow::add_landmark(std::uint64_t id, const WindowState&
 }
 
 WindowLandmark* SlidingWindow::landmark(std::uint64_t id) {
-  for (auto& l : landmarks_) {
+  return const_cast<WindowLandmark*>(std::as_const(*this).landmark(id));
+}
+
+const WindowLandmark* SlidingWindow::landmark(std::uint64_t id) const {
+  for (const auto& l : landmarks_) {
     if (l->id == id) return l.get();
   }
   return nullptr;
+}
+
+bool SlidingWindow::owns_block(const double* block) const {
+  for (const auto& l : landmarks_) {
+    if (l->inverse_depth.data() == block) return true;
+  }
+  for (const auto& s : states_) {
+    for (const ParameterBlock& b : blocks_of(*s)) {
+      if (b.data == block) return true;
+    }
+  }
+  return false;
 }
 
 std::vector<std::uint64_t> SlidingWindow::landmark_ids() const {
@@ -112,11 +129,8 @@ bool SlidingWindow::remove_landmark(std::uint64_t id) {
 }
 
 void SlidingWindow::add_factor(Factor factor) {
-  const auto blocks = all_blocks();
-  for (double* p : factor.blocks) {
-    const bool known = std::any_of(blocks.begin(), blocks.end(),
-                                   [p](const ParameterBlock& b) { return b.data == p; });
-    if (!known) {
+  for (const double* p : factor.blocks) {
+    if (!owns_block(p)) {
       throw Error("SlidingWindow::add_factor: block is not part of the window (state or landmark)");
     }
   }

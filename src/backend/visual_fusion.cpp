@@ -172,11 +172,7 @@ void VisualFusion::fuse(SlidingWindow& window, std::uint64_t id, Track& t, Healt
       ++health.vision.landmark_cap_reached;
       return;
     }
-    std::vector<BearingView> views;
-    for (const Observation& o : t.obs) {
-      views.push_back({o.state->nav_state().T_w_b() * o.T_b_c, o.xy});
-    }
-    const Triangulation tri = triangulate(views, cfg_.triangulation);
+    const Triangulation tri = triangulate(views_of(t), cfg_.triangulation);
     if (!tri.ok()) {
       ++health.vision.triangulation_failed;
       if (tri.status == TriangulationStatus::kLowParallax)
@@ -225,21 +221,23 @@ void VisualFusion::after_solve(SlidingWindow& window, Health& health) {
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
 }
 
-double VisualFusion::parallax_rad(const SlidingWindow& window, std::uint64_t id,
-                                  const Track& t) const {
-  const WindowLandmark* l = const_cast<SlidingWindow&>(window).landmark(id);
-  if (!l || t.obs.size() < 2 || !(l->inverse_depth[0] > 0.0)) return 0.0;
-  const Observation& a = t.obs.front();
-  const SE3 T_w_ca = a.state->nav_state().T_w_b() * a.T_b_c;
-  const Eigen::Vector3d p_w =
-      T_w_ca * (Eigen::Vector3d(a.xy.x(), a.xy.y(), 1.0) / l->inverse_depth[0]);
-  double best = 0.0;
+std::vector<BearingView> VisualFusion::views_of(const Track& t) {
+  std::vector<BearingView> views;
   for (const Observation& o : t.obs) {
-    const Eigen::Vector3d c = (o.state->nav_state().T_w_b() * o.T_b_c).translation();
-    const Eigen::Vector3d u = T_w_ca.translation() - p_w, v = c - p_w;
-    best = std::max(best, std::atan2(u.cross(v).norm(), u.dot(v)));
+    views.push_back({o.state->nav_state().T_w_b() * o.T_b_c, o.xy});
   }
-  return best;
+  return views;
+}
+
+double VisualFusion::landmark_parallax_rad(const SlidingWindow& window, std::uint64_t id,
+                                           const Track& t) {
+  const WindowLandmark* l = window.landmark(id);
+  if (!l || t.obs.size() < 2 || !(l->inverse_depth[0] > 0.0)) return 0.0;
+  const std::vector<BearingView> views = views_of(t);
+  const Eigen::Vector2d& xy = views.front().xy;
+  const Eigen::Vector3d p_w =
+      views.front().T_w_c * (Eigen::Vector3d(xy.x(), xy.y(), 1.0) / l->inverse_depth[0]);
+  return parallax_rad(p_w, views);
 }
 
 void VisualFusion::before_marginalize(SlidingWindow& window, const WindowState& oldest,
@@ -250,7 +248,7 @@ void VisualFusion::before_marginalize(SlidingWindow& window, const WindowState& 
       // Well-conditioned landmarks go into the prior with their anchor (the window does it);
       // the others are dropped. Later frames of the track may make a new landmark from new
       // observations only (the old ones are in the prior or gone).
-      if (parallax_rad(window, it->first, t) < cfg_.marginalize_min_parallax_rad) {
+      if (landmark_parallax_rad(window, it->first, t) < cfg_.marginalize_min_parallax_rad) {
         window.remove_landmark(it->first);
         ++health.vision.landmarks_dropped;
       } else {

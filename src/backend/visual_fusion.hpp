@@ -25,6 +25,7 @@
 #include "lpvimo/polarization/polarization_converter.hpp"
 #include "lpvimo/vision/feature_tracker.hpp"
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
+#include "lpvimo/vision/triangulation.hpp"
 
 namespace lpvimo {
 
@@ -69,8 +70,12 @@ class VisualFusion {
   /// Returns whether the image stood still since the previous frame (zero-velocity test).
   bool track_frame(const CameraFrame& frame, const SE3& T_w_c, Health& health,
                    std::vector<std::uint64_t>& ids, std::vector<Eigen::Vector2d>& xy);
-  /// The largest angle at the landmark between its anchor's and another observation's camera.
-  double parallax_rad(const SlidingWindow& window, std::uint64_t id, const Track& t) const;
+  /// The track's observations as cameras at the window's current poses.
+  static std::vector<BearingView> views_of(const Track& t);
+  /// The parallax of the track's landmark (vision/triangulation.hpp parallax_rad) at the
+  /// window's current poses and inverse depth.
+  static double landmark_parallax_rad(const SlidingWindow& window, std::uint64_t id,
+                                      const Track& t);
   bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
   Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,

@@ -39,6 +39,15 @@ void validate(const std::vector<BearingView>& views, const TriangulationConfig& 
 
 }  // namespace
 
+double parallax_rad(const Eigen::Vector3d& p_w, const std::vector<BearingView>& views) {
+  double best = 0.0;
+  for (const BearingView& v : views) {
+    best = std::max(
+        best, angle_between(views.front().T_w_c.translation() - p_w, v.T_w_c.translation() - p_w));
+  }
+  return best;
+}
+
 const char* to_string(TriangulationStatus status) {
   switch (status) {
     case TriangulationStatus::kOk:
@@ -128,9 +137,8 @@ Triangulation triangulate(const std::vector<BearingView>& views,
     const Eigen::Vector3d P = c.R_cw * p + c.t_cw;
     min_depth_m = std::min(min_depth_m, P.z());
     out.max_error_rad = std::max(out.max_error_rad, angle_between(P, c.ray_c));
-    out.parallax_rad =
-        std::max(out.parallax_rad, angle_between(cams.front().centre_w - p, c.centre_w - p));
   }
+  out.parallax_rad = parallax_rad(p, views);
   // Low parallax first: rays from (nearly) one centre put the point anywhere on them, also
   // behind the cameras.
   if (out.parallax_rad < config.min_parallax_rad) {

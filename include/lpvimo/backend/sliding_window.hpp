@@ -83,6 +83,7 @@ class SlidingWindow {
   WindowLandmark& add_landmark(std::uint64_t id, const WindowState& anchor, double inverse_depth);
   /// The landmark of track `id`, or null.
   WindowLandmark* landmark(std::uint64_t id);
+  const WindowLandmark* landmark(std::uint64_t id) const;
   std::size_t num_landmarks() const { return landmarks_.size(); }
   /// Removes a landmark and every factor that reads it (an outlier); false if unknown.
   bool remove_landmark(std::uint64_t id);
@@ -114,6 +115,8 @@ class SlidingWindow {
 
  private:
   std::vector<ParameterBlock> all_blocks() const;
+  /// Whether `block` is a parameter block of a state or a landmark in the window.
+  bool owns_block(const double* block) const;
   std::vector<Factor> factors_with_prior() const;
 
   Options options_;

@@ -54,6 +54,10 @@ struct Triangulation {
   bool ok() const { return status == TriangulationStatus::kOk; }
 };
 
+/// The parallax of a point seen from `views`: the largest angle at p_w between the ray to the
+/// first view's camera centre and the ray to another's [rad] (0 for fewer than two views).
+double parallax_rad(const Eigen::Vector3d& p_w, const std::vector<BearingView>& views);
+
 /// InputError for non-finite views or a config with non-positive limits; every geometric
 /// failure is a status, not an exception.
 Triangulation triangulate(const std::vector<BearingView>& views,
