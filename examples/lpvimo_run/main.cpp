@@ -3,6 +3,7 @@
 // summary.
 //
 //   lpvimo_run --dataset DIR --config configs/lio.yaml --out OUT
+//   lpvimo_run ... --config configs/lpvimo.yaml --set camera.tracker.quality_level=0.9
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -77,15 +78,21 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_run: run the estimator over a dataset folder"};
   std::string dataset, config_path, out_dir;
+  std::vector<std::string> overrides;
   bool quiet = false;
   app.add_option("--dataset", dataset, "dataset folder (docs/dataset-format.md)")->required();
   app.add_option("--config", config_path, "estimator config (configs/*.yaml)")->required();
   app.add_option("--out", out_dir, "output folder (created)")->required();
+  app.add_option("--set", overrides,
+                 "KEY=VALUE overriding one config key, dotted (window.size=15); repeatable")
+      ->expected(1)
+      ->take_all();
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const lpvimo::EstimatorConfig config = lpvimo::EstimatorConfig::load_file(config_path);
+    const lpvimo::EstimatorConfig config =
+        lpvimo::EstimatorConfig::load_file(config_path, overrides);
     const lpvimo::DatasetReader reader(dataset);
     std::filesystem::create_directories(out_dir);
     lpvimo::Estimator est(config, reader.calib());
@@ -146,8 +153,9 @@ int main(int argc, char** argv) {
     }
 
     std::ostringstream summary;
-    summary << "dataset: " << dataset << "\nconfig: " << config_path << '\n'
-            << "scans processed: " << scan_ms.size() << ", keyframes: " << keyframes.size()
+    summary << "dataset: " << dataset << "\nconfig: " << config_path << '\n';
+    for (const std::string& o : overrides) summary << "override: " << o << '\n';
+    summary << "scans processed: " << scan_ms.size() << ", keyframes: " << keyframes.size()
             << ", map points: " << map.points.size() << '\n'
             << "data duration: " << feeder.data_duration_s() << " s, wall time: " << wall_s
             << " s, real-time factor: " << (wall_s > 0 ? feeder.data_duration_s() / wall_s : 0.0)

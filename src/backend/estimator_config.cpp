@@ -118,8 +118,11 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   return c;
 }
 
-EstimatorConfig EstimatorConfig::load_file(const std::string& path) {
-  return load(ConfigReader::from_file(path));
+EstimatorConfig EstimatorConfig::load_file(const std::string& path,
+                                           const std::vector<std::string>& overrides) {
+  ConfigReader root = ConfigReader::from_file(path);
+  for (const std::string& assignment : overrides) root.set(assignment);
+  return load(root);
 }
 
 }  // namespace lpvimo

@@ -18,6 +18,7 @@ struct ConfigReader::Impl {
   std::string source;  // file name or caller-given name
   std::string prefix;  // "a.b." for nested sections, "" at the root
   YAML::Node node;
+  std::shared_ptr<std::set<std::string>> overridden;  // fully qualified keys given by set()
 };
 
 ConfigReader::ConfigReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -32,6 +33,7 @@ namespace {
 std::unique_ptr<ConfigReader::Impl> make_root(YAML::Node node, const std::string& source) {
   auto impl = std::make_unique<ConfigReader::Impl>();
   impl->used = std::make_shared<std::set<std::string>>();
+  impl->overridden = std::make_shared<std::set<std::string>>();
   impl->source = source;
   if (node.IsNull()) node.reset(YAML::Node(YAML::NodeType::Map));  // empty file = empty map
   if (!node.IsMap()) throw ConfigError(source + ": the top level must be a mapping of keys");
@@ -63,7 +65,54 @@ ConfigReader ConfigReader::from_string(const std::string& yaml, const std::strin
 }
 
 std::string ConfigReader::where(const std::string& key) const {
-  return impl_->source + ": key '" + impl_->prefix + key + "'";
+  const std::string full = impl_->prefix + key;
+  return impl_->source + ": key '" + full + "'" +
+         (impl_->overridden->count(full) ? " (given by an override)" : "");
+}
+
+void ConfigReader::set(const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) {
+    throw ConfigError("override '" + assignment + "' must be KEY=VALUE, e.g. window.size=15");
+  }
+  const std::string dotted = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  std::vector<std::string> parts;
+  for (std::size_t begin = 0;;) {
+    const std::size_t dot = dotted.find('.', begin);
+    parts.push_back(dotted.substr(begin, dot - begin));
+    if (parts.back().empty()) throw ConfigError("override '" + assignment + "': empty key part");
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  YAML::Node value;
+  try {
+    value.reset(YAML::Load(text));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("override '" + assignment + "': the value is not YAML: " + e.what());
+  }
+  if (value.IsMap()) {
+    throw ConfigError("override '" + assignment +
+                      "': the value is a mapping; set its keys one "
+                      "by one (a.b.c=VALUE)");
+  }
+  // Walk down with reset(), never operator=, which would write one node into another.
+  YAML::Node node;
+  node.reset(impl_->node);
+  std::string walked = impl_->prefix;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    walked += parts[i];
+    if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node child = node[parts[i]];
+    if (!child.IsMap()) {
+      throw ConfigError("override '" + assignment + "': " + impl_->source + " has '" + walked +
+                        "' as a value, not a section");
+    }
+    node.reset(child);
+    walked += ".";
+  }
+  node[parts.back()] = value;
+  impl_->overridden->insert(walked + parts.back());
 }
 
 void ConfigReader::throw_missing(const std::string& key) const {

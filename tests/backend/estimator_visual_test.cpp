@@ -64,6 +64,23 @@ TEST(EstimatorVisual, TheCameraPresetsLoad) {
   EXPECT_TRUE(full.use_camera && full.use_lidar && full.use_magnetometer && full.use_flow &&
               full.use_range);
   EXPECT_DOUBLE_EQ(full.camera.tracker.quality_level, 0.01);
+  const EstimatorConfig lvi = EstimatorConfig::load_file("configs/lvi.yaml");
+  EXPECT_TRUE(lvi.use_camera && lvi.use_lidar);
+  EXPECT_FALSE(lvi.use_magnetometer || lvi.use_flow || lvi.use_range);
+  EXPECT_FALSE(lvi.camera.tracker.use_dop || lvi.camera.tracker.use_aop);
+}
+
+// The paper's "Harsh" rows are the presets with one override (lpvimo_run --set).
+TEST(EstimatorVisual, APresetTakesCommandLineOverrides) {
+  const EstimatorConfig harsh = EstimatorConfig::load_file(
+      "configs/lpvimo.yaml", {"camera.tracker.quality_level=0.9", "window.size=12"});
+  EXPECT_DOUBLE_EQ(harsh.camera.tracker.quality_level, 0.9);
+  EXPECT_EQ(harsh.window.size, 12);
+  EXPECT_TRUE(harsh.camera.tracker.use_dop);  // the rest as in the file
+  EXPECT_THROW(EstimatorConfig::load_file("configs/lpvimo.yaml", {"camera.trackr.use_dop=false"}),
+               ConfigError);  // a typo is an unknown key
+  EXPECT_THROW(EstimatorConfig::load_file("configs/lpvimo.yaml", {"window.size=many"}),
+               ConfigError);
 }
 
 }  // namespace

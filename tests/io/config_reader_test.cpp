@@ -97,5 +97,52 @@ TEST(ConfigReader, ReadsFromFile) {
   EXPECT_TRUE(root.unknown_keys().empty());
 }
 
+TEST(ConfigReader, SetOverridesAndCreatesKeysBeforeTheyAreRead) {
+  auto root = ConfigReader::from_string(kYaml, "test.yaml");
+  root.set("gravity_mps2=9.81");                 // replaces a top-level value
+  root.set("imu.rate_hz=400");                   // replaces a nested value
+  root.set("imu.lever_arm_m=[0, 0, 1]");         // a list, in YAML
+  root.set("camera.tracker.quality_level=0.9");  // creates both missing sections
+  double g = 0.0, q = 0.0;
+  int rate = 0;
+  Eigen::Vector3d lever = Eigen::Vector3d::Zero();
+  root.get("gravity_mps2", g);
+  root.section("imu").get("rate_hz", rate);
+  root.section("imu").get("lever_arm_m", lever);
+  root.section("camera").section("tracker").get("quality_level", q);
+  EXPECT_DOUBLE_EQ(g, 9.81);
+  EXPECT_EQ(rate, 400);
+  EXPECT_TRUE(lever.isApprox(Eigen::Vector3d(0, 0, 1)));
+  EXPECT_DOUBLE_EQ(q, 0.9);
+  // Keys not overridden are untouched.
+  std::string name;
+  root.get("name", name);
+  EXPECT_EQ(name, "test");
+}
+
+TEST(ConfigReader, SetRejectsMalformedAssignmentsAndTyposStayErrors) {
+  auto root = ConfigReader::from_string(kYaml, "test.yaml");
+  EXPECT_THROW(root.set("gravity_mps2"), ConfigError);       // no '='
+  EXPECT_THROW(root.set("=1"), ConfigError);                 // no key
+  EXPECT_THROW(root.set("imu.rate_hz="), ConfigError);       // no value
+  EXPECT_THROW(root.set("imu..rate_hz=1"), ConfigError);     // empty key part
+  EXPECT_THROW(root.set("name.first=x"), ConfigError);       // 'name' is a value, not a section
+  EXPECT_THROW(root.set("imu={rate_hz: 1}"), ConfigError);   // a mapping as the value
+  EXPECT_THROW(root.set("imu.rate_hz=[1, 2"), ConfigError);  // not YAML
+  // A misspelt key is set but never read: the usual unknown-key check reports it.
+  root.set("imu.rte_hz=100");
+  int rate = 0;
+  root.section("imu").get("rate_hz", rate);
+  EXPECT_THAT(root.unknown_keys(), ::testing::Contains("imu.rte_hz"));
+  // An ill-typed override names itself as the source of the value.
+  root.set("imu.rate_hz=fast");
+  try {
+    root.section("imu").get("rate_hz", rate);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'imu.rate_hz' (given by an override) must be an integer"));
+  }
+}
+
 }  // namespace
 }  // namespace lpvimo

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/aiding_config.hpp"
@@ -115,7 +116,9 @@ struct EstimatorConfig {
   /// Reads a whole config file (sections imu, static_init, initial_prior, divergence, window,
   /// lidar) and rejects unknown keys.
   static EstimatorConfig load(const ConfigReader& root);
-  static EstimatorConfig load_file(const std::string& path);
+  /// The file with `overrides` ("a.b=VALUE" each, ConfigReader::set) applied before reading.
+  static EstimatorConfig load_file(const std::string& path,
+                                   const std::vector<std::string>& overrides = {});
 };
 
 }  // namespace lpvimo

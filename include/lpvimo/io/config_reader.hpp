@@ -6,6 +6,8 @@
 //   root.check_no_unknown_keys();                         // typos are errors, not ignored
 //
 // Every key read (or looked up with has()) is recorded; unknown_keys() lists the rest.
+//
+//   root.set("camera.tracker.quality_level=0.9");        // a command-line override (--set)
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +23,13 @@ class ConfigReader {
   static ConfigReader from_file(const std::string& path);
   /// Parses YAML text; `source_name` appears in error messages in place of a file name.
   static ConfigReader from_string(const std::string& yaml, const std::string& source_name);
+
+  /// Overrides one value before it is read: `assignment` is "a.b.c=VALUE", the key dotted from
+  /// this mapping, VALUE in YAML (a number, true/false, a string, a [list]). Missing sections
+  /// are created; a value that is itself a mapping is rejected (set its keys one by one). The
+  /// key is checked like any other: a typo is reported by check_no_unknown_keys(). Throws
+  /// ConfigError for a malformed assignment or a key whose section is not a mapping.
+  void set(const std::string& assignment);
 
   /// True if the mapping has `key` (marks it as known).
   bool has(const std::string& key) const;
