@@ -15,7 +15,7 @@ file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 run_step(lpvimo_sim ${SIM} --scene a --seed 1 --duration 10 --no-camera --out ${WORK_DIR}/dataset)
 run_step(lpvimo_run ${RUN} --dataset ${WORK_DIR}/dataset --config ${CONFIG} --out ${WORK_DIR}/run
-         --quiet)
+         --quiet --set pose_graph.enabled=true)
 
 foreach(f trajectory.tum trajectory_smoothed.tum keyframes.tum map.pcd timing.csv health.csv
           states.csv magnetometer.csv summary.txt)
@@ -31,7 +31,7 @@ endif()
 file(READ ${WORK_DIR}/run/summary.txt summary)
 foreach(expected "initialized from a static window" "static init over" "duration_s = "
                  "reinitializations 0" "magnetometer gates: evaluated" "flow gates: evaluated"
-                 "accelerometer fault test: tested")
+                 "accelerometer fault test: tested" "override: pose_graph.enabled=true")
   string(FIND "${summary}" "${expected}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "summary.txt lacks \"${expected}\":\n${summary}")
@@ -57,4 +57,13 @@ endif()
 string(FIND "${out}${err}" "no_such_dataset" named)
 if(named EQUAL -1)
   message(FATAL_ERROR "lpvimo_run on a missing dataset does not name it:\n${out}\n${err}")
+endif()
+
+# A misspelt override is refused with the key's name (the config's unknown-key check).
+execute_process(COMMAND ${RUN} --dataset ${WORK_DIR}/dataset --config ${CONFIG}
+                        --out ${WORK_DIR}/run_typo --set pose_grap.enabled=true
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${out}${err}" "pose_grap" named)
+if(rc EQUAL 0 OR named EQUAL -1)
+  message(FATAL_ERROR "lpvimo_run with a misspelt --set: exit '${rc}':\n${out}\n${err}")
 endif()
