@@ -4,6 +4,9 @@ imu:
   gravity_mps2: 9.81               # |g| [m/s²]
   max_sample_gap_s: 0.1            # longer IMU gaps are reported and restart the window [s]
 static_window_s: 1.0               # IMU history for static initialisation [s]
+initial_prior:
+  acc_bias_from_window: true       # the bias along gravity from the static window: nothing
+                                   # else here measures the vertical at rest
 window:
   size: 15                         # states in the sliding window (3 s at 5 Hz)
   max_iterations: 10               # Ceres iterations per state

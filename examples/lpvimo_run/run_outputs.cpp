@@ -33,7 +33,10 @@ void TimingCsv::write(const StateUpdate& r) {
 HealthCsv::HealthCsv(const std::string& path) : out_(open_or_throw(path)) {
   out_ << "#timestamp [ns],estimator,imu,lidar,registered,degenerate,keyframe,"
           "num_degenerate_directions,min_normalized_eigenvalue,reinitializations,"
-          "registrations_failed,imu_gaps,acc_fault_statistic,acc_fault_active\n";
+          "registrations_failed,imu_gaps,acc_fault_statistic,acc_fault_active,camera,camera_"
+          "features,"
+          "camera_tracked_from_previous,landmarks_in_window,landmarks_created,"
+          "triangulation_failed\n";
 }
 
 void HealthCsv::write(const StateUpdate& r, const Health& h) {
@@ -42,7 +45,10 @@ void HealthCsv::write(const StateUpdate& r, const Health& h) {
        << r.keyframe << ',' << h.lidar_frontend.last_num_degenerate << ','
        << h.lidar_frontend.last_min_normalized_eigenvalue << ',' << h.reinitializations << ','
        << h.lidar_frontend.registrations_failed << ',' << h.imu_gaps << ',' << h.acc_fault_statistic
-       << ',' << h.acc_fault_active << '\n';
+       << ',' << h.acc_fault_active << ',' << to_string(h.camera.status) << ','
+       << h.vision.last_features << ',' << h.vision.last_tracked_from_previous << ','
+       << h.vision.active_landmarks << ',' << h.vision.landmarks_created << ','
+       << h.vision.triangulation_failed << '\n';
 }
 
 StatesCsv::StatesCsv(const std::string& path) : out_(open_or_throw(path)) {
@@ -132,7 +138,8 @@ std::string health_summary(const Health& h) {
     << "), outliers " << v.landmarks_outliers << ", marginalized " << v.landmarks_marginalized
     << ", dropped " << v.landmarks_dropped << ", at the cap " << v.landmark_cap_reached
     << ", reprojection factors " << v.factors_added << ", in the window now " << v.active_landmarks
-    << ", zero-velocity updates " << v.zero_velocity_updates << '\n';
+    << ", zero-velocity updates " << v.zero_velocity_updates << ", blind " << v.blind_episodes
+    << " times for " << v.blind_s << " s\n";
   return s.str();
 }
 

@@ -456,6 +456,10 @@ class Estimator::Impl {
     std::optional<Eigen::Vector3d> gyro_bias_sigma;
     if (init.is_static) {
       s0 = init.initial_state(t_ns);
+      if (cfg_.initial_prior.acc_bias_from_window) {
+        const Eigen::Vector3d& a = init.acc_mean_mps2;
+        s0.b_a = (a.norm() - cfg_.imu.gravity_mps2) * a.normalized();
+      }
       if (cfg_.initial_prior.gyro_bias_from_window) {
         const GyroBiasEstimate b =
             gyro_bias_after_window(init, cfg_.initial_prior.gyro_bias_sigma_radps);

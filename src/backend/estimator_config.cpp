@@ -20,6 +20,7 @@ InitialPriorConfig InitialPriorConfig::load(const ConfigReader& r) {
   r.get("gyro_bias_sigma_radps", c.gyro_bias_sigma_radps);
   r.get("reinit_inflation", c.reinit_inflation);
   r.get("gyro_bias_from_window", c.gyro_bias_from_window);
+  r.get("acc_bias_from_window", c.acc_bias_from_window);
   for (const auto& [k, v] : {std::pair{"position_sigma_m", c.position_sigma_m},
                              {"yaw_sigma_rad", c.yaw_sigma_rad},
                              {"tilt_sigma_rad", c.tilt_sigma_rad},

@@ -22,6 +22,7 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
   read_positive(s, "zupt_max_acc_change_mps2", c.zupt_max_acc_change_mps2);
   read_positive(s, "zupt_max_speed_mps", c.zupt_max_speed_mps);
   read_positive(s, "zupt_sigma_mps", c.zupt_sigma_mps);
+  read_positive(s, "blind_after_s", c.blind_after_s);
   read_non_negative(s, "marginalize_min_parallax_rad", c.marginalize_min_parallax_rad);
   if (s.has("triangulation")) {
     const ConfigReader t = s.section("triangulation");

@@ -90,6 +90,7 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
                               const std::vector<ImuSample>& imu,
                               const PreintegrationParams& imu_params, Health& health) {
   std::set<std::uint64_t> touched;
+  const std::uint64_t zupts_before = health.vision.zero_velocity_updates;
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no
     // propagation to it.
@@ -151,6 +152,33 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
   }
   for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
+  update_blind(window, state.t_ns, health.vision.zero_velocity_updates > zupts_before, health);
+}
+
+// Without landmarks the window's motion comes from the other sensors; in a VIO that is the IMU
+// alone, whose drift then makes every new triangulation fail (the poses it is tried on are
+// wrong), so a blind camera rarely recovers by itself: the status says so instead of a silent
+// dead reckoning (docs/backend.md §"Visual landmarks", item 7).
+void VisualFusion::update_blind(const SlidingWindow& window, TimeNs t_ns, bool held_at_rest,
+                                Health& health) {
+  const TimeNs prev_state_ns = last_state_ns_.value_or(t_ns);
+  last_state_ns_ = t_ns;
+  if (!constrained_ns_ || window.num_landmarks() > 0 || held_at_rest) {
+    constrained_ns_ = t_ns;
+    blind_ = false;
+    health.camera.status = SubsystemStatus::kOk;
+    return;
+  }
+  const double unconstrained_s = ns_to_s(t_ns - *constrained_ns_);
+  if (unconstrained_s < cfg_.blind_after_s) return;
+  if (!blind_) {
+    blind_ = true;
+    ++health.vision.blind_episodes;
+    health.vision.blind_s += unconstrained_s;
+  } else {
+    health.vision.blind_s += ns_to_s(t_ns - prev_state_ns);
+  }
+  health.camera.status = SubsystemStatus::kDegraded;
 }
 
 Factor VisualFusion::make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
@@ -275,6 +303,9 @@ void VisualFusion::clear() {
   last_T_w_c_.reset();
   last_zupt_state_ns_.reset();
   rest_acc_mps2_.reset();
+  constrained_ns_.reset();
+  last_state_ns_.reset();
+  blind_ = false;
 }
 
 }  // namespace lpvimo

@@ -78,6 +78,8 @@ class VisualFusion {
                                       const Track& t);
   bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
+  /// Blindness bookkeeping at a new state (VisualConfig::blind_after_s).
+  void update_blind(const SlidingWindow& window, TimeNs t_ns, bool held_at_rest, Health& health);
   Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
                      const Observation& o) const;
 
@@ -94,6 +96,9 @@ class VisualFusion {
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
   std::optional<Eigen::Vector3d> rest_acc_mps2_;  // mean specific force at the last rest
+  std::optional<TimeNs> constrained_ns_;          // the last state with a landmark or a rest update
+  std::optional<TimeNs> last_state_ns_;
+  bool blind_ = false;
   std::map<std::uint64_t, Track> tracks_;
 };
 

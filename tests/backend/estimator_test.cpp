@@ -232,6 +232,42 @@ TEST(Estimator, GyroBiasPriorFromTheStaticWindow) {
   EXPECT_EQ(est.health().reinitializations, 0u) << est.health().last_event;
 }
 
+// At rest |f| = g, so the accelerometer bias along gravity is observable from the static
+// window; without it an IMU with nothing else in the window (no LiDAR, no camera) takes the
+// difference as a vertical acceleration.
+TEST(Estimator, AccBiasPriorAlongGravityFromTheStaticWindow) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 3.0;  // static until 3 s
+  sim.lidar = sim.camera = sim.mag = sim.flow = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  auto run = [&](bool from_window) {
+    EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+    cfg.use_camera = false;
+    cfg.initial_prior.acc_bias_from_window = from_window;
+    Estimator est(cfg, simulator.calib());
+    Harness h(est, simulator.calib());
+    simulator.run(h);
+    est.flush();
+    EXPECT_TRUE(est.initialized()) << est.health().init_report;
+    return h.results;
+  };
+  const auto with = run(true);
+  const auto without = run(false);
+  ASSERT_GT(with.size(), 5u);
+  ASSERT_GT(without.size(), 5u);
+  const NavState& first = with.front().state;
+  const Eigen::Vector3d up_b = first.R_w_b().transpose() * Eigen::Vector3d::UnitZ();
+  const double true_up_bias = sim.imu_config.initial_acc_bias.dot(up_b);
+  std::printf("bias along up: %.4f (true %.4f) m/s^2; speed at %.1f s: %.4f with, %.4f without\n",
+              first.b_a.dot(up_b), true_up_bias, ns_to_s(with.back().t_ns),
+              with.back().state.v_w.norm(), without.back().state.v_w.norm());
+  EXPECT_NEAR(first.b_a.dot(up_b), true_up_bias, 0.01);  // white noise over the window
+  EXPECT_LT(first.b_a.cross(up_b).norm(), 1e-12);        // nothing horizontal is guessed
+  EXPECT_LT(with.back().state.v_w.norm(), 0.03);         // the rest stays at rest
+  EXPECT_GT(without.back().state.v_w.norm(),             // the bias read as a climb
+            3.0 * with.back().state.v_w.norm());
+}
+
 TEST(Estimator, RecoversFromAnImuOutage) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 9.0;

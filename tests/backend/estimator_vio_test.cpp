@@ -30,9 +30,10 @@ TEST(EstimatorVisual, TheCameraHoldsTheDriftOfTheImuAlone) {
   EXPECT_EQ(vio.health.reinitializations, 0u);
   EXPECT_GT(v.landmarks_created, 100u);
   EXPECT_EQ(vio.health.camera.rejected_invalid + vio.health.camera.rejected_order, 0u);
-  // Measured (seed 1): VIO 0.074 m over 9.3 m, the IMU alone 2.99 m.
-  EXPECT_LT(vio.rmse_m, 0.1 * imu.rmse_m);
-  EXPECT_LT(vio.rmse_m, 0.02 * vio.path_m);
+  // Measured (seed 1): VIO 0.105 m over 9.3 m, the IMU alone 0.254 m (both with the vertical
+  // accelerometer bias from the static window, configs/vio.yaml; without it 0.074 and 2.99 m).
+  EXPECT_LT(vio.rmse_m, 0.5 * imu.rmse_m);
+  EXPECT_LT(vio.rmse_m, 0.015 * vio.path_m);
   EXPECT_GT(v.zero_velocity_updates, 5u);  // the 3.3 s at rest are held by the image
   // Without use_camera every frame is counted as not configured, none disappears.
   EXPECT_EQ(imu.health.camera.ignored, imu.health.camera.received);

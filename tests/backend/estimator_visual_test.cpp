@@ -25,6 +25,39 @@ TEST(EstimatorVisual, AShortRunHoldsTheRestAndMakesLandmarks) {
   const SensorHealth& c = vio.health.camera;
   EXPECT_EQ(c.used + c.skipped + c.unprocessed, c.received);  // every frame accounted for
   EXPECT_LT(vio.rmse_m, 0.05);
+  EXPECT_EQ(v.blind_episodes, 0u);  // held at rest, then landmarks
+  EXPECT_EQ(c.status, SubsystemStatus::kOk);
+}
+
+// A camera whose image freezes (a stuck driver, a lens cap) gives tracks without parallax:
+// once the cart drives, nothing constrains the window and the camera is reported blind.
+TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
+  const SceneSimulator sim(make_scene('a'), test::camera_imu_only(9.0));
+  test::Recording data;
+  sim.run(data);
+  Estimator est(EstimatorConfig::load_file("configs/vio.yaml"), sim.calib());
+  struct FrozenCamera : test::Harness {
+    using Harness::Harness;
+    std::optional<ImageU8> first;
+    void on_camera(const CameraFrame& f) override {
+      if (!first) first = f.image;
+      CameraFrame frozen = f;
+      frozen.image = *first;
+      Harness::on_camera(frozen);
+    }
+  } h(est, sim.calib());
+  data.replay(h);
+  est.flush();
+  const VisionHealth& v = est.health().vision;
+  std::printf(
+      "frozen image: zero-velocity updates %llu, landmarks %llu, blind %llu times for %.1f s\n",
+      static_cast<unsigned long long>(v.zero_velocity_updates),
+      static_cast<unsigned long long>(v.landmarks_created),
+      static_cast<unsigned long long>(v.blind_episodes), v.blind_s);
+  EXPECT_GT(v.zero_velocity_updates, 5u);  // the rest is still held (3.3 s)
+  EXPECT_EQ(v.blind_episodes, 1u);         // then 5.7 s of driving past a still image
+  EXPECT_NEAR(v.blind_s, 5.7, 0.5);        // from the last update at rest to the end
+  EXPECT_EQ(est.health().camera.status, SubsystemStatus::kDegraded);
 }
 
 TEST(EstimatorVisual, FramesOfTheWrongSizeOrOrderAreRejectedWithAReason) {

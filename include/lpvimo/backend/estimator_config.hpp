@@ -33,6 +33,12 @@ struct InitialPriorConfig {
   /// After a static start, fuse this prior with the window's mean rate and its standard error
   /// (gyro_bias_after_window) instead of centring gyro_bias_sigma_radps on the mean rate.
   bool gyro_bias_from_window = false;
+  /// After a static start, centre the accelerometer-bias prior on its component along gravity,
+  /// (|ā| − g)·â with ā the window's mean specific force (at rest |f| = g, so that component is
+  /// observable; the horizontal ones are not, a tilt explains them). Without it the prior is
+  /// centred on zero, and a sensor without a vertical reference (VIO) takes the difference as
+  /// a vertical acceleration.
+  bool acc_bias_from_window = false;
   /// Inflation of the sigmas above when restarting from the last good state after divergence.
   double reinit_inflation = 10.0;
   static InitialPriorConfig load(const ConfigReader& reader);

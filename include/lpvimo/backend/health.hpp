@@ -70,6 +70,10 @@ struct VisionHealth {
   std::uint64_t landmark_cap_reached = 0;        ///< tracks not made landmarks: max_landmarks
   std::uint64_t zero_velocity_updates = 0;       ///< states held at rest by a still image
   int active_landmarks = 0;                      ///< in the window now
+  /// Stretches of at least camera.blind_after_s with no landmark in the window and no
+  /// zero-velocity update (the camera then constrains nothing), and their total length [s].
+  std::uint64_t blind_episodes = 0;
+  double blind_s = 0.0;
 };
 
 struct Health {

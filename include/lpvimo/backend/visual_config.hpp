@@ -45,6 +45,10 @@ struct VisualConfig {
   /// and dropped otherwise: a depth from a short baseline is too poorly linearized to freeze
   /// (docs/backend.md §"Visual landmarks"). 0 marginalizes all [rad].
   double marginalize_min_parallax_rad = 0.05;
+  /// The camera is "blind" when for this long no landmark was in the window and no
+  /// zero-velocity update held a state: the estimate then runs on the other sensors (or the
+  /// IMU alone), and the camera's status is degraded until a landmark returns [s].
+  double blind_after_s = 3.0;
   static VisualConfig load(const ConfigReader& section);
 };
 
