@@ -33,10 +33,9 @@ void TimingCsv::write(const StateUpdate& r) {
 HealthCsv::HealthCsv(const std::string& path) : out_(open_or_throw(path)) {
   out_ << "#timestamp [ns],estimator,imu,lidar,registered,degenerate,keyframe,"
           "num_degenerate_directions,min_normalized_eigenvalue,reinitializations,"
-          "registrations_failed,imu_gaps,acc_fault_statistic,acc_fault_active,camera,camera_"
-          "features,"
-          "camera_tracked_from_previous,landmarks_in_window,landmarks_created,"
-          "triangulation_failed\n";
+          "registrations_failed,imu_gaps,acc_fault_statistic,acc_fault_active,"
+          "camera,camera_features,camera_tracked_from_previous,landmarks_in_window,"
+          "landmarks_created,triangulation_failed\n";
 }
 
 void HealthCsv::write(const StateUpdate& r, const Health& h) {

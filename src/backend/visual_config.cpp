@@ -17,7 +17,11 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
   read_positive(s, "outlier_sigma", c.outlier_sigma);
   read_positive(s, "max_frame_offset_s", c.max_frame_offset_s);
   s.get("zero_velocity_update", c.zero_velocity_update);
-  read_positive(s, "zupt_max_median_px", c.zupt_max_median_px);
+  read_positive(s, "zupt_max_motion_px", c.zupt_max_motion_px);
+  read_positive(s, "zupt_motion_quantile", c.zupt_motion_quantile);
+  if (c.zupt_motion_quantile > 1.0) {
+    throw ConfigError(s.where("zupt_motion_quantile") + ": must be in (0, 1]");
+  }
   read_positive(s, "zupt_min_features", c.zupt_min_features);
   read_positive(s, "zupt_max_acc_change_mps2", c.zupt_max_acc_change_mps2);
   read_positive(s, "zupt_max_speed_mps", c.zupt_max_speed_mps);

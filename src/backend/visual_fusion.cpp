@@ -80,8 +80,11 @@ bool VisualFusion::track_frame(const CameraFrame& frame, const SE3& T_w_c, Healt
     if (t.track_length > 1) moved_px.push_back(t.velocity_px_s.norm() * dt_s);
   }
   if (static_cast<int>(moved_px.size()) < cfg_.zupt_min_features) return false;
-  std::nth_element(moved_px.begin(), moved_px.begin() + moved_px.size() / 2, moved_px.end());
-  return moved_px[moved_px.size() / 2] < cfg_.zupt_max_median_px;
+  const std::size_t k = std::min(
+      moved_px.size() - 1,
+      static_cast<std::size_t>(cfg_.zupt_motion_quantile * static_cast<double>(moved_px.size())));
+  std::nth_element(moved_px.begin(), moved_px.begin() + k, moved_px.end());
+  return moved_px[k] < cfg_.zupt_max_motion_px;
 }
 
 void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,

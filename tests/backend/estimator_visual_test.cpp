@@ -60,6 +60,34 @@ TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   EXPECT_EQ(est.health().camera.status, SubsystemStatus::kDegraded);
 }
 
+// The hall f at rest (its first 3.2 s): the strongest corners of its smooth surfaces are weak,
+// and their tracks jitter by 0.35-0.5 px per frame at the median while a tenth of them stand
+// still (below 0.06 px): the median test never sees the rest, a low quantile does.
+TEST(EstimatorVisual, AJitteryRestIsHeldByALowQuantileOfTheTrackMotions) {
+  const SceneSimulator sim(make_scene('f'), test::camera_imu_only(3.2));
+  test::Recording data;
+  sim.run(data);
+  auto run = [&](double quantile) {
+    EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+    cfg.camera.zupt_motion_quantile = quantile;
+    Estimator est(cfg, sim.calib());
+    test::Harness h(est, sim.calib());
+    data.replay(h);
+    est.flush();
+    return std::make_pair(est.health().vision.zero_velocity_updates,
+                          h.results.back().state.v_w.norm());
+  };
+  const auto [median_updates, median_speed] = run(0.5);
+  const auto [low_updates, low_speed] = run(0.1);
+  std::printf("zero-velocity updates: median %llu (speed %.3f m/s), 0.1 quantile %llu (%.3f)\n",
+              static_cast<unsigned long long>(median_updates), median_speed,
+              static_cast<unsigned long long>(low_updates), low_speed);
+  // Measured (seed 1): median 0 updates, 0.011 m/s at the end; 0.1 quantile 11, 0.003 m/s.
+  EXPECT_EQ(median_updates, 0u);
+  EXPECT_GT(low_updates, 5u);
+  EXPECT_LT(low_speed, 0.5 * median_speed);
+}
+
 TEST(EstimatorVisual, FramesOfTheWrongSizeOrOrderAreRejectedWithAReason) {
   const SceneSimulator sim(make_scene('a'), test::camera_imu_only(1.0));
   EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
@@ -114,6 +142,9 @@ TEST(EstimatorVisual, APresetTakesCommandLineOverrides) {
                ConfigError);  // a typo is an unknown key
   EXPECT_THROW(EstimatorConfig::load_file("configs/lpvimo.yaml", {"window.size=many"}),
                ConfigError);
+  EXPECT_THROW(
+      EstimatorConfig::load_file("configs/lpvimo.yaml", {"camera.zupt_motion_quantile=1.5"}),
+      ConfigError);
 }
 
 }  // namespace

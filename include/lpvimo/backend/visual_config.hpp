@@ -27,7 +27,9 @@ struct VisualConfig {
   double max_frame_offset_s = 0.06;
   TriangulationConfig triangulation;  ///< section `triangulation`
   /// Standing still, seen by camera and IMU together: at least zupt_min_features tracks moved
-  /// by less than zupt_max_median_px (median) since the previous frame, the mean specific force
+  /// by less than zupt_max_motion_px since the previous frame at the zupt_motion_quantile of
+  /// their motions (0.5: the median; a lower quantile asks only that some tracks stand still,
+  /// for scenes whose weak corners jitter by tenths of a pixel at rest), the mean specific force
   /// over that interval is within zupt_max_acc_change_mps2 of its value at the last rest (the
   /// first still frame sets it), and the state's current velocity is below zupt_max_speed_mps:
   /// the frame's state gets a zero-velocity prior of σ zupt_sigma_mps. Without it nothing holds
@@ -35,7 +37,8 @@ struct VisualConfig {
   /// slow motion past far features, the IMU alone rest from constant velocity, and both
   /// together not from cruising past far features: hence the speed bound.
   bool zero_velocity_update = true;
-  double zupt_max_median_px = 0.15;
+  double zupt_max_motion_px = 0.15;
+  double zupt_motion_quantile = 0.5;
   int zupt_min_features = 10;
   double zupt_max_acc_change_mps2 = 0.05;
   double zupt_max_speed_mps = 0.1;
