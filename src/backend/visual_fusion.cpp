@@ -224,6 +224,13 @@ void VisualFusion::fuse(SlidingWindow& window, std::uint64_t id, Track& t, Healt
     // frames for one state) has no factor of this form; it is left out.
     if (o.state == anchor.state) continue;
     Factor f = make_factor(window, id, anchor, o);
+    // A landmark behind the new view cannot be evaluated there (the factor returns false);
+    // added, it would fail the whole window's solve at its first evaluation (a reinit).
+    Eigen::Vector2d r;
+    if (!f.cost->Evaluate(f.blocks.data(), r.data(), nullptr) || !r.allFinite()) {
+      reject(window, id, t, health);
+      return;
+    }
     window.add_factor(f);
     t.factors.push_back(std::move(f));
     ++health.vision.factors_added;
@@ -242,14 +249,18 @@ void VisualFusion::after_solve(SlidingWindow& window, Health& health) {
             r.norm() > cfg_.outlier_sigma;
     }
     if (!bad) continue;
-    window.remove_landmark(id);
-    t.landmark = false;
-    t.outlier = true;
-    t.obs.clear();
-    t.factors.clear();
-    ++health.vision.landmarks_outliers;
+    reject(window, id, t, health);
   }
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
+}
+
+void VisualFusion::reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health) {
+  window.remove_landmark(id);
+  t.landmark = false;
+  t.outlier = true;
+  t.obs.clear();
+  t.factors.clear();
+  ++health.vision.landmarks_outliers;
 }
 
 std::vector<BearingView> VisualFusion::views_of(const Track& t) {

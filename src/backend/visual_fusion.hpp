@@ -78,6 +78,8 @@ class VisualFusion {
                                       const Track& t);
   bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
+  /// Removes the track's landmark with its factors; the track is not made a landmark again.
+  void reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
   /// Blindness bookkeeping at a new state (VisualConfig::blind_after_s).
   void update_blind(const SlidingWindow& window, TimeNs t_ns, bool held_at_rest, Health& health);
   Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
