@@ -21,3 +21,6 @@ camera:
   pixel_sigma_px: 1.0              # reprojection σ [px of the front-end images]
   min_observations: 3              # frames of a track before it becomes a landmark
   max_landmarks: 120
+  velocity_check:
+    enabled: true                  # the window's velocity against its own tracks, every 1 s
+                                   # (docs/backend.md §"Visual landmarks", item 8)

@@ -138,7 +138,8 @@ std::string health_summary(const Health& h) {
     << ", dropped " << v.landmarks_dropped << ", at the cap " << v.landmark_cap_reached
     << ", reprojection factors " << v.factors_added << ", in the window now " << v.active_landmarks
     << ", zero-velocity updates " << v.zero_velocity_updates << ", blind " << v.blind_episodes
-    << " times for " << v.blind_s << " s\n";
+    << " times for " << v.blind_s << " s, velocity checks " << v.velocity_checks << ", corrections "
+    << v.velocity_corrections << '\n';
   return s.str();
 }
 

@@ -185,9 +185,22 @@ class Estimator::Impl {
                   std::to_string(c.width) + "x" + std::to_string(c.height) + "x1";
       }
     }
-    return buffer_aiding(frame, invalid, visual_.has_value(),
-                         calib_.cam ? std::optional<SensorCalib>(calib_.cam->base) : std::nullopt,
-                         cam_, health_.camera, "camera");
+    // A real sensor's noise never repeats a frame byte for byte: a repeat is a stuck driver (or
+    // a noise-free render), whose still image would read as standing still. (A repeated
+    // message, same stamp too, is a duplicate stamp instead.)
+    if (invalid.empty() && visual_ && last_camera_ns_ && frame.t_ns > *last_camera_ns_ &&
+        frame.image.data == last_camera_image_) {
+      invalid = "camera frame identical to the previous one (a stuck camera driver?)";
+    }
+    const MessageStatus status =
+        buffer_aiding(frame, invalid, visual_.has_value(),
+                      calib_.cam ? std::optional<SensorCalib>(calib_.cam->base) : std::nullopt,
+                      cam_, health_.camera, "camera");
+    if (status == MessageStatus::kAccepted) {
+      last_camera_image_ = frame.image.data;
+      last_camera_ns_ = frame.t_ns;
+    }
+    return status;
   }
 
   void flush() {
@@ -786,8 +799,10 @@ class Estimator::Impl {
   NavState last_good_;
   Matrix15d newest_covariance_ = Matrix15d::Identity();
   std::vector<KeyframeRecord> keyframes_;
-  std::vector<PoseGraphNode> graph_nodes_;  // states that left the window (pose_graph.enabled)
-  bool graph_chain_broken_ = false;         // a reinitialization since the last node
+  std::vector<PoseGraphNode> graph_nodes_;       // states that left the window (pose_graph.enabled)
+  std::vector<std::uint8_t> last_camera_image_;  // the last accepted frame (repeat test)
+  std::optional<TimeNs> last_camera_ns_;         // and its stamp as given
+  bool graph_chain_broken_ = false;              // a reinitialization since the last node
   Health health_;
 };
 

@@ -242,6 +242,25 @@ Eigen::Matrix<double, 15, 15> SlidingWindow::newest_covariance() const {
   return es.eigenvectors() * var.asDiagonal() * es.eigenvectors().transpose();
 }
 
+void SlidingWindow::shift_velocity(const Eigen::Vector3d& dv_w) {
+  if (states_.empty()) return;
+  const TimeNs t0_ns = states_.front()->t_ns;
+  for (auto& s : states_) {
+    const double dt_s = ns_to_s(s->t_ns - t0_ns);
+    const Eigen::Vector3d dp_w = dv_w * dt_s;
+    if (prior_) {
+      for (std::size_t b = 0; b < prior_->blocks.size(); ++b) {
+        if (prior_->blocks[b].data == s->v_w.data()) prior_->linearization[b].head<3>() += dv_w;
+        if (prior_->blocks[b].data == s->pose.data()) prior_->linearization[b].head<3>() += dp_w;
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      s->v_w[a] += dv_w[a];
+      s->pose[a] += dp_w[a];
+    }
+  }
+}
+
 void SlidingWindow::clear() {
   landmarks_.clear();
   states_.clear();

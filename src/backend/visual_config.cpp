@@ -28,6 +28,20 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
   read_positive(s, "zupt_sigma_mps", c.zupt_sigma_mps);
   read_positive(s, "blind_after_s", c.blind_after_s);
   read_non_negative(s, "marginalize_min_parallax_rad", c.marginalize_min_parallax_rad);
+  if (s.has("velocity_check")) {
+    const ConfigReader r = s.section("velocity_check");
+    VisualConfig::VelocityCheck& v = c.velocity_check;
+    r.get("enabled", v.enabled);
+    read_positive(r, "interval_s", v.interval_s);
+    read_positive(r, "max_sigma_mps", v.max_sigma_mps);
+    read_positive(r, "max_correction_mps", v.max_correction_mps);
+    read_positive(r, "min_correction_mps", v.min_correction_mps);
+    read_non_negative(r, "min_chi2", v.min_chi2);
+    read_positive(r, "min_tracks", v.solver.min_tracks);
+    read_positive(r, "huber_rad", v.solver.huber_rad);
+    read_positive(r, "outlier_rad", v.solver.outlier_rad);
+    read_positive(r, "iterations", v.solver.iterations);
+  }
   if (s.has("triangulation")) {
     const ConfigReader t = s.section("triangulation");
     read_non_negative(t, "min_parallax_rad", c.triangulation.min_parallax_rad);

@@ -3,6 +3,8 @@
 #include <ceres/cost_function.h>
 #include <ceres/normal_prior.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -10,6 +12,7 @@
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/vision/reprojection_factor.hpp"
 #include "lpvimo/vision/triangulation.hpp"
+#include "lpvimo/vision/velocity_from_tracks.hpp"
 
 namespace lpvimo {
 
@@ -94,6 +97,7 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
                               const PreintegrationParams& imu_params, Health& health) {
   std::set<std::uint64_t> touched;
   const std::uint64_t zupts_before = health.vision.zero_velocity_updates;
+  bool image_still = false;  // the last frame passed the still-image test
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no
     // propagation to it.
@@ -109,6 +113,7 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     std::vector<std::uint64_t> ids;
     std::vector<Eigen::Vector2d> xy;
     const bool still = track_frame(frame, T_w_bf * T_b_c_, health, ids, xy);
+    image_still = still;
     ++health.camera.used;
 
     std::set<std::uint64_t> alive(ids.begin(), ids.end());
@@ -153,9 +158,77 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
       touched.insert(ids[k]);
     }
   }
+  // Rest is the zero-velocity update's to decide (image and IMU together): a still image that
+  // the IMU contradicts (a frozen picture while driving) is not checked against.
+  const bool held_at_rest = health.vision.zero_velocity_updates > zupts_before;
+  if (cfg_.velocity_check.enabled && !held_at_rest && !image_still &&
+      (!last_velocity_check_ns_ ||
+       ns_to_s(state.t_ns - *last_velocity_check_ns_) >= cfg_.velocity_check.interval_s)) {
+    last_velocity_check_ns_ = state.t_ns;
+    check_velocity(window, health);
+  }
   for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
-  update_blind(window, state.t_ns, health.vision.zero_velocity_updates > zupts_before, health);
+  update_blind(window, state.t_ns, held_at_rest, health);
+}
+
+// The window's tracks, their depths free, give its velocity error (docs/backend.md §"Visual
+// landmarks", item 8). Over the window the IMU's attitude is good and its positions are off
+// mostly by δv·t: a wrong velocity carried into the window (a blind stretch, a knock, a bias)
+// on which the landmarks were then triangulated consistently with it, so that the solve itself
+// does not see it. Only the directions the tracks determine are corrected (a drive at constant
+// velocity leaves the scale, along the motion, to the IMU); the newest velocity keeps them as a
+// prior with the estimate's information, and the landmarks, triangulated on the poses before
+// the correction, are made again from their observations.
+void VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
+  const WindowState& newest = window.newest();
+  std::vector<std::vector<TimedView>> tracks;
+  for (const auto& [id, t] : tracks_) {
+    if (t.outlier || static_cast<int>(t.obs.size()) < cfg_.min_observations) continue;
+    std::vector<TimedView> views;
+    for (const Observation& o : t.obs) {
+      views.push_back(
+          {o.state->nav_state().T_w_b() * o.T_b_c, ns_to_s(o.state->t_ns - newest.t_ns), o.xy});
+    }
+    tracks.push_back(std::move(views));
+  }
+  ++health.vision.velocity_checks;
+  const VisualConfig::VelocityCheck& c = cfg_.velocity_check;
+  const VelocityFromTracks r = velocity_from_tracks(tracks, c.solver);
+  if (!r.ok) return;
+  // In units of the reprojection σ: sqrt_info_ is diag(f_x, f_y)/σ on the normalized plane.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r.information * sqrt_info_(0, 0) *
+                                                           sqrt_info_(1, 1));
+  Eigen::Vector3d dv = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd A(0, 3);
+  for (int k = 0; k < 3; ++k) {
+    const double lambda = eig.eigenvalues()(k);
+    if (!(lambda * c.max_sigma_mps * c.max_sigma_mps >= 1.0)) continue;
+    const Eigen::Vector3d e = eig.eigenvectors().col(k);
+    dv += e * e.dot(r.dv_w);
+    A.conservativeResize(A.rows() + 1, Eigen::NoChange);
+    A.row(A.rows() - 1) = std::sqrt(lambda) * e.transpose();
+  }
+  const double chi2 = (r.cost_at_zero - r.cost) * sqrt_info_(0, 0) * sqrt_info_(1, 1);
+  if (A.rows() == 0 || !(dv.norm() >= c.min_correction_mps) ||
+      !(dv.norm() <= c.max_correction_mps) || !(chi2 >= c.min_chi2)) {
+    return;
+  }
+  window.shift_velocity(dv);
+  // The landmarks were triangulated on the poses before the correction: each is made again
+  // from its observations when its track is next seen.
+  for (auto& [id, t] : tracks_) {
+    if (!t.landmark) continue;
+    window.remove_landmark(id);
+    t.landmark = false;
+    t.factors.clear();
+    for (Observation& o : t.obs) o.fused = false;
+  }
+  WindowState& n = window.newest();
+  const Eigen::VectorXd v_newest = Eigen::Map<const Eigen::Vector3d>(n.v_w.data());
+  window.add_factor({std::make_shared<ceres::NormalPrior>(A, v_newest), nullptr, {n.v_w.data()}});
+  ++health.vision.velocity_corrections;
+  health.vision.last_velocity_correction_mps = dv.norm();
 }
 
 // Without landmarks the window's motion comes from the other sensors; in a VIO that is the IMU
@@ -319,6 +392,7 @@ void VisualFusion::clear() {
   rest_acc_mps2_.reset();
   constrained_ns_.reset();
   last_state_ns_.reset();
+  last_velocity_check_ns_.reset();
   blind_ = false;
 }
 

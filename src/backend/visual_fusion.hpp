@@ -80,6 +80,8 @@ class VisualFusion {
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
   /// Removes the track's landmark with its factors; the track is not made a landmark again.
   void reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
+  /// Velocity recovery of a window without landmarks (VisualConfig::VelocityCheck).
+  void check_velocity(SlidingWindow& window, Health& health);
   /// Blindness bookkeeping at a new state (VisualConfig::blind_after_s).
   void update_blind(const SlidingWindow& window, TimeNs t_ns, bool held_at_rest, Health& health);
   Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,
@@ -100,6 +102,7 @@ class VisualFusion {
   std::optional<Eigen::Vector3d> rest_acc_mps2_;  // mean specific force at the last rest
   std::optional<TimeNs> constrained_ns_;          // the last state with a landmark or a rest update
   std::optional<TimeNs> last_state_ns_;
+  std::optional<TimeNs> last_velocity_check_ns_;
   bool blind_ = false;
   std::map<std::uint64_t, Track> tracks_;
 };

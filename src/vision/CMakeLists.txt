@@ -7,6 +7,7 @@ target_sources(lpvimo PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/shi_tomasi.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reprojection_factor.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/triangulation.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/velocity_from_tracks.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/feature_tracker.cpp)
 target_include_directories(lpvimo SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lpvimo PRIVATE ${OpenCV_LIBS})

@@ -2,7 +2,9 @@
 // (docs/backend.md §"Visual landmarks"). About 20 s in Release: labelled slow.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "visual_run.hpp"
 
@@ -38,6 +40,68 @@ TEST(EstimatorVisual, TheCameraHoldsTheDriftOfTheImuAlone) {
   // Without use_camera every frame is counted as not configured, none disappears.
   EXPECT_EQ(imu.health.camera.ignored, imu.health.camera.received);
   EXPECT_GT(imu.health.camera.received, 100u);
+}
+
+// A camera outage (a black image from 5 to 10 s: a lens cap, a dark tunnel) while the IMU
+// takes a knock (a 0.8 m/s² lateral accelerometer offset for 1 s in it): the window comes out
+// of the outage with a lateral velocity error of 0.9 m/s, and the first landmarks after it are
+// triangulated on those poses, consistently with it. The velocity check
+// (camera.velocity_check) finds it from the window's tracks with their depths free.
+TEST(EstimatorVisual, AVelocityErrorCarriedThroughACameraOutageIsFoundFromTheTracks) {
+  const SceneSimulator sim(make_scene('a'), camera_imu_only(14.0));
+  test::Recording data;
+  sim.run(data);
+  struct Outage : test::Harness {
+    using Harness::Harness;
+    void on_camera(const CameraFrame& f) override {
+      const double t = ns_to_s(f.t_ns);
+      if (t < 5.0 || t > 10.0) return Harness::on_camera(f);
+      CameraFrame dark = f;
+      std::fill(dark.image.data.begin(), dark.image.data.end(), 0);
+      Harness::on_camera(dark);
+    }
+    void on_imu(const ImuSample& s) override {
+      ImuSample knocked = s;
+      const double t = ns_to_s(s.t_ns);
+      if (t >= 6.0 && t < 7.0) knocked.acc_mps2.y() += 0.8;
+      Harness::on_imu(knocked);
+    }
+  };
+  auto run = [&](bool check) {
+    EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+    cfg.camera.velocity_check.enabled = check;
+    Estimator est(cfg, sim.calib());
+    Outage h(est, sim.calib());
+    data.replay(h);
+    est.flush();
+    // After the outage: the largest velocity error, and the error of the displacement over
+    // the last 3 s (what a velocity error does to the path from then on).
+    double v_err = 0.0;
+    const StateUpdate* at11 = nullptr;
+    for (const StateUpdate& r : h.results) {
+      const double t = ns_to_s(r.t_ns);
+      if (t < 11.0) continue;
+      if (!at11) at11 = &r;
+      v_err = std::max(v_err, (r.state.v_w - h.truth_at(r.t_ns).v_w).norm());
+    }
+    const StateUpdate& end = h.results.back();
+    const double drift_m = ((end.state.p_w_b - at11->state.p_w_b) -
+                            (h.truth_at(end.t_ns).p_w_b - h.truth_at(at11->t_ns).p_w_b))
+                               .norm();
+    const VisionHealth& v = est.health().vision;
+    std::printf(
+        "velocity check %d: %.3f m, after 11 s largest velocity error %.3f m/s, displacement "
+        "error %.3f m; corrections %llu of %llu checks, blind %llu times for %.1f s\n",
+        check, h.first_pose_aligned_rmse(), v_err, drift_m,
+        static_cast<unsigned long long>(v.velocity_corrections),
+        static_cast<unsigned long long>(v.velocity_checks),
+        static_cast<unsigned long long>(v.blind_episodes), v.blind_s);
+    return std::make_pair(v_err, drift_m);
+  };
+  const auto [verr_off, drift_off] = run(false);
+  const auto [verr_on, drift_on] = run(true);
+  EXPECT_LT(verr_on, 0.5 * verr_off);
+  EXPECT_LT(drift_on, 0.5 * drift_off);
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 // checks, and a short visual-inertial run (the long comparison: estimator_vio_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "lpvimo/core/error.hpp"
 #include "visual_run.hpp"
 
@@ -29,8 +33,35 @@ TEST(EstimatorVisual, AShortRunHoldsTheRestAndMakesLandmarks) {
   EXPECT_EQ(c.status, SubsystemStatus::kOk);
 }
 
-// A camera whose image freezes (a stuck driver, a lens cap) gives tracks without parallax:
-// once the cart drives, nothing constrains the window and the camera is reported blind.
+// A camera driver that repeats its last frame: refused frame by frame and said why (a real
+// sensor's noise never repeats a frame byte for byte), not read as a still scene.
+TEST(EstimatorVisual, ARepeatedFrameIsRefusedAsAStuckCamera) {
+  const SceneSimulator sim(make_scene('a'), test::camera_imu_only(5.0));
+  test::Recording data;
+  sim.run(data);
+  Estimator est(EstimatorConfig::load_file("configs/vio.yaml"), sim.calib());
+  struct Repeating : test::Harness {
+    using Harness::Harness;
+    std::optional<ImageU8> first;
+    void on_camera(const CameraFrame& f) override {
+      if (!first) first = f.image;
+      CameraFrame repeated = f;
+      repeated.image = *first;
+      Harness::on_camera(repeated);
+    }
+  } h(est, sim.calib());
+  data.replay(h);
+  est.flush();
+  const SensorHealth& c = est.health().camera;
+  EXPECT_GT(c.received, 20u);
+  EXPECT_EQ(c.rejected_invalid, c.received - 1);
+  EXPECT_NE(c.last_error.find("identical to the previous one"), std::string::npos);
+  EXPECT_EQ(est.health().vision.zero_velocity_updates, 0u);
+}
+
+// A camera whose image freezes but keeps its noise (a stuck exposure, a lens cap in light)
+// gives tracks without parallax: once the cart drives, nothing constrains the window and the
+// camera is reported blind.
 TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   const SceneSimulator sim(make_scene('a'), test::camera_imu_only(9.0));
   test::Recording data;
@@ -39,10 +70,15 @@ TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   struct FrozenCamera : test::Harness {
     using Harness::Harness;
     std::optional<ImageU8> first;
+    std::mt19937 rng{4};
     void on_camera(const CameraFrame& f) override {
       if (!first) first = f.image;
       CameraFrame frozen = f;
       frozen.image = *first;
+      std::normal_distribution<double> noise(0.0, 1.0);  // 1 DN of read noise
+      for (std::uint8_t& px : frozen.image.data) {
+        px = static_cast<std::uint8_t>(std::clamp(px + std::lround(noise(rng)), 0L, 255L));
+      }
       Harness::on_camera(frozen);
     }
   } h(est, sim.calib());
@@ -50,10 +86,12 @@ TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   est.flush();
   const VisionHealth& v = est.health().vision;
   std::printf(
-      "frozen image: zero-velocity updates %llu, landmarks %llu, blind %llu times for %.1f s\n",
+      "frozen image: zero-velocity updates %llu, landmarks %llu, blind %llu times for %.1f s, "
+      "velocity corrections %llu\n",
       static_cast<unsigned long long>(v.zero_velocity_updates),
       static_cast<unsigned long long>(v.landmarks_created),
-      static_cast<unsigned long long>(v.blind_episodes), v.blind_s);
+      static_cast<unsigned long long>(v.blind_episodes), v.blind_s,
+      static_cast<unsigned long long>(v.velocity_corrections));
   EXPECT_GT(v.zero_velocity_updates, 5u);  // the rest is still held (3.3 s)
   EXPECT_EQ(v.blind_episodes, 1u);         // then 5.7 s of driving past a still image
   EXPECT_NEAR(v.blind_s, 5.7, 0.5);        // from the last update at rest to the end

@@ -91,6 +91,90 @@ TEST(SlidingWindow, SlidingMatchesBatchOnLinearChain) {
   EXPECT_LT(Pw(6, 6), 4.0);
 }
 
+// shift_velocity moves every state by a velocity error common to the history, the prior's
+// mean with them: a window whose factors are kinematic (p_j − p_i − v_i·Δt, v_j − v_i) and its
+// prior keep their cost exactly; the same shift without the prior's mean costs more.
+TEST(SlidingWindow, AVelocityShiftMovesThePriorsMeanWithTheStates) {
+  using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  struct Kinematic final : public ceres::SizedCostFunction<6, 7, 3, 7, 3> {
+    double dt_s;
+    Eigen::Matrix<double, 6, 1> z;
+    Kinematic(double dt, const Eigen::Matrix<double, 6, 1>& z_) : dt_s(dt), z(z_) {}
+    bool Evaluate(double const* const* x, double* r, double** J) const override {
+      const Eigen::Vector3d p_i(x[0]), v_i(x[1]), p_j(x[2]), v_j(x[3]);
+      Eigen::Map<Eigen::Matrix<double, 6, 1>> res(r);
+      res.head<3>() = p_j - p_i - v_i * dt_s - z.head<3>();
+      res.tail<3>() = v_j - v_i - z.tail<3>();
+      if (!J) return true;
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      for (int b = 0; b < 4; ++b) {
+        if (!J[b]) continue;
+        const int cols = (b % 2 == 0) ? 7 : 3;
+        Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>> Jb(J[b], 6, cols);
+        Jb.setZero();
+        if (b == 0) Jb.block<3, 3>(0, 0) = -I;
+        if (b == 1) Jb.block<3, 3>(0, 0) = -dt_s * I, Jb.block<3, 3>(3, 0) = -I;
+        if (b == 2) Jb.block<3, 3>(0, 0) = I;
+        if (b == 3) Jb.block<3, 3>(3, 0) = I;
+      }
+      return true;
+    }
+  };
+  SlidingWindow::Options opts;
+  opts.max_iterations = 50;
+  opts.function_tolerance = 1e-15;
+  SlidingWindow w(opts);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0.0, 0.1);
+  for (int i = 0; i < 6; ++i) {
+    NavState s;
+    s.t_ns = (i + 1) * 200'000'000LL;
+    WindowState& st = w.push(s);
+    for (double* b : {st.b_a.data(), st.b_g.data()}) {
+      w.add_factor({std::make_shared<ceres::NormalPrior>(Eigen::Matrix3d::Identity(),
+                                                         Eigen::Vector3d::Zero()),
+                    nullptr,
+                    {b}});
+    }
+    if (i == 0) {
+      w.add_factor(
+          {make_pose_prior_factor(SE3(), 10.0 * Matrix6d::Identity()), nullptr, {st.pose.data()}});
+      w.add_factor({std::make_shared<ceres::NormalPrior>(RowMat3::Identity() * 2.0,
+                                                         Eigen::Vector3d(1.0, 0.2, 0.0)),
+                    nullptr,
+                    {st.v_w.data()}});
+    } else {
+      WindowState& prev = w.state(w.size() - 2);
+      Eigen::Matrix<double, 6, 1> z;
+      for (int k = 0; k < 6; ++k) z[k] = n(rng);
+      w.add_factor({std::make_shared<Kinematic>(0.2, z),
+                    nullptr,
+                    {prev.pose.data(), prev.v_w.data(), st.pose.data(), st.v_w.data()}});
+    }
+    ASSERT_TRUE(w.optimize().usable);
+    if (w.size() > 3) w.marginalize_oldest();
+  }
+  ASSERT_TRUE(w.has_prior());
+  const double cost = w.optimize().final_cost;
+  const Eigen::Vector3d dv(0.4, -0.3, 0.1);
+  const Eigen::Vector3d v_before(w.newest().v_w.data()), p_before(w.newest().pose.data());
+  const Eigen::Vector3d p_oldest(w.state(0).pose.data());
+  w.shift_velocity(dv);
+  EXPECT_LT((Eigen::Vector3d(w.newest().v_w.data()) - v_before - dv).norm(), 1e-12);
+  EXPECT_LT((Eigen::Vector3d(w.newest().pose.data()) - p_before - dv * 0.4).norm(), 1e-12);
+  EXPECT_LT((Eigen::Vector3d(w.state(0).pose.data()) - p_oldest).norm(), 1e-12);
+  EXPECT_NEAR(w.optimize().initial_cost, cost, 1e-9 * (1.0 + cost));
+  // The same shift of the states alone: the prior sees it.
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    WindowState& s = w.state(i);
+    for (int a = 0; a < 3; ++a) {
+      s.v_w[a] += dv[a];
+      s.pose[a] += dv[a] * 0.2 * static_cast<double>(i);
+    }
+  }
+  EXPECT_GT(w.optimize().initial_cost, cost + 0.01);
+}
+
 TEST(SlidingWindow, RejectsForeignBlocksAndNonIncreasingStamps) {
   SlidingWindow w(SlidingWindow::Options{});
   NavState s;

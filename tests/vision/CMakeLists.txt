@@ -3,7 +3,7 @@ lpvimo_add_test(lpvimo_vision_test
           polarized_low_texture_test.cpp epipolar_inliers_test.cpp
           shi_tomasi_test.cpp true_body_pose_test.cpp epipolar_distance_test.cpp
           feature_channels_test.cpp reprojection_factor_test.cpp triangulation_test.cpp
-          simulated_triangulation_test.cpp
+          simulated_triangulation_test.cpp velocity_from_tracks_test.cpp
   LIBS ${OpenCV_LIBS})
 target_include_directories(lpvimo_vision_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../polarization)
 target_include_directories(lpvimo_vision_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../src/vision)

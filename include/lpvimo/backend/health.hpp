@@ -74,6 +74,10 @@ struct VisionHealth {
   /// zero-velocity update (the camera then constrains nothing), and their total length [s].
   std::uint64_t blind_episodes = 0;
   double blind_s = 0.0;
+  /// The velocity check (camera.velocity_check): estimates made, and corrections applied.
+  std::uint64_t velocity_checks = 0;
+  std::uint64_t velocity_corrections = 0;
+  double last_velocity_correction_mps = 0.0;  ///< |δv| of the last one applied
 };
 
 struct Health {

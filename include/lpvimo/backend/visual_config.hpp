@@ -6,6 +6,7 @@
 #include "lpvimo/aiding/robust_loss.hpp"
 #include "lpvimo/vision/feature_tracker_config.hpp"
 #include "lpvimo/vision/triangulation.hpp"
+#include "lpvimo/vision/velocity_from_tracks.hpp"
 
 namespace lpvimo {
 
@@ -52,6 +53,23 @@ struct VisualConfig {
   /// zero-velocity update held a state: the estimate then runs on the other sensors (or the
   /// IMU alone), and the camera's status is degraded until a landmark returns [s].
   double blind_after_s = 3.0;
+  /// The velocity check (docs/backend.md §"Visual landmarks", item 8): at most once per
+  /// interval_s the window's velocity error is estimated from its tracks alone, their depths
+  /// free (vision/velocity_from_tracks.hpp). Where the window disagrees with its own tracks —
+  /// in the directions the tracks determine to σ ≤ max_sigma_mps, by at least
+  /// min_correction_mps and a likelihood ratio of min_chi2 σ², by at most max_correction_mps —
+  /// the correction is applied to the window (SlidingWindow::shift_velocity), kept as a prior
+  /// on the newest velocity, and the landmarks are triangulated again on the corrected poses.
+  struct VelocityCheck {
+    bool enabled = false;  ///< on in configs/vio.yaml
+    double interval_s = 1.0;
+    double max_sigma_mps = 0.2;
+    double min_correction_mps = 0.3;
+    double min_chi2 = 100.0;
+    double max_correction_mps = 5.0;
+    VelocityFromTracksConfig solver;  ///< min_tracks, huber_rad, outlier_rad, iterations
+  };
+  VelocityCheck velocity_check;  ///< section `velocity_check`
   static VisualConfig load(const ConfigReader& section);
 };
 
