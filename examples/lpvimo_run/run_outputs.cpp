@@ -139,7 +139,7 @@ std::string health_summary(const Health& h) {
     << ", reprojection factors " << v.factors_added << ", in the window now " << v.active_landmarks
     << ", zero-velocity updates " << v.zero_velocity_updates << ", blind " << v.blind_episodes
     << " times for " << v.blind_s << " s, velocity checks " << v.velocity_checks << ", corrections "
-    << v.velocity_corrections << '\n';
+    << v.velocity_corrections << " (the last " << v.last_velocity_correction_mps << " m/s)\n";
   return s.str();
 }
 

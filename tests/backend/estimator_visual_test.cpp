@@ -33,6 +33,28 @@ TEST(EstimatorVisual, AShortRunHoldsTheRestAndMakesLandmarks) {
   EXPECT_EQ(c.status, SubsystemStatus::kOk);
 }
 
+// The first frame of the camera over and over, with `noise_dn` of fresh read noise each time
+// (0: a byte-for-byte repeat).
+struct FrozenCamera : test::Harness {
+  FrozenCamera(Estimator& est, const DatasetCalib& calib, double noise_dn)
+      : Harness(est, calib), noise_dn(noise_dn) {}
+  double noise_dn;
+  std::optional<ImageU8> first;
+  std::mt19937 rng{4};
+  void on_camera(const CameraFrame& f) override {
+    if (!first) first = f.image;
+    CameraFrame frozen = f;
+    frozen.image = *first;
+    if (noise_dn > 0.0) {
+      std::normal_distribution<double> noise(0.0, noise_dn);
+      for (std::uint8_t& px : frozen.image.data) {
+        px = static_cast<std::uint8_t>(std::clamp(px + std::lround(noise(rng)), 0L, 255L));
+      }
+    }
+    Harness::on_camera(frozen);
+  }
+};
+
 // A camera driver that repeats its last frame: refused frame by frame and said why (a real
 // sensor's noise never repeats a frame byte for byte), not read as a still scene.
 TEST(EstimatorVisual, ARepeatedFrameIsRefusedAsAStuckCamera) {
@@ -40,16 +62,7 @@ TEST(EstimatorVisual, ARepeatedFrameIsRefusedAsAStuckCamera) {
   test::Recording data;
   sim.run(data);
   Estimator est(EstimatorConfig::load_file("configs/vio.yaml"), sim.calib());
-  struct Repeating : test::Harness {
-    using Harness::Harness;
-    std::optional<ImageU8> first;
-    void on_camera(const CameraFrame& f) override {
-      if (!first) first = f.image;
-      CameraFrame repeated = f;
-      repeated.image = *first;
-      Harness::on_camera(repeated);
-    }
-  } h(est, sim.calib());
+  FrozenCamera h(est, sim.calib(), 0.0);
   data.replay(h);
   est.flush();
   const SensorHealth& c = est.health().camera;
@@ -67,21 +80,7 @@ TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   test::Recording data;
   sim.run(data);
   Estimator est(EstimatorConfig::load_file("configs/vio.yaml"), sim.calib());
-  struct FrozenCamera : test::Harness {
-    using Harness::Harness;
-    std::optional<ImageU8> first;
-    std::mt19937 rng{4};
-    void on_camera(const CameraFrame& f) override {
-      if (!first) first = f.image;
-      CameraFrame frozen = f;
-      frozen.image = *first;
-      std::normal_distribution<double> noise(0.0, 1.0);  // 1 DN of read noise
-      for (std::uint8_t& px : frozen.image.data) {
-        px = static_cast<std::uint8_t>(std::clamp(px + std::lround(noise(rng)), 0L, 255L));
-      }
-      Harness::on_camera(frozen);
-    }
-  } h(est, sim.calib());
+  FrozenCamera h(est, sim.calib(), 1.0);  // 1 DN of read noise
   data.replay(h);
   est.flush();
   const VisionHealth& v = est.health().vision;

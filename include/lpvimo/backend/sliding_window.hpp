@@ -107,7 +107,7 @@ class SlidingWindow {
   /// a huge, finite variance).
   Eigen::Matrix<double, 15, 15> newest_covariance() const;
 
-  /// A velocity error common to the whole history (what the camera's velocity recovery
+  /// A velocity error common to the whole history (what the camera's velocity check
   /// finds): every state's v_w += dv_w and position += dv_w·(t − t_oldest), and the prior's
   /// linearization point of those blocks with them (its mean moves, its information stays).
   /// The IMU factors do not change: v_i, v_j and p_j − p_i − v_i·Δt shift together.

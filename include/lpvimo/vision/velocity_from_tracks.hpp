@@ -1,8 +1,9 @@
 // The velocity error of a camera trajectory whose rotations are right, from its feature tracks
-// (docs/vision.md §"Velocity from tracks"): what a visual-inertial window needs when its camera
-// went blind. Over a few seconds the IMU propagates attitude well and position with an error
-// dominated by the velocity error at its start, p_true(t) = p(t) + δp + δv·t; δp is a gauge
-// (it moves every landmark with it), δv is what every triangulation of the window fails on.
+// (docs/vision.md §"Velocity from tracks"): what a visual-inertial window needs when a wrong
+// velocity entered it (a blind stretch on the IMU alone, a knock). Over a few seconds the IMU
+// propagates attitude well and position with an error dominated by the velocity error at its
+// start, p_true(t) = p(t) + δp + δv·t; δp is a gauge (it moves every landmark with it), δv is
+// what the window's triangulations, made on those same poses, cannot see.
 //
 // Model: each track is a landmark θ = (m_x, m_y, ρ) anchored at its first view a: the point
 // at inverse depth ρ along the ray m̄ = (m_x, m_y, 1) of a's camera (m starts at a's observed
@@ -54,7 +55,7 @@ struct VelocityFromTracks {
   /// the landmarks eliminated.
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   int tracks_used = 0;
-  int tracks_dropped = 0;  ///< outliers of the first pass
+  int tracks_dropped = 0;  ///< as outliers (a view behind a camera or beyond outlier_rad)
   double rms_rad = 0.0;    ///< of the inlier residuals, normalized plane
   /// The Huber cost (normalized plane², unit σ) of the inliers at dv_w, and the same tracks'
   /// best fit with δv = 0: their difference is the likelihood ratio of the correction (scale by
