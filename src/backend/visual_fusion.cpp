@@ -219,9 +219,7 @@ void VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
   // from its observations when its track is next seen.
   for (auto& [id, t] : tracks_) {
     if (!t.landmark) continue;
-    window.remove_landmark(id);
-    t.landmark = false;
-    t.factors.clear();
+    remove_landmark(window, id, t);
     for (Observation& o : t.obs) o.fused = false;
   }
   WindowState& n = window.newest();
@@ -327,12 +325,16 @@ void VisualFusion::after_solve(SlidingWindow& window, Health& health) {
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
 }
 
-void VisualFusion::reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health) {
+void VisualFusion::remove_landmark(SlidingWindow& window, std::uint64_t id, Track& t) {
   window.remove_landmark(id);
   t.landmark = false;
+  t.factors.clear();
+}
+
+void VisualFusion::reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health) {
+  remove_landmark(window, id, t);
   t.outlier = true;
   t.obs.clear();
-  t.factors.clear();
   ++health.vision.landmarks_outliers;
 }
 

@@ -78,6 +78,8 @@ class VisualFusion {
                                       const Track& t);
   bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
+  /// Removes the track's landmark with its factors; the track keeps its observations.
+  void remove_landmark(SlidingWindow& window, std::uint64_t id, Track& t);
   /// Removes the track's landmark with its factors; the track is not made a landmark again.
   void reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
   /// Velocity recovery of a window without landmarks (VisualConfig::VelocityCheck).

@@ -63,9 +63,9 @@ double huber_cost(double e2, double k) {
 
 class Solver {
  public:
-  // `basis`: the directions δv may move in (3×3: all; 3×0: δv held at its start).
-  Solver(std::vector<Track>& tracks, const VelocityFromTracksConfig& c, Eigen::MatrixXd basis)
-      : tracks_(tracks), c_(c), basis_(std::move(basis)) {}
+  // With `free_dv` false δv stays where it starts and only the landmarks move.
+  Solver(std::vector<Track>& tracks, const VelocityFromTracksConfig& c, bool free_dv)
+      : tracks_(tracks), c_(c), free_dv_(free_dv) {}
 
   // The Huber cost of one track; a view that sees the point closer than min_depth_m (or
   // behind) costs as an error of 10 outlier_rad, so that a step cannot buy its way through a
@@ -165,11 +165,10 @@ class Solver {
       if (!n.used[j]) continue;
       S -= n.H_vt[j] * n.H_tt[j].ldlt().solve(n.H_vt[j].transpose());
     }
-    const Eigen::Matrix3d P = basis_ * basis_.transpose();
-    return 0.5 * P * (S + S.transpose()) * P;
+    return 0.5 * (S + S.transpose());
   }
 
-  // Levenberg-Marquardt from dv, δv moving in the basis only; the landmarks are updated in place.
+  // Levenberg-Marquardt from dv; the landmarks are updated in place.
   Eigen::Vector3d solve(Eigen::Vector3d dv) {
     double lambda = 1e-3;
     double cost = total_cost(dv);
@@ -189,11 +188,10 @@ class Solver {
         S -= n.H_vt[j] * H_tt_inv[j] * n.H_vt[j].transpose();
         g -= n.H_vt[j] * H_tt_inv[j] * n.g_t[j];
       }
-      Eigen::Vector3d step_v = Eigen::Vector3d::Zero();
-      if (basis_.cols() > 0) {
-        const Eigen::MatrixXd S_b = basis_.transpose() * S * basis_;
-        step_v = -basis_ * S_b.ldlt().solve(basis_.transpose() * g);
-      }
+      // The dynamic-size LDLT is the one the measured runs used (docs/results.md); the
+      // fixed-size one rounds differently, and a visual-inertial run amplifies the last bit.
+      const Eigen::Vector3d step_v =
+          free_dv_ ? Eigen::Vector3d(-Eigen::MatrixXd(S).ldlt().solve(g)) : Eigen::Vector3d::Zero();
       if (!step_v.allFinite()) break;
       const Eigen::Vector3d dv_new = dv + step_v;
       std::vector<Eigen::Vector3d> theta_old(tracks_.size());
@@ -244,7 +242,7 @@ class Solver {
  private:
   std::vector<Track>& tracks_;
   const VelocityFromTracksConfig& c_;
-  Eigen::MatrixXd basis_;
+  bool free_dv_;
 };
 
 void validate(const std::vector<std::vector<TimedView>>& tracks,
@@ -282,7 +280,7 @@ VelocityFromTracks velocity_from_tracks(const std::vector<std::vector<TimedView>
   }
 
   VelocityFromTracks out;
-  Solver solver(ts, config, Eigen::Matrix3d::Identity());
+  Solver solver(ts, config, true);
   Eigen::Vector3d dv = Eigen::Vector3d::Zero();
   solver.initialize_landmarks(dv);
   dv = solver.solve(dv);
@@ -302,7 +300,7 @@ VelocityFromTracks velocity_from_tracks(const std::vector<std::vector<TimedView>
   out.cost = solver.total_cost(dv);
   {
     std::vector<Track> held = ts;
-    Solver at_zero(held, config, Eigen::MatrixXd(3, 0));
+    Solver at_zero(held, config, false);
     at_zero.initialize_landmarks(Eigen::Vector3d::Zero(), true);
     at_zero.solve(Eigen::Vector3d::Zero());
     out.cost_at_zero = at_zero.total_cost(Eigen::Vector3d::Zero());
