@@ -469,6 +469,7 @@ class Estimator::Impl {
     std::optional<Eigen::Vector3d> gyro_bias_sigma;
     if (init.is_static) {
       s0 = init.initial_state(t_ns);
+      if (visual_) visual_->set_rest_vibration(init.acc_std_mps2);
       if (cfg_.initial_prior.acc_bias_from_window) {
         const Eigen::Vector3d& a = init.acc_mean_mps2;
         s0.b_a = (a.norm() - cfg_.imu.gravity_mps2) * a.normalized();

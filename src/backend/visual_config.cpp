@@ -24,6 +24,7 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
   }
   read_positive(s, "zupt_min_features", c.zupt_min_features);
   read_positive(s, "zupt_max_acc_change_mps2", c.zupt_max_acc_change_mps2);
+  read_non_negative(s, "zupt_acc_noise_sigmas", c.zupt_acc_noise_sigmas);
   read_positive(s, "zupt_max_speed_mps", c.zupt_max_speed_mps);
   read_positive(s, "zupt_sigma_mps", c.zupt_sigma_mps);
   read_positive(s, "blind_after_s", c.blind_after_s);

@@ -35,7 +35,11 @@ VisualFusion::VisualFusion(const VisualConfig& config, const CameraCalib& calib)
 }
 
 // Whether the mean specific force over (t0, t1] matches the last rest's; the first call sets
-// the reference (the Estimator starts from a static window).
+// the reference (the Estimator starts from a static window). Two means of n samples of an IMU
+// that vibrates with σ per axis differ by σ·√(2/n) per axis if the vibration is white (an upper
+// bound: a periodic vibration averages out faster), so the allowed change is the larger of the
+// configured one and zupt_acc_noise_sigmas times that: a drone whose motors run at rest
+// (EuRoC: σ ≈ 1 m/s²) is held, a quiet IMU keeps the configured bound.
 bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
@@ -51,7 +55,10 @@ bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, 
     rest_acc_mps2_ = mean;
     return true;
   }
-  if ((mean - *rest_acc_mps2_).norm() > cfg_.zupt_max_acc_change_mps2) return false;
+  const double max_change_mps2 =
+      std::max(cfg_.zupt_max_acc_change_mps2,
+               cfg_.zupt_acc_noise_sigmas * rest_acc_std_mps2_ * std::sqrt(2.0 / n));
+  if ((mean - *rest_acc_mps2_).norm() > max_change_mps2) return false;
   rest_acc_mps2_ = mean;  // follows the bias' slow walk while at rest
   return true;
 }
@@ -385,6 +392,10 @@ void VisualFusion::before_marginalize(SlidingWindow& window, const WindowState& 
       ++it;
     }
   }
+}
+
+void VisualFusion::set_rest_vibration(const Eigen::Vector3d& acc_std_mps2) {
+  rest_acc_std_mps2_ = acc_std_mps2.maxCoeff();
 }
 
 void VisualFusion::clear() {

@@ -51,6 +51,9 @@ class VisualFusion {
   void before_marginalize(SlidingWindow& window, const WindowState& oldest, Health& health);
   /// After a reinitialization (the window was cleared); the tracker keeps its tracks.
   void clear();
+  /// The per-axis standard deviation of the raw specific force in the static window (noise and
+  /// vibration), which the zero-velocity test's IMU part allows for (VisualConfig).
+  void set_rest_vibration(const Eigen::Vector3d& acc_std_mps2);
 
  private:
   struct Observation {
@@ -102,6 +105,7 @@ class VisualFusion {
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
   std::optional<Eigen::Vector3d> rest_acc_mps2_;  // mean specific force at the last rest
+  double rest_acc_std_mps2_ = 0.0;                // the static window's noisiest axis, raw samples
   std::optional<TimeNs> constrained_ns_;          // the last state with a landmark or a rest update
   std::optional<TimeNs> last_state_ns_;
   std::optional<TimeNs> last_velocity_check_ns_;

@@ -7,6 +7,8 @@
 #include <random>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/io/dataset_reader.hpp"
+#include "test_data.hpp"
 #include "visual_run.hpp"
 
 namespace lpvimo {
@@ -31,6 +33,59 @@ TEST(EstimatorVisual, AShortRunHoldsTheRestAndMakesLandmarks) {
   EXPECT_LT(vio.rmse_m, 0.05);
   EXPECT_EQ(v.blind_episodes, 0u);  // held at rest, then landmarks
   EXPECT_EQ(c.status, SubsystemStatus::kOk);
+}
+
+// The messages of a recording up to a stamp (sensor clock), to a harness.
+struct UpTo : DatasetConsumer {
+  UpTo(DatasetConsumer& to, TimeNs end_ns) : to(to), end_ns(end_ns) {}
+  DatasetConsumer& to;
+  TimeNs end_ns;
+  void on_imu(const ImuSample& s) override {
+    if (s.t_ns <= end_ns) to.on_imu(s);
+  }
+  void on_camera(const CameraFrame& f) override {
+    if (f.t_ns <= end_ns) to.on_camera(f);
+  }
+  void on_ground_truth(const GroundTruthSample& g) override {
+    if (g.state.t_ns <= end_ns) to.on_ground_truth(g);
+  }
+};
+
+// The real EuRoC V1_01 start: the MAV stands on the floor (the mocap moves by < 3 mm) with its
+// motors running, so the IMU vibrates with σ ≈ 1 m/s² and the mean specific force between two
+// frames changes by 0.1-0.3 m/s²; the images stand still (median track motion 0.02-0.07 px).
+// No track has parallax, so only the zero-velocity update holds the position. With the
+// IMU test at the fixed 0.05 m/s² (zupt_acc_noise_sigmas 0, the code before) it held one state
+// and the estimate ran 0.27 m away in 3.6 s; allowing for the vibration holds it.
+TEST(EstimatorVisual, TheRealEuRocStartIsHeldAtRestWithTheMotorsRunning) {
+  LPVIMO_REQUIRE_DATA(root, "euroc_v101");
+  const DatasetReader data(root);
+  // The static window ends 1 s after the first IMU sample; the take-off comes 4.2 s later.
+  const TimeNs end_ns = data.imu().front().t_ns + s_to_ns(4.8);
+  auto run = [&](double noise_sigmas) {
+    EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+    cfg.camera.tracker.use_dop = cfg.camera.tracker.use_aop = false;  // a gray camera
+    cfg.camera.zupt_acc_noise_sigmas = noise_sigmas;
+    Estimator est(cfg, data.calib());
+    test::Harness h(est, data.calib());
+    UpTo feed(h, end_ns);
+    data.replay(feed);
+    est.flush();
+    const Eigen::Vector3d moved_m =
+        h.results.back().T_w_b.translation() - h.results.front().T_w_b.translation();
+    std::printf(
+        "zupt_acc_noise_sigmas %.0f: %zu states over %.2f s, moved %.4f m, %llu "
+        "zero-velocity updates\n",
+        noise_sigmas, h.results.size(), ns_to_s(h.results.back().t_ns - h.results.front().t_ns),
+        moved_m.norm(), static_cast<unsigned long long>(est.health().vision.zero_velocity_updates));
+    return std::make_pair(moved_m.norm(), est.health());
+  };
+  const auto [moved_m, health] = run(4.0);
+  EXPECT_LT(moved_m, 0.02);
+  EXPECT_GE(health.vision.zero_velocity_updates, 10u);
+  EXPECT_EQ(health.reinitializations, 0u);
+  const auto [moved_before_m, health_before] = run(0.0);
+  EXPECT_GT(moved_before_m, 0.1);
 }
 
 // The first frame of the camera over and over, with `noise_dn` of fresh read noise each time

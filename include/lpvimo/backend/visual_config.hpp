@@ -32,7 +32,10 @@ struct VisualConfig {
   /// their motions (0.5: the median; a lower quantile asks only that some tracks stand still,
   /// for scenes whose weak corners jitter by tenths of a pixel at rest), the mean specific force
   /// over that interval is within zupt_max_acc_change_mps2 of its value at the last rest (the
-  /// first still frame sets it), and the state's current velocity is below zupt_max_speed_mps:
+  /// first still frame sets it; on a vibrating IMU, e.g. a drone with its motors running, within
+  /// zupt_acc_noise_sigmas σ of the difference of two such means that the static window's
+  /// vibration makes, when that is more), and the state's current velocity is below
+  /// zupt_max_speed_mps:
   /// the frame's state gets a zero-velocity prior of σ zupt_sigma_mps. Without it nothing holds
   /// the position at rest (no parallax, no landmarks). The image alone cannot tell rest from
   /// slow motion past far features, the IMU alone rest from constant velocity, and both
@@ -42,6 +45,7 @@ struct VisualConfig {
   double zupt_motion_quantile = 0.5;
   int zupt_min_features = 10;
   double zupt_max_acc_change_mps2 = 0.05;
+  double zupt_acc_noise_sigmas = 4.0;
   double zupt_max_speed_mps = 0.1;
   double zupt_sigma_mps = 0.01;
   /// A landmark whose anchor state leaves the window is marginalized into the prior with it
