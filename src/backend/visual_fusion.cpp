@@ -37,8 +37,9 @@ VisualFusion::VisualFusion(const VisualConfig& config, const CameraCalib& calib)
 // Whether the mean specific force over (t0, t1] matches the last rest's; the first call sets
 // the reference (the Estimator starts from a static window). Two means of n samples of an IMU
 // that vibrates with σ per axis differ by σ·√(2/n) per axis if the vibration is white (an upper
-// bound: a periodic vibration averages out faster), so the allowed change is the larger of the
-// configured one and zupt_acc_noise_sigmas times that: a drone whose motors run at rest
+// bound: a periodic vibration averages out faster), so the allowed change of the mean is the
+// larger of the configured one and zupt_acc_noise_sigmas times that (4: about the 99.9 % point
+// of the norm of a 3-D Gaussian with that σ per axis): a drone whose motors run at rest
 // (EuRoC: σ ≈ 1 m/s²) is held, a quiet IMU keeps the configured bound.
 bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
