@@ -35,13 +35,19 @@ VisualFusion::VisualFusion(const VisualConfig& config, const CameraCalib& calib)
 }
 
 // Whether the mean specific force over (t0, t1] matches the last rest's; the first call sets
-// the reference (the Estimator starts from a static window). Two means of n samples of an IMU
-// that vibrates with σ per axis differ by σ·√(2/n) per axis if the vibration is white (an upper
-// bound: a periodic vibration averages out faster), so the allowed change of the mean is the
-// larger of the configured one and zupt_acc_noise_sigmas times that (4: about the 99.9 % point
-// of the norm of a 3-D Gaussian with that σ per axis): a drone whose motors run at rest
-// (EuRoC: σ ≈ 1 m/s²) is held, a quiet IMU keeps the configured bound.
-bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns) {
+// the reference (the Estimator starts from a static window). At rest f_b = R_w_bᵀ·g_up + b_a,
+// so the reference is kept in the world frame without the bias, R_w_b·(f̄ − b_a), and carried
+// into the present body frame by the estimated attitude: a vehicle that comes to rest at
+// another tilt (a cart on a slope of 5.7°: 1 m/s² in the body) is compared with what its rest
+// there reads, and its tilt error since the last rest (small: the gyro's) is all that remains.
+// Two means of n samples of an IMU that vibrates with σ per axis differ by σ·√(2/n) per axis if
+// the vibration is white (an upper bound: a periodic vibration averages out faster), so the
+// allowed change of the mean is the larger of the configured one and zupt_acc_noise_sigmas
+// times that (4: about the 99.9 % point of the norm of a 3-D Gaussian with that σ per axis): a
+// drone whose motors run at rest (EuRoC: σ ≈ 1 m/s²) is held, a quiet IMU keeps the
+// configured bound.
+bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns,
+                               const Eigen::Matrix3d& R_w_b, const Eigen::Vector3d& b_a) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
   for (const ImuSample& s : imu) {
@@ -52,15 +58,16 @@ bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, 
   }
   if (n == 0) return false;
   const Eigen::Vector3d mean = sum / n;
-  if (!rest_acc_mps2_) {
-    rest_acc_mps2_ = mean;
+  const Eigen::Vector3d f_w = R_w_b * (mean - b_a);
+  if (!rest_f_w_mps2_) {
+    rest_f_w_mps2_ = f_w;
     return true;
   }
   const double max_change_mps2 =
       std::max(cfg_.zupt_max_acc_change_mps2,
                cfg_.zupt_acc_noise_sigmas * rest_acc_std_mps2_ * std::sqrt(2.0 / n));
-  if ((mean - *rest_acc_mps2_).norm() > max_change_mps2) return false;
-  rest_acc_mps2_ = mean;  // follows the bias' slow walk while at rest
+  if ((mean - (R_w_b.transpose() * *rest_f_w_mps2_ + b_a)).norm() > max_change_mps2) return false;
+  rest_f_w_mps2_ = f_w;  // follows the bias' slow walk while at rest
   return true;
 }
 
@@ -149,7 +156,8 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     const SE3 T_bs_c = T_w_bs.inverse() * T_w_bf * T_b_c_;
     const double speed_mps = (to_prev ? prev_estimate.v_w : predicted.v_w).norm();
     if (still && cfg_.zero_velocity_update && speed_mps < cfg_.zupt_max_speed_mps &&
-        imu_at_rest(imu, since_ns, frame.t_ns) && at->t_ns != last_zupt_state_ns_) {
+        imu_at_rest(imu, since_ns, frame.t_ns, T_w_bf.rotation(), prev_estimate.b_a) &&
+        at->t_ns != last_zupt_state_ns_) {
       WindowState& s = const_cast<WindowState&>(*at);
       const Eigen::Matrix3d W = Eigen::Matrix3d::Identity() / cfg_.zupt_sigma_mps;
       window.add_factor({std::make_shared<ceres::NormalPrior>(W, Eigen::Vector3d::Zero()),
@@ -403,7 +411,7 @@ void VisualFusion::clear() {
   tracks_.clear();
   last_T_w_c_.reset();
   last_zupt_state_ns_.reset();
-  rest_acc_mps2_.reset();
+  rest_f_w_mps2_.reset();
   constrained_ns_.reset();
   last_state_ns_.reset();
   last_velocity_check_ns_.reset();

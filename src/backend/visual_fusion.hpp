@@ -79,7 +79,9 @@ class VisualFusion {
   /// window's current poses and inverse depth.
   static double landmark_parallax_rad(const SlidingWindow& window, std::uint64_t id,
                                       const Track& t);
-  bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns);
+  /// R_w_b, b_a: the body's attitude at t1 and the accelerometer bias, as estimated.
+  bool imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns,
+                   const Eigen::Matrix3d& R_w_b, const Eigen::Vector3d& b_a);
   void fuse(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
   /// Removes the track's landmark with its factors; the track keeps its observations.
   void remove_landmark(SlidingWindow& window, std::uint64_t id, Track& t);
@@ -104,7 +106,7 @@ class VisualFusion {
   std::optional<SE3> last_T_w_c_;  // the previous frame's camera, for the gyro-aided test
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
-  std::optional<Eigen::Vector3d> rest_acc_mps2_;  // mean specific force at the last rest
+  std::optional<Eigen::Vector3d> rest_f_w_mps2_;  // R_w_b·(f̄ − b_a) at the last rest
   double rest_acc_std_mps2_ = 0.0;                // the static window's noisiest axis, raw samples
   std::optional<TimeNs> constrained_ns_;          // the last state with a landmark or a rest update
   std::optional<TimeNs> last_state_ns_;

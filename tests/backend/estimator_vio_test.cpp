@@ -1,5 +1,5 @@
 // The visual-inertial configuration against the same IMU without the camera, on the simulator
-// (docs/backend.md §"Visual landmarks"). About 20 s in Release: labelled slow.
+// (docs/backend.md §"Visual landmarks"). About 30 s in Release: labelled slow.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -101,6 +101,48 @@ TEST(EstimatorVisual, AVelocityErrorCarriedThroughACameraOutageIsFoundFromTheTra
   const auto [verr_on, drift_on] = run(true);
   EXPECT_LT(verr_on, 0.5 * verr_off);
   EXPECT_LT(drift_on, 0.5 * drift_off);
+}
+
+// A cart that stops on a ramp (scene a's hump, up 0.3 m over 3 m: 5.7°): at its second rest
+// the body is pitched against the first, so the specific force at rest differs from the first
+// rest's by g·sin 5.7° ≈ 1 m/s². The zero-velocity test's IMU part compares the mean specific
+// force with the last rest's carried into the present body frame by the estimated attitudes;
+// compared with the first rest's raw reading (the code before), the final rest got 0 updates.
+TEST(EstimatorVisual, ACartThatStopsOnARampIsHeldAtRestThere) {
+  Scene scene = make_scene('a');
+  scene.waypoints = {{1, -2}, {7.5, -2}};  // onto the ramp's up slope (x 6 → 9 m)
+  const SceneSimulator sim(scene, camera_imu_only(0.0));
+  test::Recording data;
+  sim.run(data);
+  const EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+  Estimator est(cfg, sim.calib());
+  test::Harness h(est, sim.calib());
+  std::vector<std::pair<TimeNs, std::uint64_t>> zupts;  // the count after each state
+  est.set_update_callback([&](const StateUpdate& r) {
+    h.results.push_back(r);
+    zupts.emplace_back(r.t_ns, est.health().vision.zero_velocity_updates);
+  });
+  data.replay(h);
+  est.flush();
+  // The final rest: from the last truth sample that moves.
+  TimeNs stop_ns = h.truth.back().t_ns;
+  for (auto it = h.truth.rbegin(); it != h.truth.rend() && it->v_w.norm() < 1e-6; ++it) {
+    stop_ns = it->t_ns;
+  }
+  const double pitch_deg = std::asin(-h.truth.back().R_w_b()(2, 0)) * 180.0 / M_PI;
+  std::uint64_t before_stop = 0;
+  for (const auto& [t, n] : zupts) {
+    if (t <= stop_ns) before_stop = n;
+  }
+  const std::uint64_t at_final_rest = zupts.back().second - before_stop;
+  const double rest_s = ns_to_s(h.truth.back().t_ns - stop_ns);
+  std::printf("final rest %.1f s at pitch %.2f deg: %llu zero-velocity updates (%llu before)\n",
+              rest_s, pitch_deg, static_cast<unsigned long long>(at_final_rest),
+              static_cast<unsigned long long>(before_stop));
+  EXPECT_GT(std::abs(pitch_deg), 4.0);  // the scenario: a rest at another tilt
+  EXPECT_GT(before_stop, 5u);           // the first rest is held
+  EXPECT_GE(at_final_rest, 5u);         // and so is the second
+  EXPECT_EQ(est.health().reinitializations, 0u);
 }
 
 }  // namespace

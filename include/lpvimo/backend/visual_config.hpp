@@ -31,15 +31,15 @@ struct VisualConfig {
   /// by less than zupt_max_motion_px since the previous frame at the zupt_motion_quantile of
   /// their motions (0.5: the median; a lower quantile asks only that some tracks stand still,
   /// for scenes whose weak corners jitter by tenths of a pixel at rest), the mean specific force
-  /// over that interval is within zupt_max_acc_change_mps2 of its value at the last rest (the
-  /// first still frame sets it; on a vibrating IMU, e.g. a drone with its motors running, within
-  /// zupt_acc_noise_sigmas σ of the difference of two such means that the static window's
-  /// vibration makes, when that is more), and the state's current velocity is below
-  /// zupt_max_speed_mps:
-  /// the frame's state gets a zero-velocity prior of σ zupt_sigma_mps. Without it nothing holds
-  /// the position at rest (no parallax, no landmarks). The image alone cannot tell rest from
-  /// slow motion past far features, the IMU alone rest from constant velocity, and both
-  /// together not from cruising past far features: hence the speed bound.
+  /// over that interval is within zupt_max_acc_change_mps2 of the last rest's, carried into the
+  /// present body frame by the estimated attitudes (the first still frame sets it; on a vibrating
+  /// IMU, e.g. a drone with its motors running, within zupt_acc_noise_sigmas σ of the difference of
+  /// two such means that the static window's vibration makes, when that is more), and the state's
+  /// current velocity is below zupt_max_speed_mps: the frame's state gets a zero-velocity prior of
+  /// σ zupt_sigma_mps. Without it nothing holds the position at rest (no parallax, no landmarks).
+  /// The image alone cannot tell rest from slow motion past far features, the IMU alone rest from
+  /// constant velocity, and both together not from cruising past far features: hence the speed
+  /// bound.
   bool zero_velocity_update = true;
   double zupt_max_motion_px = 0.15;
   double zupt_motion_quantile = 0.5;
