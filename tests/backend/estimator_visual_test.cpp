@@ -56,7 +56,7 @@ struct UpTo : DatasetConsumer {
 // frames changes by 0.1-0.3 m/s²; the images stand still (median track motion 0.02-0.07 px).
 // No track has parallax, so only the zero-velocity update holds the position. With the
 // IMU test at the fixed 0.05 m/s² (zupt_acc_noise_sigmas 0, the code before) it held one state
-// and the estimate ran 0.27 m away in 3.6 s; allowing for the vibration holds it.
+// and the estimate ran 0.31 m away in 3.8 s; allowing for the vibration holds it (8 mm).
 TEST(EstimatorVisual, TheRealEuRocStartIsHeldAtRestWithTheMotorsRunning) {
   LPVIMO_REQUIRE_DATA(root, "euroc_v101");
   const DatasetReader data(root);
@@ -84,8 +84,7 @@ TEST(EstimatorVisual, TheRealEuRocStartIsHeldAtRestWithTheMotorsRunning) {
   EXPECT_LT(moved_m, 0.02);
   EXPECT_GE(health.vision.zero_velocity_updates, 10u);
   EXPECT_EQ(health.reinitializations, 0u);
-  const auto [moved_before_m, health_before] = run(0.0);
-  EXPECT_GT(moved_before_m, 0.1);
+  EXPECT_GT(run(0.0).first, 0.1);
 }
 
 // The first frame of the camera over and over, with `noise_dn` of fresh read noise each time
