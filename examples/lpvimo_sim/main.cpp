@@ -22,6 +22,18 @@
 namespace {
 // Counts messages without writing them (--no-write).
 struct NullConsumer : lpvimo::DatasetConsumer {};
+
+const char* rig_name(lpvimo::RigConfig::Kind kind) {
+  switch (kind) {
+    case lpvimo::RigConfig::Kind::kCart:
+      return "wheeled cart";
+    case lpvimo::RigConfig::Kind::kHandHeld:
+      return "hand-held";
+    case lpvimo::RigConfig::Kind::kMultirotor:
+      return "multirotor";
+  }
+  return "?";
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,9 +46,11 @@ int main(int argc, char** argv) {
   lpvimo::SimulationConfig cfg = lpvimo::SimulationConfig::defaults();
   bool paper_camera = false, no_write = false, no_camera = false, no_lidar = false;
   double degenerate_threshold = 0.01;
-  app.add_option("--scene", scene_id, "scene a, b, c, d, e or f (f: the low-texture hall)")
+  app.add_option(
+         "--scene", scene_id,
+         "scene a, b, c, d, e, f or g (f: the low-texture hall, g: f flown by a multirotor)")
       ->required()
-      ->check(CLI::IsMember({"a", "b", "c", "d", "e", "f"}));
+      ->check(CLI::IsMember({"a", "b", "c", "d", "e", "f", "g"}));
   app.add_option("--out", out_dir, "output dataset folder")->required();
   app.add_option("--seed", seed, "random seed (noise only; the geometry is fixed per scene)");
   app.add_option("--duration", duration_s, "stop after S seconds (0 = whole path)");
@@ -102,10 +116,9 @@ int main(int argc, char** argv) {
     const std::string paper = paper_m > 0
                                   ? "paper " + std::to_string(static_cast<int>(paper_m)) + " m"
                                   : "not in the paper";
-    std::printf(
-        "[lpvimo_sim] scene %c: %s\n  path %.1f m (%s), %.1f s simulated, rig %s\n", scene_id[0],
-        sim.scene().description.c_str(), sim.path().length_m(), paper.c_str(), t_total,
-        sim.scene().rig.kind == lpvimo::RigConfig::Kind::kCart ? "wheeled cart" : "hand-held");
+    std::printf("[lpvimo_sim] scene %c: %s\n  path %.1f m (%s), %.1f s simulated, rig %s\n",
+                scene_id[0], sim.scene().description.c_str(), sim.path().length_m(), paper.c_str(),
+                t_total, rig_name(sim.scene().rig.kind));
     std::fflush(stdout);
 
     lpvimo::SceneStatistics stats;

@@ -75,11 +75,14 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
   }
   corners.push_back(0.0);
   corners.push_back(s_wp.back());
-  auto speed_at = [&](double s) {
+  // 0 at a sharp corner (and the ends), rising to 1 at corner_zone_m from it.
+  auto away_from_corners = [&](double s) {
     double d = 1e9;
     for (double c : corners) d = std::min(d, std::abs(s - c));
-    const double w = std::min(1.0, d / rig.corner_zone_m);
-    return rig.corner_speed_mps + (rig.speed_mps - rig.corner_speed_mps) * w;
+    return std::min(1.0, d / rig.corner_zone_m);
+  };
+  auto speed_at = [&](double s) {
+    return rig.corner_speed_mps + (rig.speed_mps - rig.corner_speed_mps) * away_from_corners(s);
   };
   auto point_at = [&](double s, Eigen::Vector2d& dir) {
     std::size_t i = 1;
@@ -100,10 +103,26 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
   std::vector<std::array<double, 5>> moving;
   for (std::size_t k = 0; k < s_ctrl.size(); ++k) {
     Eigen::Vector2d dir;
-    const Eigen::Vector2d p = point_at(s_ctrl[k], dir);
+    const Eigen::Vector2d p_line = point_at(s_ctrl[k], dir);
     double yaw = std::atan2(dir.y(), dir.x());
     yaw = k == 0 ? yaw : wrap_to(yaw, yaw_prev);
     yaw_prev = yaw;
+    Eigen::Vector2d p = p_line;
+    double height = rig.body_height_m;
+    if (rig.kind == RigConfig::Kind::kMultirotor) {
+      // Take-off and landing over takeoff_m of path; the waves ride on the cruise between.
+      const double s = s_ctrl[k], L = s_wp.back();
+      const double fade = smoothstep(s, 0.0, rig.takeoff_m).v *
+                          (1.0 - smoothstep(s, L - rig.takeoff_m, rig.takeoff_m).v);
+      // The weave is along the segment's left axis, which turns at a corner: none there.
+      const Eigen::Vector2d left(-dir.y(), dir.x());
+      p += fade * away_from_corners(s) * rig.weave_m *
+           std::sin(2 * M_PI * s / rig.weave_wavelength_m) * left;
+      height = rig.landed_height_m +
+               fade * (rig.body_height_m - rig.landed_height_m +
+                       rig.altitude_m * std::sin(2 * M_PI * s / rig.altitude_wavelength_m));
+      yaw += fade * rig.yaw_rad * std::sin(2 * M_PI * s / rig.yaw_wavelength_m);
+    }
     const double z = world.terrain_height(p.x(), p.y());
     double pitch = 0.0;
     if (rig.kind == RigConfig::Kind::kCart) {
@@ -113,7 +132,7 @@ ScenePath::ScenePath(const std::vector<Eigen::Vector2d>& wp, const World& world,
                         world.terrain_height(p.x() - ds * dir.x(), p.y() - ds * dir.y());
       pitch = -std::atan2(dz, 2 * ds);
     }
-    moving.push_back({p.x(), p.y(), z + rig.body_height_m, yaw, pitch});
+    moving.push_back({p.x(), p.y(), z + height, yaw, pitch});
   }
   for (int i = 0; i < hold; ++i) ctrl_.push_back(moving.front());
   ctrl_.insert(ctrl_.end(), moving.begin(), moving.end());
@@ -169,6 +188,22 @@ Kinematics ScenePath::at(TimeNs t_ns) const {
     z = z + bob;
     roll = env * scaled(rig_.roll_rad, jsin(stride + Jet{0.5, 0, 0}));
     pitch = pitch + env * scaled(rig_.pitch_rad, jsin(step + Jet{1.0, 0, 0}));
+  }
+  if (rig_.kind == RigConfig::Kind::kMultirotor) {
+    // A multirotor's thrust is along its body z, so b_z ∥ f = a + g·e_z (no drag). With
+    // R = Rz(ψ)·Ry(θ)·Rx(φ), b_z = Rz(ψ)·(sinθ cosφ, −sinφ, cosθ cosφ); in the heading frame
+    // h = Rz(ψ)ᵀ·f = (u, v, w):  θ = atan2(u, w),  φ = atan2(−v, r),  r = √(u² + w²).
+    // Rates from the jerk j = ḟ:  u̇ = c·j_x + s·j_y + ψ̇·v,  v̇ = −s·j_x + c·j_y − ψ̇·u,  ẇ = j_z;
+    // θ̇ = (u̇w − uẇ)/r²,  ṙ = (uu̇ + wẇ)/r,  φ̇ = (vṙ − v̇r)/(v² + r²).
+    const std::array<double, 5> e3 = eval(u, 3);
+    const double c = std::cos(yaw.v), s = std::sin(yaw.v);
+    const double fx = x.dd, fy = y.dd, fz = z.dd + rig_.gravity_mps2;
+    const double hu = c * fx + s * fy, hv = -s * fx + c * fy, hw = fz;
+    const double du = c * e3[0] + s * e3[1] + yaw.d * hv, dv = -s * e3[0] + c * e3[1] - yaw.d * hu,
+                 dw = e3[2];
+    const double r = std::hypot(hu, hw), dr = (hu * du + hw * dw) / r;
+    pitch = Jet{std::atan2(hu, hw), (du * hw - hu * dw) / (r * r), 0.0};
+    roll = Jet{std::atan2(-hv, r), (hv * dr - dv * r) / (hv * hv + r * r), 0.0};
   }
   Kinematics k;
   const double cr = std::cos(roll.v), sr = std::sin(roll.v), cp = std::cos(pitch.v),

@@ -71,6 +71,7 @@ SimulationConfig SimulationConfig::defaults() {
 
 SceneSimulator::SceneSimulator(Scene scene, SimulationConfig config)
     : scene_(std::move(scene)), config_(std::move(config)) {
+  scene_.rig.gravity_mps2 = config_.imu_config.gravity_mps2;  // a multirotor's thrust balances it
   path_ = std::make_unique<ScenePath>(scene_.waypoints, scene_.world, scene_.rig, 0);
   t_end_ns_ = path_->t_end_ns();
   if (config_.duration_s < 0) throw ConfigError("simulation: duration_s must be ≥ 0");

@@ -353,6 +353,22 @@ Scene scene_f() {
   s.rig.body_height_m = 1.2;
   return s;
 }
+// Not in the paper either: the hall f flown by a multirotor at EuRoC-like rates (the machine
+// hall's MAV: ~1 m/s, yaw rates up to ~1 rad/s, tilt a few degrees): take-off from the floor,
+// cruise at 1.5 m with altitude and lateral waves and a yaw that swings ±0.6 rad about the path,
+// roll and pitch from the acceleration. The visual-inertial case a ground path never gives.
+Scene scene_g() {
+  Scene s = scene_f();
+  s.id = 'g';
+  s.description =
+      "the covered hall of f flown by a multirotor: take-off, 1.5 m cruise with altitude and "
+      "lateral waves, yaw swinging about the path, tilt from the acceleration";
+  s.rig = RigConfig{};
+  s.rig.kind = RigConfig::Kind::kMultirotor;
+  s.rig.speed_mps = 1.0;
+  s.rig.body_height_m = 1.5;
+  return s;
+}
 }  // namespace
 
 Scene make_scene(char id) {
@@ -376,8 +392,11 @@ Scene make_scene(char id) {
     case 'f':
       s = scene_f();
       break;
+    case 'g':
+      s = scene_g();
+      break;
     default:
-      throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d, e or f)");
+      throw ConfigError(std::string("scene '") + id + "' unknown (a, b, c, d, e, f or g)");
   }
   s.world.materials = make_materials();
   s.world.ground_material = id == 'e' ? kRubber : (id == 'c' ? kPolished : kCourtFloor);

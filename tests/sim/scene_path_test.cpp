@@ -35,6 +35,32 @@ TEST(ScenePath, DerivativesOfCartAndHandHeldPaths) {
   check_derivatives(ScenePath(b.waypoints, b.world, b.rig));
 }
 
+// The multirotor's tilt comes from its acceleration (roll and pitch rates from the jerk): the
+// same check of ω against the pose, and the physics that sets it: an ideal accelerometer on a
+// multirotor without drag reads thrust only, along body z, while it flies and while it stands.
+TEST(ScenePath, MultirotorTiltsWithItsAccelerationAndReadsThrustOnly) {
+  const Scene g = make_scene('g');
+  ASSERT_EQ(g.rig.kind, RigConfig::Kind::kMultirotor);
+  const ScenePath path(g.waypoints, g.world, g.rig);
+  check_derivatives(path);
+  double max_tilt_rad = 0.0, max_rate_radps = 0.0, max_z = -1e9;
+  for (TimeNs t = path.t_begin_ns(); t <= path.t_end_ns(); t += 20'000'000) {
+    const Kinematics k = path.at(t);
+    const ImuSample m = ImuSimulator::ideal_sample(k, t, g.rig.gravity_mps2);
+    ASSERT_LT(m.acc_mps2.head<2>().norm(), 1e-9 * m.acc_mps2.norm()) << "t " << t;
+    ASSERT_GT(m.acc_mps2.z(), 0.0);
+    max_tilt_rad = std::max(max_tilt_rad, std::acos(k.T_w_b.rotation()(2, 2)));
+    max_rate_radps = std::max(max_rate_radps, k.omega_b.norm());
+    max_z = std::max(max_z, k.T_w_b.translation().z());
+  }
+  // Standing on the floor before take-off; flying between 1.1 and 1.9 m; moving like a MAV.
+  EXPECT_NEAR(path.at(path.t_begin_ns()).T_w_b.translation().z(), g.rig.landed_height_m, 1e-9);
+  EXPECT_NEAR(max_z, g.rig.body_height_m + g.rig.altitude_m, 0.05);
+  EXPECT_GT(max_tilt_rad, 0.03);
+  EXPECT_LT(max_tilt_rad, 0.35);
+  EXPECT_GT(max_rate_radps, 0.5);
+}
+
 TEST(ScenePath, StandsStillAtStartAndFollowsTerrain) {
   const Scene a = make_scene('a');
   const ScenePath p(a.waypoints, a.world, a.rig);
@@ -61,19 +87,22 @@ TEST(Scenes, PathLengthsWithinTenPercentOfThePaper) {
   }
   EXPECT_THROW(make_scene('x'), ConfigError);
   EXPECT_EQ(make_scene('f').id, 'f');
+  EXPECT_EQ(make_scene('g').id, 'g');
 }
 
-// The hall's path (scene f, the only one not from the paper) keeps clear of its boxes, pillars
-// and walls: horizontal rays from the path, 0.6 m above the floor and at the body height, find
-// nothing within 0.3 m. (The paper's scenes ride over ramps and up steps, which such rays hit.)
-TEST(Scenes, HallPathKeepsClearOfItsObjects) {
-  const Scene s = make_scene('f');
+// The hall's paths (scenes f and g, not from the paper) keep clear of its boxes, pillars and
+// walls: horizontal rays from the path, 0.6 m above the floor (not for the multirotor, which
+// flies over the low boxes) and at the body height, find nothing within 0.3 m. (The paper's
+// scenes ride over ramps and up steps, which such rays hit.)
+void expect_clear_of_objects(const Scene& s) {
   const ScenePath path(s.waypoints, s.world, s.rig);
   double closest_m = 1e9;
   for (TimeNs t = path.t_begin_ns(); t <= path.t_end_ns(); t += 250'000'000) {
     const Eigen::Vector3d p = path.at(t).T_w_b.translation();
     const double ground = s.world.terrain_height(p.x(), p.y());
-    for (const double z : {ground + 0.6, p.z()}) {
+    // A multirotor flies over the low boxes: only its own height counts.
+    const bool flies = s.rig.kind == RigConfig::Kind::kMultirotor;
+    for (const double z : {flies ? p.z() : ground + 0.6, p.z()}) {
       for (int k = 0; k < 16; ++k) {
         const double a = k * M_PI / 8;
         const Eigen::Vector3d o(p.x(), p.y(), z);
@@ -84,7 +113,12 @@ TEST(Scenes, HallPathKeepsClearOfItsObjects) {
       }
     }
   }
-  EXPECT_GT(closest_m, 0.3);
+  EXPECT_GT(closest_m, 0.3) << "scene " << s.id;
+}
+
+TEST(Scenes, HallPathKeepsClearOfItsObjects) {
+  expect_clear_of_objects(make_scene('f'));
+  expect_clear_of_objects(make_scene('g'));  // the flight weaves ±0.25 m about the same path
 }
 
 // The ideal IMU of the scene path integrates back to the ground truth.

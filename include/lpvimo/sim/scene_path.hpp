@@ -1,7 +1,10 @@
 // A scene's ground-truth path as a Trajectory: a uniform quintic B-spline in time over
 // (x, y, z, yaw, pitch) whose control points follow waypoints at a speed that drops at corners,
 // on the terrain height of the world, plus (hand-held rig) a walking gait: vertical bob, lateral
-// sway, roll and pitch oscillations. Quintic ⇒ position C⁴, rotation C³ (the interface asks C²/C¹).
+// sway, roll and pitch oscillations, or (multirotor) a flight: take-off, altitude and lateral
+// weave and a yaw that swings about the heading, roll and pitch set by the acceleration as a
+// multirotor's thrust sets them. Quintic ⇒ position C⁴, rotation C³ (C² for the multirotor,
+// whose tilt follows the acceleration); the interface asks C²/C¹.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,7 +18,7 @@ namespace lpvimo {
 
 /// How the sensors are carried.
 struct RigConfig {
-  enum class Kind { kCart, kHandHeld };
+  enum class Kind { kCart, kHandHeld, kMultirotor };
   Kind kind = Kind::kCart;
   double speed_mps = 1.0;         ///< cruise speed [m/s]
   double corner_speed_mps = 0.4;  ///< speed at sharp corners [m/s]
@@ -27,6 +30,15 @@ struct RigConfig {
   double step_hz = 1.8;
   double bob_m = 0.015, sway_m = 0.02, roll_rad = 0.03, pitch_rad = 0.02;
   double gait_ramp_s = 1.5;  ///< the gait fades in/out over this time [s]
+  // Multirotor flight (ignored otherwise); body_height_m is the cruise height above the terrain.
+  // Waves are functions of the arc length s: amplitude [m] / [rad] and wavelength [m]; all fade
+  // in over the take-off and out over the landing (takeoff_m of path each).
+  double landed_height_m = 0.35;  ///< body height on the ground, before take-off [m]
+  double takeoff_m = 2.5;         ///< path over which it climbs to body_height_m [m]
+  double altitude_m = 0.4, altitude_wavelength_m = 9.0;  ///< vertical wave
+  double weave_m = 0.25, weave_wavelength_m = 5.0;       ///< lateral wave (left axis)
+  double yaw_rad = 0.6, yaw_wavelength_m = 6.0;          ///< yaw swing about the heading
+  double gravity_mps2 = 9.81;  ///< |g| for the thrust direction (the IMU's) [m/s²]
 };
 
 class ScenePath : public Trajectory {

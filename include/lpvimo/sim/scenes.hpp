@@ -4,8 +4,9 @@
 //   c — large court, LiDAR-degraded and feature-sparse, ≈233 m, wheeled cart, flat
 //   d — small court + volleyball court, more pedestrians, ≈256 m, hand-held, steps and a kerb
 //   e — open playground, LiDAR-degraded and feature-sparse, ≈480 m, hand-held, kerbs and a mound
-// and one that is not in the paper:
+// and two that are not in the paper:
 //   f — covered hall, every large surface a smooth coating (low texture), ≈152 m, hand-held
+//   g — the hall of f flown by a multirotor (take-off, waves in height, side and yaw)
 // Geometry is fixed per scene (independent of the noise seed). Layouts in docs/scenes.md.
 #pragma once
 
@@ -27,7 +28,7 @@ struct Scene {
   double paper_length_m = 0.0;  ///< the paper's path length for this scene [m]
 };
 
-/// Builds scene 'a'..'f'; ConfigError for any other id.
+/// Builds scene 'a'..'g'; ConfigError for any other id.
 Scene make_scene(char id);
 
 }  // namespace lpvimo
