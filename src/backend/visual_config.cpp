@@ -9,6 +9,7 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
   VisualConfig c;
   if (s.has("tracker")) c.tracker = FeatureTrackerConfig::load(s.section("tracker"));
   s.get("gyro_aided_outliers", c.gyro_aided_outliers);
+  s.get("test_rotation_from_gyro", c.test_rotation_from_gyro);
   read_positive(s, "pixel_sigma_px", c.pixel_sigma_px);
   if (s.has("loss")) c.loss = RobustLossConfig::load(s.section("loss"));
   read_positive(s, "min_observations", c.min_observations);

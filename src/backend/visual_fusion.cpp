@@ -71,20 +71,31 @@ bool VisualFusion::imu_at_rest(const std::vector<ImuSample>& imu, TimeNs t0_ns, 
   return true;
 }
 
-bool VisualFusion::track_frame(const CameraFrame& frame, const SE3& T_w_c, Health& health,
+Eigen::Matrix3d VisualFusion::gyro_rotation(const std::vector<ImuSample>& imu, TimeNs t0_ns,
+                                            TimeNs t1_ns,
+                                            const PreintegrationParams& imu_params) const {
+  if (t1_ns <= t0_ns) return Eigen::Matrix3d::Identity();
+  ImuPreintegration pim(imu_params, Eigen::Vector3d::Zero(), *gyro_bias_ref_);
+  pim.add_range(imu, t0_ns, t1_ns);
+  return pim.deltas().R;
+}
+
+bool VisualFusion::track_frame(const CameraFrame& frame,
+                               const std::optional<Eigen::Matrix3d>& R_bprev_bcur, Health& health,
                                std::vector<std::uint64_t>& ids, std::vector<Eigen::Vector2d>& xy) {
   FeatureImages images{&frame.image, nullptr, nullptr};
   if (mosaic_) {
     convert_mosaic(frame.image, polarization_, images_);
     images = {&images_.gray, &images_.dop, &images_.aop};
   }
-  // The gyro's rotation since the previous frame (through the window's estimates): the 2-point
-  // outlier test of docs/vision.md step 3, which needs no 8 tracks.
+  // The gyro's rotation since the previous frame, in the camera: the 2-point outlier test of
+  // docs/vision.md step 3, which needs no 8 tracks.
   std::optional<CameraMotionPrior> prior;
-  if (cfg_.gyro_aided_outliers && last_T_w_c_) {
-    prior = CameraMotionPrior{last_T_w_c_->inverse() * T_w_c, false};
+  if (cfg_.gyro_aided_outliers && R_bprev_bcur) {
+    const Eigen::Matrix3d R_b_c = T_b_c_.rotation();
+    prior = CameraMotionPrior{
+        SE3(R_b_c.transpose() * *R_bprev_bcur * R_b_c, Eigen::Vector3d::Zero()), false};
   }
-  last_T_w_c_ = T_w_c;
   const FeatureFrame f = tracker_->track(frame.t_ns, images, prior);
   ++health.vision.frames_tracked;
   health.vision.last_features = static_cast<int>(f.features.size());
@@ -112,6 +123,8 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
                               const PreintegrationParams& imu_params, Health& health) {
   std::set<std::uint64_t> touched;
   const std::uint64_t zupts_before = health.vision.zero_velocity_updates;
+  if (!gyro_bias_ref_) gyro_bias_ref_ = prev_estimate.b_g;
+  if (!gyro_cursor_ns_) gyro_cursor_ns_ = prev.t_ns;
   bool image_still = false;  // the last frame passed the still-image test
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no
@@ -127,7 +140,20 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     const SE3 T_w_bf = pim.predict(prev_estimate).T_w_b();
     std::vector<std::uint64_t> ids;
     std::vector<Eigen::Vector2d> xy;
-    const bool still = track_frame(frame, T_w_bf * T_b_c_, health, ids, xy);
+    // The rotation since the previous frame for the outlier test: the window's (each frame's
+    // body propagated from its state's estimate) or, with test_rotation_from_gyro, the gyro's.
+    std::optional<Eigen::Matrix3d> R_bprev_bcur;
+    if (cfg_.test_rotation_from_gyro && gyro_has_frame_) {
+      R_bprev_bcur =
+          R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, frame.t_ns, imu_params);
+    } else if (!cfg_.test_rotation_from_gyro && last_T_w_bf_) {
+      R_bprev_bcur = last_T_w_bf_->rotation().transpose() * T_w_bf.rotation();
+    }
+    last_T_w_bf_ = T_w_bf;
+    R_b_since_frame_.setIdentity();
+    gyro_cursor_ns_ = frame.t_ns;
+    gyro_has_frame_ = true;
+    const bool still = track_frame(frame, R_bprev_bcur, health, ids, xy);
     image_still = still;
     ++health.camera.used;
 
@@ -183,6 +209,9 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     last_velocity_check_ns_ = state.t_ns;
     check_velocity(window, health);
   }
+  R_b_since_frame_ =
+      R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, state.t_ns, imu_params);
+  gyro_cursor_ns_ = state.t_ns;
   for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
   update_blind(window, state.t_ns, held_at_rest, health);
@@ -409,7 +438,11 @@ void VisualFusion::set_rest_vibration(const Eigen::Vector3d& acc_std_mps2) {
 
 void VisualFusion::clear() {
   tracks_.clear();
-  last_T_w_c_.reset();
+  gyro_bias_ref_.reset();
+  R_b_since_frame_.setIdentity();
+  gyro_cursor_ns_.reset();
+  gyro_has_frame_ = false;
+  last_T_w_bf_.reset();
   last_zupt_state_ns_.reset();
   rest_f_w_mps2_.reset();
   constrained_ns_.reset();

@@ -71,8 +71,13 @@ class VisualFusion {
   };
 
   /// Returns whether the image stood still since the previous frame (zero-velocity test).
-  bool track_frame(const CameraFrame& frame, const SE3& T_w_c, Health& health,
-                   std::vector<std::uint64_t>& ids, std::vector<Eigen::Vector2d>& xy);
+  /// R_bprev_bcur: the gyro's rotation since the previous frame, for the outlier test.
+  bool track_frame(const CameraFrame& frame, const std::optional<Eigen::Matrix3d>& R_bprev_bcur,
+                   Health& health, std::vector<std::uint64_t>& ids,
+                   std::vector<Eigen::Vector2d>& xy);
+  /// The gyro's rotation over [t0, t1] with the reference bias (identity for t1 <= t0).
+  Eigen::Matrix3d gyro_rotation(const std::vector<ImuSample>& imu, TimeNs t0_ns, TimeNs t1_ns,
+                                const PreintegrationParams& imu_params) const;
   /// The track's observations as cameras at the window's current poses.
   static std::vector<BearingView> views_of(const Track& t);
   /// The parallax of the track's landmark (vision/triangulation.hpp parallax_rad) at the
@@ -103,7 +108,14 @@ class VisualFusion {
   Eigen::Matrix2d sqrt_info_;
   std::shared_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<FeatureTracker> tracker_;
-  std::optional<SE3> last_T_w_c_;  // the previous frame's camera, for the gyro-aided test
+  // With test_rotation_from_gyro, the gyro-aided test's rotation since the previous frame: the
+  // gyro alone with the bias of the first state, accumulated from frame to frame.
+  std::optional<Eigen::Vector3d> gyro_bias_ref_;
+  Eigen::Matrix3d R_b_since_frame_ = Eigen::Matrix3d::Identity();  // last frame → gyro cursor
+  std::optional<TimeNs> gyro_cursor_ns_;
+  bool gyro_has_frame_ = false;
+  std::optional<SE3> last_T_w_bf_;  // the previous frame's body, as propagated then  //
+                                    // R_b_since_frame_ starts at a frame (none since a clear())
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
   std::optional<Eigen::Vector3d> rest_f_w_mps2_;  // R_w_b·(f̄ − b_a) at the last rest

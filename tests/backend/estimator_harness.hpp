@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "lpvimo/core/so3.hpp"
 #include "lpvimo/estimator.hpp"
 #include "lpvimo/io/dataset.hpp"
 
@@ -41,6 +42,18 @@ class Harness : public DatasetConsumer {
     double sum = 0.0;
     for (const auto& r : results) {
       sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).p_w_b).squaredNorm();
+    }
+    return std::sqrt(sum / results.size());
+  }
+
+  // The same alignment's attitude error: RMSE over all states of ‖Log(R_trueᵀ·R_est)‖ [rad].
+  double first_pose_aligned_rotation_rmse_rad() const {
+    const SE3 align = truth_at(results.front().t_ns).T_w_b() * results.front().T_w_b.inverse();
+    double sum = 0.0;
+    for (const auto& r : results) {
+      const Eigen::Matrix3d R_err =
+          truth_at(r.t_ns).T_w_b().rotation().transpose() * (align * r.T_w_b).rotation();
+      sum += so3_log(R_err).squaredNorm();
     }
     return std::sqrt(sum / results.size());
   }

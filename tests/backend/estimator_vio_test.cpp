@@ -41,6 +41,30 @@ TEST(EstimatorVisual, TheCameraHoldsTheDriftOfTheImuAlone) {
   EXPECT_GT(imu.health.camera.received, 100u);
 }
 
+// 30 s of the multirotor flight g (take-off, then yaw swinging ±0.6 rad about the path): the
+// outlier test's rotation from each frame's pose as the window estimated it keeps the tracks
+// that agree with the window's attitude errors, and the window learns them back as a gyro
+// bias (docs/results.md §"A multirotor in the hall"); from the gyro alone
+// (camera.test_rotation_from_gyro) it does not.
+TEST(EstimatorVisual, InFlightTheOutlierTestTakesItsRotationFromTheGyro) {
+  const SceneSimulator sim(make_scene('g'), camera_imu_only(30.0));
+  test::Recording data;
+  sim.run(data);
+  const test::VisualRun window = test::run(data, sim.calib(), true);
+  const test::VisualRun gyro = test::run(data, sim.calib(), true, [](EstimatorConfig& c) {
+    c.camera.test_rotation_from_gyro = true;
+  });
+  const test::VisualRun imu = test::run(data, sim.calib(), false);
+  std::printf(
+      "path %.1f m: rotation RMSE window %.4f rad, gyro %.4f rad, IMU alone %.4f rad; position "
+      "%.3f / %.3f / %.3f m\n",
+      window.path_m, window.rotation_rmse_rad, gyro.rotation_rmse_rad, imu.rotation_rmse_rad,
+      window.rmse_m, gyro.rmse_m, imu.rmse_m);
+  EXPECT_EQ(gyro.health.reinitializations, 0u);
+  EXPECT_LT(gyro.rotation_rmse_rad, 0.5 * window.rotation_rmse_rad);
+  EXPECT_LT(gyro.rmse_m, window.rmse_m);
+}
+
 // A camera outage (a black image from 5 to 10 s: a lens cap, a dark tunnel) while the IMU
 // takes a knock (a 0.8 m/s² lateral accelerometer offset for 1 s in it): the window comes out
 // of the outage with a lateral velocity error of 0.9 m/s, and the first landmarks after it are

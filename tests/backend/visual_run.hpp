@@ -42,16 +42,21 @@ class Recording : public DatasetConsumer {
 struct VisualRun {
   double rmse_m = 0.0, path_m = 0.0;
   Health health;
+  double rotation_rmse_rad = 0.0;
 };
 
-inline VisualRun run(const Recording& data, const DatasetCalib& calib, bool use_camera) {
+/// configs/vio.yaml, with the camera or without, and with `edit` applied to the config.
+inline VisualRun run(const Recording& data, const DatasetCalib& calib, bool use_camera,
+                     const std::function<void(EstimatorConfig&)>& edit = {}) {
   EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
   cfg.use_camera = use_camera;
+  if (edit) edit(cfg);
   Estimator est(cfg, calib);
   Harness h(est, calib);
   data.replay(h);
   est.flush();
-  return {h.first_pose_aligned_rmse(), h.truth_path_length_m(), est.health()};
+  return {h.first_pose_aligned_rmse(), h.truth_path_length_m(), est.health(),
+          h.first_pose_aligned_rotation_rmse_rad()};
 }
 
 }  // namespace lpvimo::test

@@ -17,6 +17,10 @@ struct VisualConfig {
   /// Give the tracker the IMU's rotation since the previous frame, so that its outlier test
   /// is the gyro-aided 2-point test (works from 3 tracks) instead of the F-RANSAC.
   bool gyro_aided_outliers = true;
+  /// That rotation from the gyro alone (bias of the first state) instead of the window's
+  /// estimates; off by default: better in flight, worse on the ground (docs/results.md
+  /// §"A multirotor in the hall").
+  bool test_rotation_from_gyro = false;
   double pixel_sigma_px = 1.0;          ///< σ of a reprojection residual [px]
   RobustLossConfig loss{"huber", 2.0};  ///< section `loss`, in units of pixel_sigma_px
   int min_observations = 3;  ///< frames of a track in the window before it becomes a landmark
