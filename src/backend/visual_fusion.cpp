@@ -88,8 +88,8 @@ bool VisualFusion::track_frame(const CameraFrame& frame,
     convert_mosaic(frame.image, polarization_, images_);
     images = {&images_.gray, &images_.dop, &images_.aop};
   }
-  // The gyro's rotation since the previous frame, in the camera: the 2-point outlier test of
-  // docs/vision.md step 3, which needs no 8 tracks.
+  // The body's rotation since the previous frame, in the camera frame: the 2-point outlier
+  // test of docs/vision.md step 3, which needs no 8 tracks.
   std::optional<CameraMotionPrior> prior;
   if (cfg_.gyro_aided_outliers && R_bprev_bcur) {
     const Eigen::Matrix3d R_b_c = T_b_c_.rotation();
@@ -209,8 +209,10 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     last_velocity_check_ns_ = state.t_ns;
     check_velocity(window, health);
   }
-  R_b_since_frame_ =
-      R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, state.t_ns, imu_params);
+  if (cfg_.test_rotation_from_gyro) {
+    R_b_since_frame_ =
+        R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, state.t_ns, imu_params);
+  }
   gyro_cursor_ns_ = state.t_ns;
   for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());

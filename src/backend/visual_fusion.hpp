@@ -71,7 +71,7 @@ class VisualFusion {
   };
 
   /// Returns whether the image stood still since the previous frame (zero-velocity test).
-  /// R_bprev_bcur: the gyro's rotation since the previous frame, for the outlier test.
+  /// R_bprev_bcur: the body's rotation since the previous frame, for the outlier test.
   bool track_frame(const CameraFrame& frame, const std::optional<Eigen::Matrix3d>& R_bprev_bcur,
                    Health& health, std::vector<std::uint64_t>& ids,
                    std::vector<Eigen::Vector2d>& xy);
@@ -113,9 +113,8 @@ class VisualFusion {
   std::optional<Eigen::Vector3d> gyro_bias_ref_;
   Eigen::Matrix3d R_b_since_frame_ = Eigen::Matrix3d::Identity();  // last frame → gyro cursor
   std::optional<TimeNs> gyro_cursor_ns_;
-  bool gyro_has_frame_ = false;
-  std::optional<SE3> last_T_w_bf_;  // the previous frame's body, as propagated then  //
-                                    // R_b_since_frame_ starts at a frame (none since a clear())
+  bool gyro_has_frame_ = false;     // R_b_since_frame_ starts at a frame (none since clear())
+  std::optional<SE3> last_T_w_bf_;  // the previous frame's body, as propagated then
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
   std::optional<Eigen::Vector3d> rest_f_w_mps2_;  // R_w_b·(f̄ − b_a) at the last rest

@@ -353,10 +353,10 @@ Scene scene_f() {
   s.rig.body_height_m = 1.2;
   return s;
 }
-// Not in the paper either: the hall f flown by a multirotor at EuRoC-like rates (the machine
-// hall's MAV: ~1 m/s, yaw rates up to ~1 rad/s, tilt a few degrees): take-off from the floor,
-// cruise at 1.5 m with altitude and lateral waves and a yaw that swings ±0.6 rad about the path,
-// roll and pitch from the acceleration. The visual-inertial case a ground path never gives.
+// Not in the paper either: the hall f flown by a multirotor like the EuRoC machine hall's MAV
+// (about 1 m/s, tilt up to about 10°): take-off from the floor, cruise at 1.5 m with altitude
+// and lateral waves and a yaw that swings ±0.6 rad about the path (up to 0.6 rad/s), roll and
+// pitch from the acceleration. The visual-inertial case a ground path never gives.
 Scene scene_g() {
   Scene s = scene_f();
   s.id = 'g';
