@@ -143,16 +143,16 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     // The rotation since the previous frame for the outlier test: the window's (each frame's
     // body propagated from its state's estimate) or, with test_rotation_from_gyro, the gyro's.
     std::optional<Eigen::Matrix3d> R_bprev_bcur;
-    if (cfg_.test_rotation_from_gyro && gyro_has_frame_) {
+    if (last_T_w_bf_) {
       R_bprev_bcur =
-          R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, frame.t_ns, imu_params);
-    } else if (!cfg_.test_rotation_from_gyro && last_T_w_bf_) {
-      R_bprev_bcur = last_T_w_bf_->rotation().transpose() * T_w_bf.rotation();
+          cfg_.test_rotation_from_gyro
+              ? Eigen::Matrix3d(R_b_since_frame_ *
+                                gyro_rotation(imu, *gyro_cursor_ns_, frame.t_ns, imu_params))
+              : Eigen::Matrix3d(last_T_w_bf_->rotation().transpose() * T_w_bf.rotation());
     }
     last_T_w_bf_ = T_w_bf;
     R_b_since_frame_.setIdentity();
     gyro_cursor_ns_ = frame.t_ns;
-    gyro_has_frame_ = true;
     const bool still = track_frame(frame, R_bprev_bcur, health, ids, xy);
     image_still = still;
     ++health.camera.used;
@@ -443,7 +443,6 @@ void VisualFusion::clear() {
   gyro_bias_ref_.reset();
   R_b_since_frame_.setIdentity();
   gyro_cursor_ns_.reset();
-  gyro_has_frame_ = false;
   last_T_w_bf_.reset();
   last_zupt_state_ns_.reset();
   rest_f_w_mps2_.reset();

@@ -113,8 +113,8 @@ class VisualFusion {
   std::optional<Eigen::Vector3d> gyro_bias_ref_;
   Eigen::Matrix3d R_b_since_frame_ = Eigen::Matrix3d::Identity();  // last frame → gyro cursor
   std::optional<TimeNs> gyro_cursor_ns_;
-  bool gyro_has_frame_ = false;     // R_b_since_frame_ starts at a frame (none since clear())
-  std::optional<SE3> last_T_w_bf_;  // the previous frame's body, as propagated then
+  // The previous frame's body, as propagated then (none since clear(): no rotation to test).
+  std::optional<SE3> last_T_w_bf_;
   std::optional<TimeNs> last_frame_ns_;
   std::optional<TimeNs> last_zupt_state_ns_;      // one zero-velocity prior per state
   std::optional<Eigen::Vector3d> rest_f_w_mps2_;  // R_w_b·(f̄ − b_a) at the last rest
