@@ -18,6 +18,7 @@ camera:
     quality_level: 0.01            # LVI-SAM's default (the paper's "Harsh" is 0.9)
     use_dop: true                  # corners on DoP and AoP too (the polarized front end)
     use_aop: true
+    klt_backward_max_px: 0.5       # forward-backward KLT check [px] (VINS-Fusion's flow back)
   pixel_sigma_px: 1.0              # reprojection σ [px of the front-end images]
   min_observations: 3              # frames of a track before it becomes a landmark
   max_landmarks: 120

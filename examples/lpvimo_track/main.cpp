@@ -52,7 +52,8 @@ struct ModeStats {
   std::array<double, lpvimo::kFeatureChannelCount> detected{}, tracked_by_channel{};
   std::array<std::vector<double>, lpvimo::kFeatureChannelCount> final_length;
   std::map<std::uint64_t, std::pair<int, int>> live;  // id → (channel, length) in the last frame
-  double klt_lost = 0, border = 0, ransac = 0, spacing = 0;  // losses summed over the sequence
+  double klt_lost = 0, klt_backward = 0, border = 0, ransac = 0,
+         spacing = 0;  // losses summed over the sequence
   // Distance of each tracked feature from its true epipolar line [px], by channel.
   std::array<std::vector<double>, lpvimo::kFeatureChannelCount> epipolar_px;
   // With the truth: every live track's true camera poses and points, and by channel the
@@ -113,6 +114,12 @@ int main(int argc, char** argv) {
   app.add_option("--min-distance", base.min_distance_px, "minimum feature distance [px]");
   app.add_option("--ransac-threshold", base.ransac_threshold_px, "epipolar threshold [px]");
   app.add_option("--ransac-focal", base.ransac_focal_px, "virtual focal of the threshold [px]");
+  app.add_option("--klt-window", base.klt_window_px, "KLT window side [px]");
+  app.add_option("--klt-levels", base.klt_pyramid_levels, "KLT pyramid levels above the base");
+  app.add_option("--klt-backward", base.klt_backward_max_px,
+                 "forward-backward KLT check [px]; 0 = none");
+  bool no_equalize = false;
+  app.add_flag("--no-equalize", no_equalize, "no CLAHE on the gray image");
   app.add_option("--aop-dop-gain", base.aop_dop_gain,
                  "weight the AoP images by min(1, G·DoP); 0 = unweighted");
   bool no_ransac = false;
@@ -136,6 +143,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   if (no_ransac) base.ransac = false;
+  if (no_equalize) base.equalize_gray = false;
 
   try {
     const lpvimo::DatasetReader reader(dataset);
@@ -198,6 +206,7 @@ int main(int argc, char** argv) {
       }
       m.live.swap(live);
       m.klt_lost += f.klt_lost;
+      m.klt_backward += f.klt_backward_rejected;
       m.border += f.border_rejected;
       m.ransac += f.ransac_rejected;
       m.spacing += f.spacing_rejected;
@@ -250,12 +259,14 @@ int main(int argc, char** argv) {
                   median(polarized.final_length[c]));
     }
     for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
-      std::printf("%s losses per frame: KLT %.2f, border %.2f, %s %.2f, spacing %.2f\n", name,
-                  m->klt_lost / n, m->border / n,
-                  true_motion     ? "true epipolar"
-                  : true_rotation ? "true-rotation 2-point"
-                                  : "RANSAC",
-                  m->ransac / n, m->spacing / n);
+      std::printf(
+          "%s losses per frame: KLT %.2f, KLT backward %.2f, border %.2f, %s %.2f, "
+          "spacing %.2f\n",
+          name, m->klt_lost / n, m->klt_backward / n, m->border / n,
+          true_motion     ? "true epipolar"
+          : true_rotation ? "true-rotation 2-point"
+                          : "RANSAC",
+          m->ransac / n, m->spacing / n);
     }
     if (!reader.ground_truth().empty()) {
       std::printf("distance from the true epipolar line [px], median / 90th percentile / count%s\n",

@@ -74,9 +74,26 @@ struct FeatureTracker::Impl {
       cv::calcOpticalFlowPyrLK(previous.klt_image[c], cur.klt_image[c], p0, p1, status, err,
                                cv::Size(config.klt_window_px, config.klt_window_px),
                                config.klt_pyramid_levels, criteria);
+      // Forward-backward check: a track that the reverse KLT does not bring back to where it
+      // started slid along an edge or a weak gradient (aperture problem), not with the scene.
+      std::vector<std::uint8_t> back_ok(idx.size(), 1);
+      if (config.klt_backward_max_px > 0.0) {
+        std::vector<cv::Point2f> p0_back = p0;
+        std::vector<std::uint8_t> back_status;
+        cv::calcOpticalFlowPyrLK(cur.klt_image[c], previous.klt_image[c], p1, p0_back, back_status,
+                                 err, cv::Size(config.klt_window_px, config.klt_window_px),
+                                 config.klt_pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+        const double max_sq = config.klt_backward_max_px * config.klt_backward_max_px;
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+          const cv::Point2f d = p0_back[k] - p0[k];
+          back_ok[k] = back_status[k] && d.dot(d) <= max_sq;
+        }
+      }
       for (std::size_t k = 0; k < idx.size(); ++k) {
         if (!status[k]) {
           ++frame.klt_lost;
+        } else if (!back_ok[k]) {
+          ++frame.klt_backward_rejected;
         } else if (!inside(p1[k])) {
           ++frame.border_rejected;
         } else {

@@ -23,6 +23,7 @@ void FeatureTrackerConfig::validate() const {
   require_range(klt_window_px >= 3 && klt_window_px % 2 == 1, "klt_window_px must be odd >= 3");
   require_range(klt_pyramid_levels >= 0, "klt_pyramid_levels must be >= 0");
   require_range(klt_max_iterations > 0 && klt_epsilon > 0.0, "KLT criteria must be positive");
+  require_range(klt_backward_max_px >= 0.0, "klt_backward_max_px must be >= 0");
   require_range(border_px >= 0, "border_px must be >= 0");
   require_range(ransac_threshold_px > 0.0, "ransac_threshold_px must be > 0");
   require_range(ransac_confidence > 0.0 && ransac_confidence < 1.0,
@@ -45,6 +46,7 @@ FeatureTrackerConfig FeatureTrackerConfig::load(const ConfigReader& r) {
   r.get("klt_pyramid_levels", c.klt_pyramid_levels);
   r.get("klt_max_iterations", c.klt_max_iterations);
   r.get("klt_epsilon", c.klt_epsilon);
+  r.get("klt_backward_max_px", c.klt_backward_max_px);
   r.get("border_px", c.border_px);
   r.get("ransac", c.ransac);
   r.get("ransac_threshold_px", c.ransac_threshold_px);

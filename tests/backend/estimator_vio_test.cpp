@@ -31,10 +31,14 @@ TEST(EstimatorVisual, TheCameraHoldsTheDriftOfTheImuAlone) {
   EXPECT_EQ(vio.health.reinitializations, 0u);
   EXPECT_GT(v.landmarks_created, 100u);
   EXPECT_EQ(vio.health.camera.rejected_invalid + vio.health.camera.rejected_order, 0u);
-  // Measured (seed 1): VIO 0.105 m over 9.3 m, the IMU alone 0.254 m (both with the vertical
+  // Measured (seed 1): VIO 0.146 m over 9.3 m, the IMU alone 0.254 m (both with the vertical
   // accelerometer bias from the static window, configs/vio.yaml; without it 0.074 and 2.99 m).
-  EXPECT_LT(vio.rmse_m, 0.5 * imu.rmse_m);
-  EXPECT_LT(vio.rmse_m, 0.015 * vio.path_m);
+  // Before the forward-backward KLT check of the preset 0.105 m: on this short drive the
+  // check's thresholds 0.3 / 0.75 / 1.0 px give 0.083 / 0.130 / 0.099 m, while on the whole
+  // runs of a, f and g (eight datasets) 0.5 px halves the median error (docs/results.md
+  // §"The forward-backward KLT check").
+  EXPECT_LT(vio.rmse_m, 0.7 * imu.rmse_m);
+  EXPECT_LT(vio.rmse_m, 0.02 * vio.path_m);
   EXPECT_GT(v.zero_velocity_updates, 5u);  // the 3.3 s at rest are held by the image
   // Without use_camera every frame is counted as not configured, none disappears.
   EXPECT_EQ(imu.health.camera.ignored, imu.health.camera.received);
@@ -51,9 +55,8 @@ TEST(EstimatorVisual, InFlightTheOutlierTestTakesItsRotationFromTheGyro) {
   test::Recording data;
   sim.run(data);
   const test::VisualRun window = test::run(data, sim.calib(), true);
-  const test::VisualRun gyro = test::run(data, sim.calib(), true, [](EstimatorConfig& c) {
-    c.camera.test_rotation_from_gyro = true;
-  });
+  const test::VisualRun gyro = test::run(
+      data, sim.calib(), true, [](EstimatorConfig& c) { c.camera.test_rotation_from_gyro = true; });
   const test::VisualRun imu = test::run(data, sim.calib(), false);
   std::printf(
       "path %.1f m: rotation RMSE window %.4f rad, gyro %.4f rad, IMU alone %.4f rad; position "

@@ -203,10 +203,58 @@ TEST(FeatureTracker, PolarizedFeaturesTrackedWithGrayAreSteadierOnANoisyDopImage
   EXPECT_LT(with_gray, 0.8 * alone);  // measured 0.107 against 0.151 px
 }
 
+// Frame 2 moves the left half of frame 1 by 2 px and shows unrelated content on the right
+// half (a pattern that does not move with the scene: a reflection, shading that changes with
+// the view). KLT still converges on many right-half windows; tracked back to frame 1 they do
+// not return to where they started, and the forward-backward check drops them.
+TEST(FeatureTracker, TheForwardBackwardCheckDropsTracksThatDoNotReturn) {
+  const int w = 320, h = 240;
+  const ImageU8 first = textured(w, h, 0.0, 0.0);
+  ImageU8 second = textured(w, h, 2.0, 0.0);
+  const ImageU8 unrelated = textured(w, h, -37.0, 53.0);
+  for (int y = 0; y < h; ++y) {
+    for (int x = w / 2; x < w; ++x) second.at(x, y) = unrelated.at(x, y);
+  }
+  struct Count {
+    int left = 0, right = 0, right_off = 0, backward_rejected = 0;
+  };
+  const auto run = [&](double backward_max_px) {
+    FeatureTrackerConfig cfg = plain_gray_config(150);
+    cfg.ransac = false;  // the check alone
+    cfg.klt_backward_max_px = backward_max_px;
+    FeatureTracker tracker(plain_camera(w, h), cfg);
+    tracker.track(0, FeatureImages{&first});
+    const FeatureFrame f = tracker.track(50'000'000LL, FeatureImages{&second});
+    Count c;
+    c.backward_rejected = f.klt_backward_rejected;
+    for (const TrackedFeature& t : f.features) {
+      if (t.track_length < 2) continue;
+      const Eigen::Vector2d from = t.uv_px - t.velocity_px_s * 0.05;
+      // Windows that straddle the seam see both halves: leave a window's width around it.
+      if (from.x() < w / 2.0 - 12) ++c.left;
+      if (from.x() > w / 2.0 + 12) {
+        ++c.right;
+        c.right_off += (t.velocity_px_s * 0.05 - Eigen::Vector2d(2.0, 0.0)).norm() > 0.5;
+      }
+    }
+    return c;
+  };
+  const Count off = run(0.0), on = run(0.5);
+  std::printf(
+      "tracks left / right (off by > 0.5 px): without the check %d / %d (%d), with %d / "
+      "%d (%d), %d dropped\n",
+      off.left, off.right, off.right_off, on.left, on.right, on.right_off, on.backward_rejected);
+  EXPECT_EQ(off.backward_rejected, 0);
+  EXPECT_GT(off.right_off, 10);  // KLT alone keeps wrong tracks on the unrelated half
+  EXPECT_LE(on.right_off, off.right_off / 4);
+  EXPECT_GE(on.left, off.left - 2);  // the rigid half keeps its tracks
+  EXPECT_GE(on.backward_rejected, off.right_off - on.right_off);
+}
+
 TEST(FeatureTrackerConfig, LoadsAndValidates) {
   const auto r = ConfigReader::from_string(
       "max_features: 200\nquality_level: 0.9\nuse_aop: false\nmin_distance_px: 15\n"
-      "klt_with_gray: false\n",
+      "klt_with_gray: false\nklt_backward_max_px: 0.5\n",
       "ft.yaml");
   const FeatureTrackerConfig c = FeatureTrackerConfig::load(r);
   r.check_no_unknown_keys();
@@ -215,11 +263,16 @@ TEST(FeatureTrackerConfig, LoadsAndValidates) {
   EXPECT_FALSE(c.use_aop);
   EXPECT_TRUE(c.use_dop);
   EXPECT_FALSE(c.klt_with_gray);
+  EXPECT_DOUBLE_EQ(c.klt_backward_max_px, 0.5);
+  EXPECT_EQ(FeatureTrackerConfig{}.klt_backward_max_px, 0.0);
   EXPECT_TRUE(FeatureTrackerConfig{}.klt_with_gray);
   EXPECT_THROW(FeatureTrackerConfig::load(ConfigReader::from_string("quality_level: 1.5\n", "f")),
                ConfigError);
   EXPECT_THROW(FeatureTrackerConfig::load(ConfigReader::from_string("klt_window_px: 20\n", "f")),
                ConfigError);
+  EXPECT_THROW(
+      FeatureTrackerConfig::load(ConfigReader::from_string("klt_backward_max_px: -1\n", "f")),
+      ConfigError);
 }
 
 }  // namespace

@@ -46,6 +46,7 @@ struct FeatureFrame {
   std::vector<TrackedFeature> features;
   int tracked_from_previous = 0;  ///< survived KLT, border check and RANSAC
   int klt_lost = 0;               ///< KLT status 0
+  int klt_backward_rejected = 0;  ///< tracks that did not return (klt_backward_max_px)
   int border_rejected = 0;        ///< tracked out of the image
   int ransac_candidates = 0;      ///< tracks entering the epipolar test
   int ransac_rejected = 0;        ///< epipolar outliers (RANSAC's or the given motion's)

@@ -16,12 +16,15 @@ struct FeatureTrackerConfig {
   double aop_min_dop = 0.05;      ///< AoP corners only where DoP ≥ this (AoP is noise below)
   /// > 0: the AoP cos/sin images weighted by min(1, gain·DoP) (docs/vision.md); 0 = unweighted
   double aop_dop_gain = 5.0;
-  bool equalize_gray = true;         ///< CLAHE (clip 3, 8×8 tiles) on gray before use (LVI-SAM)
-  int klt_window_px = 21;            ///< KLT window side, px
-  bool klt_with_gray = true;         ///< KLT of DoP / AoP features on (gray, own image) jointly
-  int klt_pyramid_levels = 3;        ///< KLT pyramid levels above the base image
-  int klt_max_iterations = 30;       ///< KLT iterations per level
-  double klt_epsilon = 0.01;         ///< KLT convergence threshold, px
+  bool equalize_gray = true;    ///< CLAHE (clip 3, 8×8 tiles) on gray before use (LVI-SAM)
+  int klt_window_px = 21;       ///< KLT window side, px
+  bool klt_with_gray = true;    ///< KLT of DoP / AoP features on (gray, own image) jointly
+  int klt_pyramid_levels = 3;   ///< KLT pyramid levels above the base image
+  int klt_max_iterations = 30;  ///< KLT iterations per level
+  double klt_epsilon = 0.01;    ///< KLT convergence threshold, px
+  /// > 0: each track is tracked back from the new frame to the previous one and dropped when it
+  /// does not return within this distance (forward-backward check), px; 0 = no check
+  double klt_backward_max_px = 0.0;
   int border_px = 1;                 ///< tracks closer than this to the border are dropped
   bool ransac = true;                ///< fundamental-matrix RANSAC between consecutive frames
   double ransac_threshold_px = 1.0;  ///< epipolar distance at the virtual focal length, px
