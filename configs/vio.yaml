@@ -7,6 +7,9 @@ static_window_s: 1.0               # IMU history for static initialisation [s]
 initial_prior:
   acc_bias_from_window: true       # the bias along gravity from the static window: nothing
                                    # else here measures the vertical at rest
+  gyro_bias_from_window: true      # the gyro bias from the static window (± its standard
+                                   # error), not ± 5e-3 rad/s: the tracks' rotation errors
+                                   # would otherwise be learnt as a bias
 window:
   size: 15                         # states in the sliding window (3 s at 5 Hz)
   max_iterations: 10               # Ceres iterations per state

@@ -35,6 +35,7 @@
 #include "lpvimo/vision/feature_tracker_config.hpp"
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
 #include "lpvimo/vision/triangulation.hpp"
+#include "rotation_from_tracks.hpp"
 #include "true_body_pose.hpp"
 
 namespace {
@@ -60,7 +61,20 @@ struct ModeStats {
   // triangulation status of each finished track of at least kLandmarkViews frames.
   std::map<std::uint64_t, std::vector<lpvimo::BearingView>> views;
   std::array<std::map<lpvimo::TriangulationStatus, int>, lpvimo::kFeatureChannelCount> landmarks;
+  // With the truth: the rotation error the tracks imply (rotation_from_tracks.hpp) per body
+  // axis, against the true rotation of the frame step: Σδθ, Σθ², Σδ, Σdt, frames.
+  // Groups: every track, then the tracks of one channel (gray, DoP, AoP cos and sin).
+  struct RotationFit {
+    Eigen::Array3d delta_theta = Eigen::Array3d::Zero(), theta_sq = Eigen::Array3d::Zero(),
+                   delta_sum = Eigen::Array3d::Zero();
+    double dt_s = 0.0;
+    int frames = 0;
+  };
+  std::array<RotationFit, 4> rotation;
 };
+
+// Frames whose true baseline is shorter than this leave the rotation fit to the noise.
+constexpr double kRotationFitMinBaselineM = 0.03;
 
 // A track becomes a landmark candidate after this many frames (a window of a few keyframes).
 constexpr std::size_t kLandmarkViews = 3;
@@ -190,6 +204,30 @@ int main(int argc, char** argv) {
           m.epipolar_px[static_cast<std::size_t>(t.channel)].push_back(*d * camera.fx);
         }
       }
+      if (T_c1_c2 && T_c1_c2->translation().norm() >= kRotationFitMinBaselineM) {
+        for (int group = 0; group < 4; ++group) {
+          std::vector<Eigen::Vector2d> x1, x2;
+          for (const auto& t : f.features) {
+            const int c = static_cast<int>(t.channel);
+            if (t.track_length < 2 || (group > 0 && std::min(c + 1, 3) != group)) continue;
+            x1.push_back(t.xy_norm - t.velocity_norm_s * dt_s);
+            x2.push_back(t.xy_norm);
+          }
+          const auto d_c =
+              lpvimo_track::rotation_error_from_tracks(*T_c1_c2, x1, x2, 2.0 / camera.fx);
+          if (!d_c) continue;
+          const Eigen::Matrix3d R_b_c = T_b_c.rotation();
+          const Eigen::Vector3d d_b = R_b_c * *d_c;
+          const Eigen::AngleAxisd aa(R_b_c * T_c1_c2->rotation() * R_b_c.transpose());
+          const Eigen::Vector3d theta_b = aa.angle() * aa.axis();
+          ModeStats::RotationFit& r = m.rotation[static_cast<std::size_t>(group)];
+          r.delta_theta += d_b.array() * theta_b.array();
+          r.theta_sq += theta_b.array().square();
+          r.delta_sum += d_b.array();
+          r.dt_s += dt_s;
+          ++r.frames;
+        }
+      }
       m.features.push_back(static_cast<double>(f.features.size()));
       std::map<std::uint64_t, std::pair<int, int>> live;
       for (const auto& t : f.features) {
@@ -300,6 +338,26 @@ int main(int argc, char** argv) {
         }
         std::printf("  %-10s landmarks %d (%.2f per frame)\n", name, total_ok,
                     total_ok / static_cast<double>(n));
+      }
+    }
+    if (!reader.ground_truth().empty()) {
+      std::printf(
+          "rotation error the tracks imply with the true translation (frames with >= %.2f m "
+          "baseline), body x / y / z: per true rotation [-], mean rate [rad/s]\n",
+          kRotationFitMinBaselineM);
+      static const char* const group_names[4] = {"all", "gray", "DoP", "AoP"};
+      for (const auto& [name, m] : {std::pair{"gray", &gray}, {"polarized", &polarized}}) {
+        for (std::size_t group = 0; group < 4; ++group) {
+          const ModeStats::RotationFit& r = m->rotation[group];
+          if (r.frames == 0) continue;
+          // An axis the path hardly turned about (a cart's roll) has no slope to give.
+          const Eigen::Array3d k =
+              (r.theta_sq >= 1e-4).select(r.delta_theta / r.theta_sq.max(1e-300), NAN);
+          const Eigen::Array3d rate = r.delta_sum / r.dt_s;
+          std::printf("  %-10s %-4s %6d frames  %+.4f %+.4f %+.4f   %+.5f %+.5f %+.5f\n", name,
+                      group_names[group], r.frames, k.x(), k.y(), k.z(), rate.x(), rate.y(),
+                      rate.z());
+        }
       }
     }
     const double g = median(gray.tracked);

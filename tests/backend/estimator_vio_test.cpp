@@ -31,41 +31,49 @@ TEST(EstimatorVisual, TheCameraHoldsTheDriftOfTheImuAlone) {
   EXPECT_EQ(vio.health.reinitializations, 0u);
   EXPECT_GT(v.landmarks_created, 100u);
   EXPECT_EQ(vio.health.camera.rejected_invalid + vio.health.camera.rejected_order, 0u);
-  // Measured (seed 1): VIO 0.146 m over 9.3 m, the IMU alone 0.254 m (both with the vertical
-  // accelerometer bias from the static window, configs/vio.yaml; without it 0.074 and 2.99 m).
-  // Before the forward-backward KLT check of the preset 0.105 m: on this short drive the
-  // check's thresholds 0.3 / 0.75 / 1.0 px give 0.083 / 0.130 / 0.099 m, while on the whole
-  // runs of a, f and g (eight datasets) 0.5 px halves the median error (docs/results.md
-  // §"The forward-backward KLT check").
-  EXPECT_LT(vio.rmse_m, 0.7 * imu.rmse_m);
-  EXPECT_LT(vio.rmse_m, 0.02 * vio.path_m);
+  // Measured (seed 1, configs/vio.yaml: the forward-backward KLT check and the gyro bias from
+  // the static window): VIO 0.084 m over 9.3 m, the IMU alone 0.259 m. With the check alone
+  // 0.146 m, before either 0.105 m (IMU alone 0.254 m).
+  EXPECT_LT(vio.rmse_m, 0.5 * imu.rmse_m);
+  EXPECT_LT(vio.rmse_m, 0.015 * vio.path_m);
   EXPECT_GT(v.zero_velocity_updates, 5u);  // the 3.3 s at rest are held by the image
   // Without use_camera every frame is counted as not configured, none disappears.
   EXPECT_EQ(imu.health.camera.ignored, imu.health.camera.received);
   EXPECT_GT(imu.health.camera.received, 100u);
 }
 
-// 30 s of the multirotor flight g (take-off, then yaw swinging ±0.6 rad about the path): the
-// outlier test's rotation from each frame's pose as the window estimated it keeps the tracks
-// that agree with the window's attitude errors, and the window learns them back as a gyro
-// bias (docs/results.md §"A multirotor in the hall"); from the gyro alone
-// (camera.test_rotation_from_gyro) it does not.
-TEST(EstimatorVisual, InFlightTheOutlierTestTakesItsRotationFromTheGyro) {
+// 30 s of the multirotor flight g (take-off, then yaw swinging ±0.6 rad about the path). The
+// tracks carry rotation errors of ~10⁻³ rad/s (docs/results.md §"The rotation the tracks
+// imply"), ten times what the static start tells of the gyro bias: with the bias prior of
+// ± 5·10⁻³ rad/s the window learns them as a bias and its attitude drifts; with the static
+// window's bias and its standard error (initial_prior.gyro_bias_from_window, the preset) it
+// stays near the IMU alone's. The outlier test's rotation from the gyro alone
+// (camera.test_rotation_from_gyro) cut that loop before the prior did
+// (docs/results.md §"A multirotor in the hall"); with the prior it changes little.
+TEST(EstimatorVisual, InFlightTheAttitudeStaysNearTheGyrosWithTheStaticWindowsBias) {
   const SceneSimulator sim(make_scene('g'), camera_imu_only(30.0));
   test::Recording data;
   sim.run(data);
-  const test::VisualRun window = test::run(data, sim.calib(), true);
+  const test::VisualRun preset = test::run(data, sim.calib(), true);
+  const test::VisualRun loose = test::run(data, sim.calib(), true, [](EstimatorConfig& c) {
+    c.initial_prior.gyro_bias_from_window = false;
+  });
   const test::VisualRun gyro = test::run(
       data, sim.calib(), true, [](EstimatorConfig& c) { c.camera.test_rotation_from_gyro = true; });
   const test::VisualRun imu = test::run(data, sim.calib(), false);
   std::printf(
-      "path %.1f m: rotation RMSE window %.4f rad, gyro %.4f rad, IMU alone %.4f rad; position "
-      "%.3f / %.3f / %.3f m\n",
-      window.path_m, window.rotation_rmse_rad, gyro.rotation_rmse_rad, imu.rotation_rmse_rad,
-      window.rmse_m, gyro.rmse_m, imu.rmse_m);
-  EXPECT_EQ(gyro.health.reinitializations, 0u);
-  EXPECT_LT(gyro.rotation_rmse_rad, 0.5 * window.rotation_rmse_rad);
-  EXPECT_LT(gyro.rmse_m, window.rmse_m);
+      "path %.1f m: rotation RMSE preset %.4f rad, loose bias prior %.4f rad, test rotation "
+      "from the gyro %.4f rad, IMU alone %.4f rad; position %.3f / %.3f / %.3f / %.3f m\n",
+      preset.path_m, preset.rotation_rmse_rad, loose.rotation_rmse_rad, gyro.rotation_rmse_rad,
+      imu.rotation_rmse_rad, preset.rmse_m, loose.rmse_m, gyro.rmse_m, imu.rmse_m);
+  // Measured (seed 1): 0.0114 / 0.0964 / 0.0069 / 0.0055 rad; 0.880 / 1.185 / 0.941 / 4.132 m.
+  for (const test::VisualRun* r : {&preset, &loose, &gyro}) {
+    EXPECT_EQ(r->health.reinitializations, 0u);
+  }
+  EXPECT_LT(preset.rotation_rmse_rad, 3.0 * imu.rotation_rmse_rad);
+  EXPECT_LT(preset.rotation_rmse_rad, 0.5 * loose.rotation_rmse_rad);
+  EXPECT_LT(gyro.rotation_rmse_rad, 3.0 * imu.rotation_rmse_rad);
+  EXPECT_LT(preset.rmse_m, 0.5 * imu.rmse_m);
 }
 
 // A camera outage (a black image from 5 to 10 s: a lens cap, a dark tunnel) while the IMU

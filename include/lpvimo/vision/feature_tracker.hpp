@@ -44,7 +44,7 @@ struct TrackedFeature {
 struct FeatureFrame {
   TimeNs stamp_ns = 0;
   std::vector<TrackedFeature> features;
-  int tracked_from_previous = 0;  ///< survived KLT, border check and RANSAC
+  int tracked_from_previous = 0;  ///< survived KLT (and its backward check), border, RANSAC
   int klt_lost = 0;               ///< KLT status 0
   int klt_backward_rejected = 0;  ///< tracks that did not return (klt_backward_max_px)
   int border_rejected = 0;        ///< tracked out of the image
