@@ -73,6 +73,18 @@ struct ModeStats {
   std::array<RotationFit, 4> rotation;
 };
 
+// The rotation fit's group of a track's channel: 1 gray, 2 DoP, 3 AoP (cos and sin); 0 = all.
+std::size_t rotation_group(lpvimo::FeatureChannel c) {
+  switch (c) {
+    case lpvimo::FeatureChannel::kGray:
+      return 1;
+    case lpvimo::FeatureChannel::kDop:
+      return 2;
+    default:
+      return 3;
+  }
+}
+
 // Frames whose true baseline is shorter than this leave the rotation fit to the noise.
 constexpr double kRotationFitMinBaselineM = 0.03;
 
@@ -205,22 +217,22 @@ int main(int argc, char** argv) {
         }
       }
       if (T_c1_c2 && T_c1_c2->translation().norm() >= kRotationFitMinBaselineM) {
-        for (int group = 0; group < 4; ++group) {
+        // The frame step's true rotation in body axes.
+        const Eigen::Matrix3d R_b_c = T_b_c.rotation();
+        const Eigen::AngleAxisd aa(R_b_c * T_c1_c2->rotation() * R_b_c.transpose());
+        const Eigen::Vector3d theta_b = aa.angle() * aa.axis();
+        for (std::size_t group = 0; group < m.rotation.size(); ++group) {
           std::vector<Eigen::Vector2d> x1, x2;
           for (const auto& t : f.features) {
-            const int c = static_cast<int>(t.channel);
-            if (t.track_length < 2 || (group > 0 && std::min(c + 1, 3) != group)) continue;
+            if (t.track_length < 2 || (group > 0 && rotation_group(t.channel) != group)) continue;
             x1.push_back(t.xy_norm - t.velocity_norm_s * dt_s);
             x2.push_back(t.xy_norm);
           }
           const auto d_c =
               lpvimo_track::rotation_error_from_tracks(*T_c1_c2, x1, x2, 2.0 / camera.fx);
           if (!d_c) continue;
-          const Eigen::Matrix3d R_b_c = T_b_c.rotation();
           const Eigen::Vector3d d_b = R_b_c * *d_c;
-          const Eigen::AngleAxisd aa(R_b_c * T_c1_c2->rotation() * R_b_c.transpose());
-          const Eigen::Vector3d theta_b = aa.angle() * aa.axis();
-          ModeStats::RotationFit& r = m.rotation[static_cast<std::size_t>(group)];
+          ModeStats::RotationFit& r = m.rotation[group];
           r.delta_theta += d_b.array() * theta_b.array();
           r.theta_sq += theta_b.array().square();
           r.delta_sum += d_b.array();

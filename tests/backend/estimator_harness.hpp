@@ -35,10 +35,15 @@ class Harness : public DatasetConsumer {
     return *best;
   }
 
-  // Position error after aligning the first estimated pose with the ground truth at its stamp
-  // (the paper's first-pose alignment): RMSE over all scans [m].
+  // The paper's first-pose alignment: the transform that puts the first estimated pose on the
+  // ground truth at its stamp.
+  SE3 first_pose_alignment() const {
+    return truth_at(results.front().t_ns).T_w_b() * results.front().T_w_b.inverse();
+  }
+
+  // Position error after the first-pose alignment: RMSE over all scans [m].
   double first_pose_aligned_rmse() const {
-    const SE3 align = truth_at(results.front().t_ns).T_w_b() * results.front().T_w_b.inverse();
+    const SE3 align = first_pose_alignment();
     double sum = 0.0;
     for (const auto& r : results) {
       sum += ((align * r.T_w_b).translation() - truth_at(r.t_ns).p_w_b).squaredNorm();
@@ -48,7 +53,7 @@ class Harness : public DatasetConsumer {
 
   // The same alignment's attitude error: RMSE over all states of ‖Log(R_trueᵀ·R_est)‖ [rad].
   double first_pose_aligned_rotation_rmse_rad() const {
-    const SE3 align = truth_at(results.front().t_ns).T_w_b() * results.front().T_w_b.inverse();
+    const SE3 align = first_pose_alignment();
     double sum = 0.0;
     for (const auto& r : results) {
       const Eigen::Matrix3d R_err =
