@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <string>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/estimator.hpp"
@@ -44,6 +46,24 @@ class Feeder final : public lpvimo::DatasetConsumer {
   void on_flow(const lpvimo::FlowSample& f) override { est_.add_optical_flow(f); }
   void on_range(const lpvimo::RangeSample& r) override { est_.add_range(r); }
   void on_camera(const lpvimo::CameraFrame& f) override { est_.add_polarization_image(f); }
+  // A file the dataset lists but that cannot be read: the run goes on without that message,
+  // and summary.txt says how many were lost and why.
+  void on_unreadable(const std::string& sensor, lpvimo::TimeNs /*t_ns*/,
+                     const std::string& what) override {
+    Unreadable& u = unreadable_[sensor];
+    if (u.count++ == 0) std::fprintf(stderr, "\nlpvimo_run: %s (skipped)\n", what.c_str());
+    u.last = what;
+  }
+
+  /// One line per sensor with unreadable files, empty if there were none.
+  std::string unreadable_summary() const {
+    std::string out;
+    for (const auto& [sensor, u] : unreadable_) {
+      out += "unreadable " + sensor + " files: " + std::to_string(u.count) + " (last: " + u.last +
+             ")\n";
+    }
+    return out;
+  }
 
   double data_duration_s() const { return lpvimo::ns_to_s(last_ns_ - first_ns_); }
 
@@ -65,6 +85,11 @@ class Feeder final : public lpvimo::DatasetConsumer {
   Clock::time_point t0_;
   std::size_t imu_ = 0;
   lpvimo::TimeNs first_ns_ = -1, last_ns_ = 0;
+  struct Unreadable {
+    std::size_t count = 0;
+    std::string last;
+  };
+  std::map<std::string, Unreadable> unreadable_;
 };
 
 double median(std::vector<double> v) {
@@ -161,7 +186,8 @@ int main(int argc, char** argv) {
             << " s, real-time factor: " << (wall_s > 0 ? feeder.data_duration_s() / wall_s : 0.0)
             << '\n'
             << "per-scan pipeline: median " << median(scan_ms) << " ms\n"
-            << graph_summary << lpvimo::run::health_summary(est.health());
+            << graph_summary << feeder.unreadable_summary()
+            << lpvimo::run::health_summary(est.health());
     std::cout << summary.str();
     std::ofstream(out_dir + "/summary.txt") << summary.str();
     if (!est.health().initialized) {

@@ -85,7 +85,7 @@ std::string health_summary(const Health& h) {
       << ", used " << x.used << ", invalid " << x.rejected_invalid << ", out of order "
       << x.rejected_order << ", late " << x.rejected_late << ", before init " << x.skipped
       << ", unprocessed " << x.unprocessed << ", not configured " << x.ignored << ", superseded "
-      << x.superseded;
+      << x.superseded << ", gated " << x.gated;
     if (!x.last_error.empty()) s << " (last: " << x.last_error << ")";
     s << '\n';
   };

@@ -22,6 +22,22 @@ FlowGateConfig FlowGateConfig::load(const ConfigReader& s) {
   return c;
 }
 
+const char* flow_gate_name(FlowGateReason reason) {
+  switch (reason) {
+    case FlowGateReason::kAccepted:
+      return "accepted";
+    case FlowGateReason::kQuality:
+      return "quality";
+    case FlowGateReason::kMagnitude:
+      return "magnitude";
+    case FlowGateReason::kDistance:
+      return "distance";
+    case FlowGateReason::kTilt:
+      return "tilt";
+  }
+  return "unknown";
+}
+
 FlowGateReason FlowGate::evaluate(const FlowSample& s, double distance_m, double cos_to_down) {
   ++counts_.evaluated;
   FlowGateReason r = FlowGateReason::kAccepted;

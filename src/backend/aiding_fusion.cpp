@@ -124,14 +124,15 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
   if (range_) {
     for (const auto& r : batch.range) {
       last_range_ = r;
-      add_height(window, state, predicted, range_beam_, r.range_m, r.t_ns, health);
+      add_height(window, state, predicted, range_beam_, r.range_m, r.t_ns, health, &health.range);
     }
   } else if (ground_) {
     // The flow module's height, measured along its view axis.
     const RangeBeam view_beam{flow_mount_.p_b_f, flow_mount_.view_b()};
     for (const auto& f : batch.flow) {
       if (!f.angular && f.quality >= cfg_.flow.gate.min_quality) {
-        add_height(window, state, predicted, view_beam, f.height_m, f.t_ns, health);
+        // The flow message is counted once, under flow; its height's fate is in health.ground.
+        add_height(window, state, predicted, view_beam, f.height_m, f.t_ns, health, nullptr);
       }
     }
   }
@@ -157,6 +158,7 @@ void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavS
   health.mag_gates = mag_gate_->counts();
   mag_decision_ = MagnetometerDecision{nearest->t_ns, gate};
   if (!gate.accepted()) {
+    ++health.mag.gated;
     health.mag.status = SubsystemStatus::kDegraded;
     health.mag.last_error = "magnetometer reading rejected by the " +
                             std::string(!gate.norm_ok  ? "field-norm"
@@ -179,15 +181,18 @@ void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavS
 // A height reading: gated, then checked against the ground level; a persistent jump of the
 // innovation re-anchors the ground (step, kerb, ramp end) instead of pulling the state.
 void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const NavState& predicted,
-                              const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health) {
+                              const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health,
+                              SensorHealth* counters) {
   const RangeAidingConfig& c = cfg_.range;
   const double rho = range_m + c.offset_m;
   const bool tilt_ok =
       beam_cos_to_down(beam, predicted.R_w_b()) >= std::cos(c.max_tilt_deg * kDegToRad);
   if (!std::isfinite(range_m) || range_m < c.min_range_m || range_m > c.max_range_m || !tilt_ok) {
-    ++health.range.rejected_invalid;
-    health.range.last_error =
-        "height reading outside its gates (t = " + std::to_string(t_ns) + " ns)";
+    if (counters) {
+      ++counters->gated;
+      counters->last_error =
+          "height reading outside its gates (t = " + std::to_string(t_ns) + " ns)";
+    }
     return;
   }
   const double e =
@@ -199,9 +204,14 @@ void AidingFusion::add_height(SlidingWindow& window, WindowState& state, const N
   const bool may_reanchor = !(acc_fault_ && acc_fault_->fault()) && !on_ground;
   const GroundLevelTracker::Decision d = ground_->update(e, may_reanchor);
   health.ground = ground_->counts();
-  if (d == GroundLevelTracker::Decision::kHold) return;  // a possible step: decided later
-  ++health.range.used;
-  health.range.status = SubsystemStatus::kOk;
+  if (d == GroundLevelTracker::Decision::kHold) {  // a possible step: decided by the next ones
+    if (counters) ++counters->gated;
+    return;
+  }
+  if (counters) {
+    ++counters->used;
+    counters->status = SubsystemStatus::kOk;
+  }
   if (cfg_.pose_graph.enabled) {
     fused_heights_.push_back(
         {state.t_ns, beam, rho, ground_->level_id(), ground_->ground_z(), c.noise_m});
@@ -262,7 +272,10 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     const FlowGateReason gate = flow_gate_->evaluate(f, d_m, cos_down);
     health.flow_gates = flow_gate_->counts();
     if (gate != FlowGateReason::kAccepted) {
+      ++health.flow.gated;
       health.flow.status = SubsystemStatus::kDegraded;
+      health.flow.last_error = std::string("flow reading rejected by the ") + flow_gate_name(gate) +
+                               " gate (t = " + std::to_string(f.t_ns) + " ns)";
       continue;
     }
     const Eigen::Vector3d omega = sample_at(imu, f.t_ns).gyro_radps;

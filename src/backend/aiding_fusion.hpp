@@ -84,7 +84,8 @@ class AidingFusion {
                 const Eigen::Matrix3d& P_v_pred, const AidingBatch& batch,
                 const std::vector<ImuSample>& imu, Health& health);
   void add_height(SlidingWindow& window, WindowState& state, const NavState& predicted,
-                  const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health);
+                  const RangeBeam& beam, double range_m, TimeNs t_ns, Health& health,
+                  SensorHealth* counters);  // the range sensor's, or none for the flow's height
   std::shared_ptr<ceres::LossFunction> flow_loss_, range_loss_, mag_loss_;
 
   EstimatorConfig cfg_;

@@ -88,11 +88,31 @@ class Estimator::Impl {
     }
   }
 
+  // A sample that follows a gap longer than imu.max_sample_gap_s is held until the next one
+  // tells whether the stream really went on from there (an outage) or the held stamp was a
+  // stray (a corrupt clock value): accepting a stray far-future stamp would reject every later
+  // sample as going back.
   MessageStatus add_imu(const ImuSample& sample) {
     SensorHealth& h = health_.imu;
     ++h.received;
     if (!finite(sample))
       return reject(h, MessageStatus::kRejectedInvalid, "non-finite IMU sample", sample.t_ns);
+    if (imu_held_) {
+      if (sample.t_ns == imu_held_->t_ns) {
+        return reject(h, MessageStatus::kRejectedOrder, "duplicate IMU stamp", sample.t_ns);
+      }
+      if (sample.t_ns > imu_held_->t_ns) {
+        accept_imu(*imu_held_, true);  // the stream goes on after the gap: an outage
+        imu_held_.reset();
+      } else if (imu_.empty() || sample.t_ns > imu_.back().t_ns) {
+        --h.pending;
+        reject(h, MessageStatus::kRejectedInvalid,
+               "IMU stamp " + std::to_string(imu_held_->t_ns) +
+                   " ns jumped ahead and the next sample did not follow it",
+               imu_held_->t_ns);
+        imu_held_.reset();
+      }  // else the sample goes back even before the gap: rejected below, the held one stays
+    }
     if (!imu_.empty() && sample.t_ns <= imu_.back().t_ns) {
       return reject(
           h, MessageStatus::kRejectedOrder,
@@ -100,6 +120,18 @@ class Estimator::Impl {
           sample.t_ns);
     }
     if (!imu_.empty() && ns_to_s(sample.t_ns - imu_.back().t_ns) > cfg_.imu.max_sample_gap_s) {
+      imu_held_ = sample;
+      ++h.pending;
+      return MessageStatus::kAccepted;
+    }
+    accept_imu(sample, false);
+    return MessageStatus::kAccepted;
+  }
+
+  void accept_imu(const ImuSample& sample, bool was_held) {
+    SensorHealth& h = health_.imu;
+    if (was_held) {
+      --h.pending;
       ++health_.imu_gaps;
       h.status = SubsystemStatus::kDegraded;
       h.last_error = "IMU gap of " + std::to_string(ns_to_s(sample.t_ns - imu_.back().t_ns)) +
@@ -113,7 +145,6 @@ class Estimator::Impl {
     if (initialized_ && imu_state_callback_) {
       if (auto s = latest_state()) imu_state_callback_(*s);
     }
-    return MessageStatus::kAccepted;
   }
 
   MessageStatus add_lidar_scan(const LidarScan& scan_in) {
@@ -127,6 +158,18 @@ class Estimator::Impl {
     scan.t_ns += lidar_offset_ns_;
     if (scan.points.empty())
       return reject(h, MessageStatus::kRejectedInvalid, "empty scan", scan.t_ns);
+    // Missed returns (non-finite, or at the origin) are dropped point by point in the front
+    // end; a scan of nothing else holds no return at all.
+    if (std::none_of(scan.points.begin(), scan.points.end(), [](const LidarPoint& p) {
+          return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) &&
+                 (p.x != 0.0f || p.y != 0.0f || p.z != 0.0f);
+        })) {
+      return reject(h, MessageStatus::kRejectedInvalid, "scan without a finite return", scan.t_ns);
+    }
+    if (!imu_ahead_ok(scan.t_ns)) {
+      return reject(h, MessageStatus::kRejectedInvalid, "scan " + lead_report(scan.t_ns),
+                    scan.t_ns);
+    }
     if (scan.has_time) {
       for (const auto& p : scan.points) {
         if (!std::isfinite(p.time) || p.time < 0.0f || p.time > 1.0f) {
@@ -204,6 +247,8 @@ class Estimator::Impl {
   }
 
   void flush() {
+    // The last sample after a gap: nothing came to contradict it.
+    if (imu_held_) accept_imu(*std::exchange(imu_held_, std::nullopt), true);
     process(true);
     health_.camera.unprocessed += cam_.size();
     health_.camera.pending -= cam_.size();
@@ -318,6 +363,10 @@ class Estimator::Impl {
     }
     if (!invalid.empty()) return reject(h, MessageStatus::kRejectedInvalid, invalid, sample.t_ns);
     if (calib) sample.t_ns += s_to_ns(calib->time_offset_s);
+    if (!imu_ahead_ok(sample.t_ns)) {
+      return reject(h, MessageStatus::kRejectedInvalid,
+                    std::string(name) + " " + lead_report(sample.t_ns), sample.t_ns);
+    }
     // A stream's first message has no lower bound (a stamp of 0 ns is a valid first stamp).
     const auto taken = last_aiding_ns_.find(name);
     const TimeNs newest = !buffer.empty()                  ? buffer.back().t_ns
@@ -328,6 +377,15 @@ class Estimator::Impl {
           h, MessageStatus::kRejectedOrder,
           std::string(name) + (sample.t_ns == newest ? " duplicate stamp" : " stamp going back"),
           sample.t_ns);
+    }
+    // Older than the newest state: its state was made without it (it came later than
+    // reorder_tolerance_s allows), and the next one is not where it was measured.
+    const TimeNs made = cfg_.use_lidar ? last_scan_ns_ : last_state_ns_;
+    if (sample.t_ns < made) {
+      return reject(h, MessageStatus::kRejectedLate,
+                    std::string(name) + " older than the newest state (" + std::to_string(made) +
+                        " ns): later than reorder_tolerance_s allows",
+                    sample.t_ns);
     }
     if (h.status == SubsystemStatus::kUnused) h.status = SubsystemStatus::kOk;
     buffer.push_back(std::move(sample));
@@ -348,6 +406,17 @@ class Estimator::Impl {
     }
     if (!out.empty()) last_aiding_ns_[name] = out.back().t_ns;
     return out;
+  }
+
+  // The IMU is the clock: a message stamped further ahead of it than max_stamp_lead_s is a
+  // stray stamp (kept, it would make every later message of its stream look as going back).
+  bool imu_ahead_ok(TimeNs t_ns) const {
+    return imu_.empty() || ns_to_s(t_ns - imu_.back().t_ns) <= cfg_.max_stamp_lead_s;
+  }
+  std::string lead_report(TimeNs t_ns) const {
+    return "stamped " + std::to_string(ns_to_s(t_ns - imu_.back().t_ns)) +
+           " s ahead of the newest IMU sample (max_stamp_lead_s = " +
+           std::to_string(cfg_.max_stamp_lead_s) + ")";
   }
 
   MessageStatus reject(SensorHealth& h, MessageStatus status, const std::string& why, TimeNs t_ns) {
@@ -385,7 +454,9 @@ class Estimator::Impl {
     const TimeNs tolerance = flushing ? 0 : s_to_ns(cfg_.reorder_tolerance_s);
     if (!cfg_.use_lidar) {
       while (!imu_.empty()) {
-        const TimeNs t = next_clock_tick();
+        TimeNs t = next_clock_tick();
+        // Inside an IMU outage every tick would restart the window: one restart, at its end.
+        if (const std::optional<TimeNs> end = imu_outage_end(t)) t = *end;
         if (imu_.back().t_ns < t + tolerance) break;
         last_state_ns_ = t;
         handle_update(t, nullptr);
@@ -422,6 +493,17 @@ class Estimator::Impl {
     return last_state_ns_ + period;
   }
 
+  // The first sample after an IMU gap longer than imu.max_sample_gap_s that t lies in.
+  std::optional<TimeNs> imu_outage_end(TimeNs t) const {
+    const auto after = std::upper_bound(imu_.begin(), imu_.end(), t,
+                                        [](TimeNs x, const ImuSample& s) { return x < s.t_ns; });
+    if (after == imu_.begin() || after == imu_.end()) return std::nullopt;
+    if (ns_to_s(after->t_ns - std::prev(after)->t_ns) <= cfg_.imu.max_sample_gap_s) {
+      return std::nullopt;
+    }
+    return after->t_ns;
+  }
+
   void trim_imu() {
     TimeNs keep_from = imu_.empty() ? 0 : imu_.back().t_ns - s_to_ns(cfg_.imu_buffer_s);
     if (!window_.empty()) keep_from = std::min(keep_from, window_.newest().t_ns - s_to_ns(0.5));
@@ -440,10 +522,14 @@ class Estimator::Impl {
       return;
     }
     try {
-      if (!add_state(t_ns, scan, &update)) return;
+      if (!add_state(t_ns, scan, &update)) {
+        if (scan) ++health_.lidar.skipped;  // its solution diverged and was thrown away
+        return;
+      }
     } catch (const InputError& e) {
       // Typically an IMU gap inside the interval: restart from the last good state.
       driving_sensor().last_error = e.what();
+      if (scan) ++health_.lidar.skipped;
       reinitialize(t_ns, std::string("input error while adding a state: ") + e.what());
       return;
     }
@@ -504,8 +590,9 @@ class Estimator::Impl {
     // Aiding messages up to the first state: the magnetometer's give the initial ENU heading;
     // the rest predate the estimate.
     std::vector<MagSample> mag_window;
+    const TimeNs mag_window_start = t_ns - s_to_ns(cfg_.magnetometer.static_window_s);
     for (const auto& m : take_until(mag_, t_ns, health_.mag, "magnetometer")) {
-      if (m.t_ns >= window_start) mag_window.push_back(m);
+      if (m.t_ns >= mag_window_start) mag_window.push_back(m);
       ++health_.mag.skipped;
     }
     health_.flow.skipped += take_until(flow_, t_ns, health_.flow, "flow").size();
@@ -789,6 +876,7 @@ class Estimator::Impl {
   std::optional<VisualFusion> visual_;
   std::deque<CameraFrame> cam_;
   std::deque<ImuSample> imu_;
+  std::optional<ImuSample> imu_held_;  // the sample after a gap, until the next one follows it
   std::deque<LidarScan> scans_;
   std::deque<MagSample> mag_;
   std::deque<FlowSample> flow_;

@@ -110,10 +110,14 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);
+  root.get("max_stamp_lead_s", c.max_stamp_lead_s);
   require_positive(root, "static_window_s", c.static_window_s);
   require_positive(root, "imu_buffer_s", c.imu_buffer_s);
   if (c.reorder_tolerance_s < 0.0) {
     throw ConfigError(root.where("reorder_tolerance_s") + " must be ≥ 0");
+  }
+  if (!(c.max_stamp_lead_s >= c.reorder_tolerance_s)) {
+    throw ConfigError(root.where("max_stamp_lead_s") + " must be ≥ reorder_tolerance_s");
   }
   root.check_no_unknown_keys();
   return c;

@@ -90,14 +90,28 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     k.base = read_base(s);
     std::vector<double> v;
     s.get("resolution", v);
+    if (!v.empty() && (v.size() != 2 || !(v[0] >= 1.0 && v[1] >= 1.0))) {
+      throw ConfigError(s.where("resolution") + ": [width, height] in pixels expected");
+    }
     if (v.size() == 2) {
       k.width = static_cast<int>(v[0]);
       k.height = static_cast<int>(v[1]);
     }
     v.clear();
     s.get("intrinsics", v);
+    if (!v.empty() && v.size() != 4)
+      throw ConfigError(s.where("intrinsics") + ": [fx, fy, cx, cy] expected");
     if (v.size() == 4) std::copy(v.begin(), v.end(), k.intrinsics.begin());
     s.get("distortion_model", k.distortion_model);
+    // The front end models radial-tangential distortion only: any other model (a fisheye's
+    // equidistant, say) would be undistorted with the wrong equations.
+    if (k.distortion_model == "radtan" || k.distortion_model == "plumb_bob") {
+      k.distortion_model = "radial-tangential";
+    }
+    if (k.distortion_model != "none" && k.distortion_model != "radial-tangential") {
+      throw ConfigError(s.where("distortion_model") + ": '" + k.distortion_model +
+                        "' is not supported (none or radial-tangential)");
+    }
     s.get("distortion_coefficients", k.distortion);
     s.get("polarization_mosaic", k.polarization_mosaic);
     v.clear();

@@ -177,6 +177,11 @@ CameraFrame DatasetReader::camera(std::size_t i) const {
   return f;
 }
 
+void DatasetConsumer::on_unreadable(const std::string& /*sensor*/, TimeNs /*t_ns*/,
+                                    const std::string& what) {
+  throw InputError(what);
+}
+
 void DatasetReader::replay(DatasetConsumer& consumer) const {
   // (IMU-clock key, kind, index); kind order breaks ties.
   std::vector<std::tuple<TimeNs, int, std::size_t>> events;
@@ -217,12 +222,28 @@ void DatasetReader::replay(DatasetConsumer& consumer) const {
       case 4:
         consumer.on_range(range_[i]);
         break;
-      case 5:
-        consumer.on_lidar(lidar(i));
+      case 5: {
+        LidarScan scan;
+        try {
+          scan = lidar(i);
+        } catch (const InputError& e) {
+          consumer.on_unreadable("lidar", lidar_stamps_[i], e.what());
+          break;
+        }
+        consumer.on_lidar(scan);
         break;
-      default:
-        consumer.on_camera(camera(i));
+      }
+      default: {
+        CameraFrame frame;
+        try {
+          frame = camera(i);
+        } catch (const InputError& e) {
+          consumer.on_unreadable("camera", camera_stamps_[i], e.what());
+          break;
+        }
+        consumer.on_camera(frame);
         break;
+      }
     }
   }
 }

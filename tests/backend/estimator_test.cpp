@@ -65,6 +65,11 @@ TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
 // LIOMO: the magnetometer makes the world frame ENU, so the estimate must agree with the
 // simulator's (ENU) ground truth in yaw without any yaw alignment; flow and height factors are
 // fused and every gate is exercised.
+std::uint64_t accounted(const SensorHealth& h) {
+  return h.used + h.superseded + h.skipped + h.pending + h.unprocessed + h.rejected_invalid +
+         h.rejected_order + h.rejected_late + h.ignored + h.gated;
+}
+
 TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 10.0;
@@ -80,13 +85,19 @@ TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
   EXPECT_GT(health.mag_gates.accepted, 50u);
   EXPECT_GT(health.flow.used, 200u);
   EXPECT_GT(health.ground.fused, 200u);
-  // Every magnetometer message ends in exactly one counter.
+  // Every message ends in exactly one counter of its sensor.
   const SensorHealth& m = health.mag;
-  EXPECT_EQ(m.received, m.used + m.superseded + m.skipped + m.pending + m.unprocessed +
-                            m.rejected_invalid + m.rejected_order + m.rejected_late + m.ignored +
-                            (health.mag_gates.evaluated - health.mag_gates.accepted))
+  EXPECT_EQ(m.received, accounted(m))
       << "used " << m.used << " superseded " << m.superseded << " skipped " << m.skipped
       << " order " << m.rejected_order << " " << m.last_error;
+  EXPECT_EQ(m.gated, health.mag_gates.evaluated - health.mag_gates.accepted);
+  const SensorHealth& f = health.flow;
+  EXPECT_EQ(f.received, accounted(f)) << "used " << f.used << " gated " << f.gated << " skipped "
+                                      << f.skipped << " " << f.last_error;
+  EXPECT_EQ(f.gated, health.flow_gates.evaluated - health.flow_gates.accepted);
+  // The heights here are the flow module's: counted with their flow message, not as range ones.
+  EXPECT_EQ(health.range.received, 0u);
+  EXPECT_EQ(accounted(health.range), 0u);
   // The per-state decisions add up to the gate counters, and only accepted readings are fused.
   std::size_t decisions = 0, accepted = 0;
   for (const StateUpdate& u : h.results) {
@@ -282,6 +293,8 @@ TEST(Estimator, RecoversFromAnImuOutage) {
   EXPECT_GE(health.imu_gaps, 1u);
   EXPECT_GE(health.reinitializations, 1u);
   EXPECT_NE(health.last_event.find("reinitialized"), std::string::npos) << health.last_event;
+  // The scans of the restarts are counted too (skipped), not lost.
+  EXPECT_EQ(health.lidar.received, accounted(health.lidar)) << health.lidar.last_error;
   ASSERT_FALSE(h.updates.empty());
   // Still producing states after the outage, up to the end of the data, with a sane speed.
   EXPECT_GT(h.updates.back().t_ns, t0 + s_to_ns(8.5));

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -195,6 +196,65 @@ TEST(Dataset, FlowCalibKeepsTheNoiseOfItsMode) {
     EXPECT_DOUBLE_EQ(back.flow->velocity_noise_mps, angular ? 0.0 : 0.03) << yaml;
     EXPECT_DOUBLE_EQ(back.flow->height_noise_m, angular ? 0.0 : 0.01) << yaml;
   }
+}
+
+// The front end models radial-tangential distortion only; another model must not be undistorted
+// with its equations, and a malformed intrinsics list must not leave zeros behind.
+TEST(Dataset, CameraCalibRejectsAnUnsupportedDistortionModel) {
+  const auto cam0 = [](const std::string& lines) {
+    return DatasetCalib::load(ConfigReader::from_string(
+        "format: lpvimo-dataset-1\nsensors:\n  cam0:\n    resolution: [8, 4]\n" + lines, "x"));
+  };
+  const std::string coeffs = "    distortion_coefficients: [-0.3, 0.1, 0, 0]\n";
+  EXPECT_THROW(cam0("    distortion_model: equidistant\n" + coeffs), ConfigError);
+  EXPECT_EQ(cam0("    distortion_model: radtan\n" + coeffs).cam->distortion_model,
+            "radial-tangential");
+  EXPECT_EQ(cam0("    distortion_model: none\n").cam->distortion_model, "none");
+  EXPECT_THROW(cam0("    intrinsics: [400, 400, 4]\n"), ConfigError);
+  EXPECT_THROW(DatasetCalib::load(ConfigReader::from_string(
+                   "format: lpvimo-dataset-1\nsensors:\n  cam0:\n    resolution: [8]\n", "x")),
+               ConfigError);
+}
+
+// A listed scan or image that cannot be read goes to on_unreadable; by default that stops the
+// replay with the reader's error, a consumer that overrides it gets every other message.
+TEST(Dataset, AnUnreadableFileIsReportedAndTheReplayGoesOn) {
+  const fs::path dir = temp_dir("unreadable");
+  DatasetCalib calib;
+  calib.imu = ImuCalib{};
+  calib.lidar = LidarCalib{};
+  calib.lidar->base.rate_hz = 10;
+  {
+    DatasetWriter w(dir.string(), calib);
+    for (int k = 0; k < 40; ++k) {
+      ImuSample s;
+      s.t_ns = k * 5'000'000;
+      w.on_imu(s);
+    }
+    for (int k = 0; k < 2; ++k) {
+      LidarScan scan;
+      scan.t_ns = 10'000'000 + k * 100'000'000;
+      scan.points.push_back({1, 2, 3, 4, 5, 0.05f});
+      w.on_lidar(scan);
+    }
+    w.finish();
+  }
+  fs::remove(dir / "lidar0" / "data" / "10000000.pcd");
+  const DatasetReader r(dir.string());
+  Recorder plain;
+  EXPECT_THROW(r.replay(plain), InputError);
+  struct Tolerant : Recorder {
+    std::vector<std::string> lost;
+    void on_unreadable(const std::string& sensor, TimeNs t_ns, const std::string& what) override {
+      lost.push_back(sensor + " " + std::to_string(t_ns) + " " + what);
+    }
+  } tolerant;
+  r.replay(tolerant);
+  ASSERT_EQ(tolerant.lost.size(), 1u);
+  EXPECT_NE(tolerant.lost[0].find("lidar 10000000"), std::string::npos) << tolerant.lost[0];
+  EXPECT_NE(tolerant.lost[0].find("10000000.pcd"), std::string::npos) << tolerant.lost[0];
+  EXPECT_EQ(std::count(tolerant.order.begin(), tolerant.order.end(), 'l'), 1);
+  EXPECT_EQ(std::count(tolerant.order.begin(), tolerant.order.end(), 'i'), 40);
 }
 
 TEST(Dataset, StrictCalibRejectsUnknownKeys) {

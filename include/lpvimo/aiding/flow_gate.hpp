@@ -24,6 +24,8 @@ struct FlowGateConfig {
 };
 
 enum class FlowGateReason { kAccepted, kQuality, kMagnitude, kDistance, kTilt };
+/// "accepted", "quality", "magnitude", "distance", "tilt".
+const char* flow_gate_name(FlowGateReason reason);
 
 struct FlowGateCounts {
   std::size_t evaluated = 0, accepted = 0;

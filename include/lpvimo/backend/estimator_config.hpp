@@ -116,6 +116,9 @@ struct EstimatorConfig {
   PoseGraphConfig pose_graph;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
+  /// A LiDAR, camera or aiding message stamped more than this ahead of the newest IMU sample
+  /// is rejected as invalid: the IMU is the estimator's clock [s].
+  double max_stamp_lead_s = 1.0;
   /// IMU history kept behind the oldest window state [s].
   double imu_buffer_s = 5.0;
 

@@ -33,11 +33,12 @@ struct SensorHealth {
   std::uint64_t rejected_order = 0;    ///< stamp going back or duplicate within this sensor
   std::uint64_t rejected_late = 0;     ///< older than the estimator's processed horizon
   std::uint64_t pending = 0;           ///< buffered, waiting for data to cover it
-  std::uint64_t skipped = 0;           ///< before initialisation (waiting for a static start)
-  std::uint64_t unprocessed = 0;       ///< left over at flush() (no IMU data covered it)
-  std::uint64_t ignored = 0;           ///< not fused: the sensor is off in this configuration
-  std::uint64_t superseded = 0;        ///< not fused: a reading nearer the state stood for it
-  std::string last_error;              ///< why the last message was rejected
+  std::uint64_t skipped = 0;           ///< before initialisation, or lost to a restart
+  std::uint64_t gated = 0;  ///< not fused: a gate or the ground-level tracker judged it (Health)
+  std::uint64_t unprocessed = 0;  ///< left over at flush() (no IMU data covered it)
+  std::uint64_t ignored = 0;      ///< not fused: the sensor is off in this configuration
+  std::uint64_t superseded = 0;   ///< not fused: a reading nearer the state stood for it
+  std::string last_error;         ///< why the last message was rejected
 };
 
 /// LiDAR front-end statistics.

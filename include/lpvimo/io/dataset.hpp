@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 
 #include "lpvimo/core/image.hpp"
 #include "lpvimo/core/nav_state.hpp"
@@ -61,6 +62,10 @@ class DatasetConsumer {
   virtual void on_lidar(const LidarScan& /*scan*/) {}
   virtual void on_camera(const CameraFrame& /*frame*/) {}
   virtual void on_ground_truth(const GroundTruthSample& /*sample*/) {}
+  /// A listed scan or image file that cannot be read (missing, corrupt, wrong format):
+  /// `sensor` is "lidar" or "camera", `t_ns` its stamp, `what` the reader's error. The default
+  /// stops the replay with that error (an InputError); a consumer that overrides it goes on.
+  virtual void on_unreadable(const std::string& sensor, TimeNs t_ns, const std::string& what);
 };
 
 }  // namespace lpvimo

@@ -1,0 +1,141 @@
+// The Estimator's boundary against bad stamps and empty content: each case is rejected or
+// contained with a counted reason, and the stream goes on.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+#include "estimator_harness.hpp"
+#include "lpvimo/estimator.hpp"
+#include "lpvimo/sim/scene_simulator.hpp"
+#include "lpvimo/sim/scenes.hpp"
+
+namespace lpvimo {
+namespace {
+
+constexpr TimeNs kImuPeriodNs = 5'000'000;  // 200 Hz
+
+// An IMU at rest, level.
+ImuSample rest_sample(TimeNs t_ns) {
+  ImuSample s;
+  s.t_ns = t_ns;
+  s.acc_mps2 = {0.0, 0.0, 9.81};
+  return s;
+}
+
+// Feeds rest samples over [t_begin, t_end) and returns how many were accepted.
+int feed_rest(Estimator& est, TimeNs t_begin, TimeNs t_end) {
+  int accepted = 0;
+  for (TimeNs t = t_begin; t < t_end; t += kImuPeriodNs) {
+    accepted += est.add_imu(rest_sample(t)) == MessageStatus::kAccepted;
+  }
+  return accepted;
+}
+
+DatasetCalib simulated_calib() {
+  SimulationConfig sim = SimulationConfig::defaults();
+  return SceneSimulator(make_scene('a'), sim).calib();
+}
+
+// The IMU alone, states on the 5 Hz clock.
+EstimatorConfig imu_only_config() {
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+  cfg.use_camera = false;
+  return cfg;
+}
+
+std::uint64_t accounted(const SensorHealth& h) {
+  return h.used + h.rejected_invalid + h.rejected_order + h.rejected_late + h.pending + h.skipped +
+         h.unprocessed + h.ignored + h.superseded + h.gated;
+}
+
+// One sample stamped far ahead (a corrupt clock value) is held until the next sample shows the
+// stream did not follow it; then it is rejected and the stream goes on. Accepted, it used to
+// reject every later sample as going back (and tick the state clock through the whole gap).
+TEST(EstimatorInput, AStrayFutureImuStampIsRejectedAndTheStreamGoesOn) {
+  Estimator est(imu_only_config(), simulated_calib());
+  const TimeNs t0 = 1'000'000'000;
+  int genuine = feed_rest(est, t0, t0 + s_to_ns(3.0));
+  EXPECT_EQ(est.add_imu(rest_sample(t0 + s_to_ns(10'000.0))), MessageStatus::kAccepted);  // held
+  genuine += feed_rest(est, t0 + s_to_ns(3.0), t0 + s_to_ns(5.0));
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.imu.rejected_invalid, 1u);
+  EXPECT_NE(h.imu.last_error.find("jumped ahead"), std::string::npos) << h.imu.last_error;
+  EXPECT_EQ(h.imu.used, static_cast<std::uint64_t>(genuine));
+  EXPECT_EQ(h.imu.received, accounted(h.imu));
+  EXPECT_EQ(h.imu_gaps, 0u);
+  EXPECT_EQ(h.reinitializations, 0u) << h.last_event;
+  const std::optional<StateEstimate> s = est.latest_state();
+  ASSERT_TRUE(s.has_value());
+  EXPECT_GT(s->state.t_ns, t0 + s_to_ns(4.9));
+}
+
+// A real outage (the stream goes on after the gap): reported once, one restart at its end,
+// not one per tick of the state clock inside it.
+TEST(EstimatorInput, AnImuOutageRestartsOnceAtItsEnd) {
+  Estimator est(imu_only_config(), simulated_calib());
+  const TimeNs t0 = 1'000'000'000;
+  int genuine = feed_rest(est, t0, t0 + s_to_ns(3.0));
+  genuine += feed_rest(est, t0 + s_to_ns(33.0), t0 + s_to_ns(36.0));
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.imu.used, static_cast<std::uint64_t>(genuine));
+  EXPECT_EQ(h.imu.received, accounted(h.imu));
+  EXPECT_EQ(h.imu_gaps, 1u);
+  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
+  const std::optional<StateEstimate> s = est.latest_state();
+  ASSERT_TRUE(s.has_value());
+  EXPECT_GT(s->state.t_ns, t0 + s_to_ns(35.9));
+  EXPECT_LT(s->state.v_w.norm(), 0.05);  // held in place and at rest over the outage
+}
+
+// An aiding message older than the newest state would be fused on the next one, away from
+// where it was measured; a message stamped far ahead of the IMU (the estimator's clock) would
+// block its stream. Both are rejected with their reasons, and the next good one is taken.
+TEST(EstimatorInput, LateAndFarAheadAidingMessagesAreRejected) {
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
+  cfg.use_lidar = false;
+  const DatasetCalib calib = simulated_calib();
+  ASSERT_TRUE(calib.mag.has_value());
+  Estimator est(cfg, calib);
+  const TimeNs t0 = 1'000'000'000;
+  feed_rest(est, t0, t0 + s_to_ns(3.0));
+  const TimeNs newest_imu = t0 + s_to_ns(3.0) - kImuPeriodNs;
+  const TimeNs offset = s_to_ns(calib.mag->base.time_offset_s);
+  const MagSample late{t0 + s_to_ns(1.5) - offset, {20.0, 0.0, -40.0}};
+  EXPECT_EQ(est.add_magnetometer(late), MessageStatus::kRejectedLate);
+  EXPECT_NE(est.health().mag.last_error.find("older than the newest state"), std::string::npos)
+      << est.health().mag.last_error;
+  const MagSample ahead{newest_imu + s_to_ns(5.0) - offset, {20.0, 0.0, -40.0}};
+  EXPECT_EQ(est.add_magnetometer(ahead), MessageStatus::kRejectedInvalid);
+  EXPECT_NE(est.health().mag.last_error.find("ahead of the newest IMU sample"), std::string::npos)
+      << est.health().mag.last_error;
+  const MagSample good{newest_imu - offset, {20.0, 0.0, -40.0}};
+  EXPECT_EQ(est.add_magnetometer(good), MessageStatus::kAccepted);
+  EXPECT_EQ(est.health().mag.rejected_late, 1u);
+  EXPECT_EQ(est.health().mag.rejected_invalid, 1u);
+}
+
+// A scan of missed returns only (non-finite, or every point at the origin) holds no return.
+TEST(EstimatorInput, AScanWithoutAFiniteReturnIsInvalid) {
+  Estimator est(test::lio_config(), simulated_calib());
+  const TimeNs t0 = 1'000'000'000;
+  feed_rest(est, t0, t0 + s_to_ns(1.0));
+  LidarScan scan;
+  scan.t_ns = t0 + s_to_ns(0.5);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  scan.points.assign(100, LidarPoint{nan, nan, nan, 0.0f, 0, 0.0f});
+  EXPECT_EQ(est.add_lidar_scan(scan), MessageStatus::kRejectedInvalid);
+  EXPECT_NE(est.health().lidar.last_error.find("without a finite return"), std::string::npos)
+      << est.health().lidar.last_error;
+  scan.t_ns += s_to_ns(0.1);
+  scan.points.assign(100, LidarPoint{});
+  EXPECT_EQ(est.add_lidar_scan(scan), MessageStatus::kRejectedInvalid);
+  scan.points.back() = LidarPoint{3.0f, 1.0f, 0.5f, 0.0f, 0, 0.0f};
+  EXPECT_EQ(est.add_lidar_scan(scan), MessageStatus::kAccepted);
+  EXPECT_EQ(est.health().lidar.rejected_invalid, 2u);
+}
+
+}  // namespace
+}  // namespace lpvimo
