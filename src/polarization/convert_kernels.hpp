@@ -13,7 +13,7 @@ namespace lpvimo::polarization_detail {
 struct KernelParams {
   std::array<int, 4> pos{};  ///< row-major superpixel position of the 0°, 45°, 90°, 135° pixel
   float dark_s0_u8 = 0.f;    ///< S0 threshold in 8-bit units (255 = full scale)
-  int dark_sum_u8 = 0;       ///< 8-bit input: sum of the four samples below this → dark
+  int dark_sum_u8 = 1;       ///< 8-bit input: sum of the four samples below this (≥ 1) → dark
   int sat_raw = 0;           ///< a raw sample ≥ this → saturated
   float to_u8 = 1.f;         ///< raw sample → 8-bit units (1 for 8-bit input)
 };
@@ -32,6 +32,11 @@ constexpr float kAopScale = 255.f / (2.f * kPi);
 /// Guards S0 in the DoP quotient (8-bit units); a dark superpixel never reaches it by default.
 constexpr float kMinS0 = 1e-3f;
 
+/// Dark: S0 < dark_s0 (any units), and always where S0 = 0 (all four samples 0: d = 0/0 and θ
+/// = atan2(0, 0) carry nothing), so that dark_s0 = 0 flags exactly the all-black superpixels.
+/// For dark_s0 > 0 the second condition is implied (S0 ≥ 0): the flags do not change there.
+inline bool is_dark(float s0, float dark_s0) { return s0 < dark_s0 || s0 <= 0.f; }
+
 /// 8-bit input: S1, S2 ∈ [−255, 255]; aop_table()[(S1 + 255)·kAopTableStride + (S2 + 255)] is
 /// g_θ (eq. 4-5, computed once in double precision, rounded half up).
 constexpr int kAopTableStride = 512;
@@ -47,7 +52,7 @@ inline void superpixel_to_u8(float i0, float i45, float i90, float i135, bool sa
   const float s1 = i0 - i90;
   const float s2 = i45 - i135;
   gray = static_cast<std::uint8_t>(std::fmin(255.f, s0 + 0.5f));
-  const bool dark = !saturated && s0 < p.dark_s0_u8;
+  const bool dark = !saturated && is_dark(s0, p.dark_s0_u8);
   if (saturated || dark) {
     stats.saturated += saturated;
     stats.dark += dark;

@@ -57,7 +57,9 @@ KernelParams make_params(const PolarizationConfig& cfg, const Scaling& s) {
   const int angles[4] = {0, 45, 90, 135};
   for (int k = 0; k < 4; ++k) p.pos[k] = cfg.pattern.position_of(angles[k]);
   p.dark_s0_u8 = static_cast<float>(cfg.dark_s0 * 255.0);
-  p.dark_sum_u8 = static_cast<int>(std::ceil(cfg.dark_s0 * 510.0 - 1e-9));
+  // 8-bit: S0 = ΣI/2 in counts, so S0 < 255·dark_s0 ⇔ ΣI < 510·dark_s0 ⇔ ΣI < ⌈510·dark_s0⌉
+  // (ΣI an integer), and S0 = 0 ⇔ ΣI < 1 (is_dark): together ΣI < max(1, ⌈510·dark_s0⌉).
+  p.dark_sum_u8 = std::max(1, static_cast<int>(std::ceil(cfg.dark_s0 * 510.0 - 1e-9)));
   p.sat_raw = std::max(1, static_cast<int>(std::ceil(cfg.saturation_level * s.max_raw - 1e-9)));
   p.to_u8 = 255.f / static_cast<float>(s.max_raw);
   return p;
@@ -141,7 +143,7 @@ PolarizationStats stokes_impl(const Image<T>& raw, const PolarizationConfig& cfg
       const float s1 = static_cast<float>(v[0] - v[2]) * norm;
       const float s2 = static_cast<float>(v[1] - v[3]) * norm;
       const bool saturated = vmax >= p.sat_raw;
-      const bool dark = !saturated && s0 < dark_s0;
+      const bool dark = !saturated && polarization_detail::is_dark(s0, dark_s0);
       s0_row[x] = s0;
       s1_row[x] = s1;
       s2_row[x] = s2;

@@ -210,6 +210,72 @@ TEST(PolarizationConverter, DarkAndSaturatedNeverNaN) {
   EXPECT_EQ(out.aop.at(0, 0), 128);
 }
 
+TEST(PolarizationConverter, DarkS0ZeroFlagsExactlyTheAllBlackSuperpixels) {
+  // docs/polarization.md: "with dark_s0 = 0 only an all-black superpixel is dark" (S0 = 0, where
+  // DoP and AoP are 0/0). Widths of 16 superpixels (the SSE2 kernel alone on x86-64), 3 (the
+  // scalar kernel alone) and 18 (both); in each a superpixel with one sample at 1 count is not
+  // all black and stays valid.
+  PolarizationConfig cfg;
+  cfg.dark_s0 = 0.0;
+  for (const int w : {32, 6, 36}) {
+    ImageU8 raw(w, 4, 1, 0);
+    raw.at(w - 1, 3) = 1;  // superpixel (w/2 − 1, 1): S0 = 0.5 counts
+    const long black = (w / 2) * 2 - 1;
+    ImageU16 raw16(w, 4);
+    for (std::size_t i = 0; i < raw.data.size(); ++i) {
+      raw16.data[i] = static_cast<std::uint16_t>(raw.data[i] * 257);
+    }
+    PolarizationConfig cfg16 = cfg;
+    cfg16.bit_depth = 16;
+    PolarizedImages out, out16;
+    StokesImages st, st16;
+    const PolarizationStats s8 = convert_mosaic(raw, cfg, out);
+    const PolarizationStats s16 = convert_mosaic(raw16, cfg16, out16);
+    const PolarizationStats f8 = compute_stokes(raw, cfg, st);
+    const PolarizationStats f16 = compute_stokes(raw16, cfg16, st16);
+    EXPECT_EQ(s8.dark, black) << "8-bit convert_mosaic, width " << w;
+    EXPECT_EQ(s16.dark, black) << "16-bit convert_mosaic, width " << w;
+    EXPECT_EQ(f8.dark, black) << "8-bit compute_stokes, width " << w;
+    EXPECT_EQ(f16.dark, black) << "16-bit compute_stokes, width " << w;
+    for (const PolarizationStats& s : {s8, s16, f8, f16}) EXPECT_EQ(s.saturated, 0);
+    for (int y = 0; y < 2; ++y) {
+      for (int x = 0; x < w / 2; ++x) {
+        const bool is_black = !(x == w / 2 - 1 && y == 1);
+        const std::uint8_t flag = is_black ? kSuperpixelDark : kSuperpixelValid;
+        EXPECT_EQ(st.flags.at(x, y), flag) << x << "," << y << " width " << w;
+        EXPECT_EQ(st16.flags.at(x, y), flag) << x << "," << y << " width " << w;
+        if (!is_black) continue;
+        EXPECT_EQ(out.dop.at(x, y), 0);
+        EXPECT_EQ(out.aop.at(x, y), 128);
+        EXPECT_EQ(out16.dop.at(x, y), 0);
+        EXPECT_EQ(out16.aop.at(x, y), 128);
+        EXPECT_EQ(st.dop.at(x, y), 0.f);
+        EXPECT_EQ(st.aop_rad.at(x, y), 0.f);
+      }
+    }
+  }
+  // dark_s0 = 0 is the limit dark_s0 → 0⁺ (any threshold below the smallest non-zero S0, half a
+  // count of 16 bits): the same images, flags and counts, on a mosaic of mostly 0 and 1 counts.
+  ImageU8 raw(106, 40);
+  std::mt19937 rng(11);
+  std::bernoulli_distribution one(0.2);
+  for (auto& v : raw.data) v = one(rng) ? 1 : 0;
+  PolarizationConfig limit = cfg;
+  limit.dark_s0 = 1e-9;
+  PolarizedImages a, b;
+  StokesImages sa, sb;
+  const PolarizationStats na = convert_mosaic(raw, cfg, a), nb = convert_mosaic(raw, limit, b);
+  const PolarizationStats fa = compute_stokes(raw, cfg, sa), fb = compute_stokes(raw, limit, sb);
+  EXPECT_GT(nb.dark, 300);  // ≈ 0.8⁴ of 1060 superpixels
+  EXPECT_EQ(na.dark, nb.dark);
+  EXPECT_EQ(fa.dark, fb.dark);
+  EXPECT_EQ(fa.dark, nb.dark);
+  EXPECT_EQ(a.rgb.data, b.rgb.data);
+  EXPECT_EQ(sa.flags.data, sb.flags.data);
+  EXPECT_EQ(sa.dop.data, sb.dop.data);
+  EXPECT_EQ(sa.aop_rad.data, sb.aop_rad.data);
+}
+
 TEST(PolarizationConverter, RejectsBadMosaics) {
   PolarizedImages out;
   const PolarizationConfig cfg;

@@ -16,7 +16,7 @@ struct PolarizationConfig {
   MosaicPattern pattern;         ///< polarizer layout (key `pattern`, "90,45,135,0")
   int bit_depth = 8;             ///< significant bits of 16-bit input: 8..16 (8-bit input: unused)
   bool msb_aligned = false;      ///< 16-bit input: significant bits are the top ones (Mono12 ≪ 4)
-  double dark_s0 = 4.0 / 255.0;  ///< S0 below this (normalised) → "dark": DoP 0, AoP 0
+  double dark_s0 = 4.0 / 255.0;  ///< S0 below this (normalised), or S0 = 0 → "dark": DoP 0, AoP 0
   double saturation_level = 1.0;  ///< a raw sample ≥ this (normalised) → "saturated": DoP 0, AoP 0
 
   /// Throws ConfigError when a value is out of range.

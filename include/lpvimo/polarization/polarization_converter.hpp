@@ -5,8 +5,9 @@
 //   gray = clip(S0)                                   (eq. 1, 255 = full scale)
 //   d    = min(1, sqrt(S1² + S2²)/S0)                 (eq. 2)   g_d = 255·(2d − d²)   (eq. 3)
 //   θ    = ½·atan2(S2, S1) ∈ (−π/2, π/2]              (eq. 4)   g_θ = (θ + π/2)·255/π (eq. 5)
-// 8-bit outputs are rounded half up. Dark (S0 < dark_s0) and saturated (a sample ≥
-// saturation_level) superpixels get d = 0 and θ = 0 (g_d = 0, g_θ = 128) and are counted.
+// 8-bit outputs are rounded half up. Dark (S0 < dark_s0, and always S0 = 0: all four samples 0)
+// and saturated (a sample ≥ saturation_level) superpixels get d = 0 and θ = 0 (g_d = 0,
+// g_θ = 128) and are counted.
 #pragma once
 
 #include <cstdint>
@@ -44,7 +45,7 @@ struct StokesImages {
 /// Counts of one conversion (nothing is dropped silently).
 struct PolarizationStats {
   long superpixels = 0;  ///< output pixels
-  long dark = 0;         ///< S0 < dark_s0
+  long dark = 0;         ///< S0 < dark_s0 or S0 = 0
   long saturated = 0;    ///< some raw sample ≥ saturation_level (takes precedence over dark)
 };
 
