@@ -3,6 +3,7 @@ target_sources(lpvimo PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/feature_tracker_config.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/feature_channels.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/epipolar_inliers.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/image_border.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/epipolar_distance.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/shi_tomasi.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reprojection_factor.cpp

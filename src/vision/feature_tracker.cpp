@@ -8,6 +8,7 @@
 
 #include "epipolar_inliers.hpp"
 #include "feature_channels.hpp"
+#include "image_border.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/vision/epipolar_distance.hpp"
 
@@ -48,9 +49,10 @@ struct FeatureTracker::Impl {
   std::vector<Track> tracks;
   std::uint64_t next_id = 0;
 
+  /// At least border_px from every edge, and on a pixel of the image (every kept track's pixel_of()
+  /// addresses the spacing mask in space_out and detect).
   bool inside(const cv::Point2f& p) const {
-    const float b = static_cast<float>(config.border_px);
-    return p.x >= b && p.y >= b && p.x < camera.width - b && p.y < camera.height - b;
+    return vision_detail::inside_border(p, camera.width, camera.height, config.border_px);
   }
 
   /// KLT of every track on its own channel; survivors keep their previous position in `from`.
@@ -188,7 +190,7 @@ struct FeatureTracker::Impl {
     std::vector<Track> kept;
     const int radius = static_cast<int>(std::lround(config.min_distance_px));
     for (const std::size_t i : order) {
-      const cv::Point pt(cvRound(tracks[i].uv.x), cvRound(tracks[i].uv.y));
+      const cv::Point pt = vision_detail::pixel_of(tracks[i].uv);  // in the image: inside()
       if (mask.at<std::uint8_t>(pt) != 255) {
         ++frame.spacing_rejected;
         continue;
@@ -213,8 +215,9 @@ struct FeatureTracker::Impl {
       cv::goodFeaturesToTrack(cur.image[c], corners, need, config.quality_level,
                               config.min_distance_px, m);
       for (const cv::Point2f& p : corners) {
-        const cv::Point pt(cvRound(p.x), cvRound(p.y));
-        if (!inside(p) || mask.at<std::uint8_t>(pt) != 255) continue;
+        if (!inside(p)) continue;
+        const cv::Point pt = vision_detail::pixel_of(p);
+        if (mask.at<std::uint8_t>(pt) != 255) continue;
         Track t;
         t.id = next_id++;
         t.channel = static_cast<FeatureChannel>(c);
