@@ -149,21 +149,30 @@ struct FeatureTracker::Impl {
         }
       }
     } else {
-      if (tracks.size() < 8) return;
-      std::vector<cv::Point2f> a(tracks.size()), b(tracks.size());
+      // As above, a track whose undistortion fails counts as an outlier; it stays out of the
+      // fit (its iterate is no ray of the scene).
+      std::vector<cv::Point2f> a, b;
+      std::vector<std::size_t> testable;
       auto virtual_px = [&](const cv::Point2f& uv, cv::Point2f& out) {
         Eigen::Vector2d xy;
-        camera.undistort(Eigen::Vector2d(uv.x, uv.y), xy);
+        if (!camera.undistort(Eigen::Vector2d(uv.x, uv.y), xy)) return false;
         out = cv::Point2f(static_cast<float>(f * xy.x() + 0.5 * camera.width),
                           static_cast<float>(f * xy.y() + 0.5 * camera.height));
+        return true;
       };
       for (std::size_t i = 0; i < tracks.size(); ++i) {
-        virtual_px(from[i], a[i]);
-        virtual_px(tracks[i].uv, b[i]);
+        cv::Point2f pa, pb;
+        if (!virtual_px(from[i], pa) || !virtual_px(tracks[i].uv, pb)) continue;
+        a.push_back(pa);
+        b.push_back(pb);
+        testable.push_back(i);
       }
-      inlier = vision_detail::epipolar_inliers(a, b, config.ransac_threshold_px,
-                                               config.ransac_confidence);
-      if (inlier.size() != tracks.size()) return;  // degenerate: no model found, keep all
+      if (testable.size() < 8) return;
+      const std::vector<std::uint8_t> kept = vision_detail::epipolar_inliers(
+          a, b, config.ransac_threshold_px, config.ransac_confidence);
+      if (kept.size() != a.size()) return;  // degenerate: no model found, keep all
+      inlier.assign(tracks.size(), 0);
+      for (std::size_t k = 0; k < testable.size(); ++k) inlier[testable[k]] = kept[k];
     }
     std::size_t n = 0;
     for (std::size_t i = 0; i < tracks.size(); ++i) {

@@ -1,14 +1,59 @@
 #include "lpvimo/vision/pinhole_radtan_camera.hpp"
 
 #include <Eigen/LU>
+#include <array>
 #include <string>
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/config_reader.hpp"
 #include "lpvimo/io/dataset_calib.hpp"
+#include "positive_on_unit_interval.hpp"
 
 namespace lpvimo {
+namespace {
+
+/// Whether distort() has no fold on the segment from the optical axis to xy: det J(t·xy) > 0 for
+/// all t ∈ [0, 1], J = ∂x_d/∂x. Only such a point is a physical preimage: the map is the identity
+/// at the axis (J(0) = I) and stays orientation-preserving out to xy. A root of distort() = x_d
+/// past a fold is a ray that the polynomial bends back onto the pixel: mirrored through the axis
+/// (radial factor < 0) or on a far branch where the distorted radius rises again (k2 > 0).
+///
+/// Along the ray x(t) = t·x, with u = |x|², s = t²:
+///   J(t) = R·I + m·x·xᵀ + t·L,   R = 1 + a1·s + a2·s²  (a1 = k1·u, a2 = k2·u²),
+///   m = 2s·(k1 + 2k2·u·s),   L = [2p1y + 6p2x, 2p1x + 2p2y; 2p1x + 2p2y, 6p1y + 2p2x]
+/// (distort()'s Jacobian; the tangential part is linear in x, hence t·L). For 2×2 matrices
+/// det(R·I + A) = R² + R·tr A + det A. Here tr A = m·u + t·ℓ (ℓ = tr L) and, x·xᵀ having rank 1,
+/// det A = t·m·tr(adj(x·xᵀ)·L) + t²·det L = t·m·q + t²·det L, q = x⊥ᵀ·L·x⊥, x⊥ = (−y, x). With
+/// R + m·u = 1 + 3a1·s + 5a2·s² = ρ', the radial derivative d(r·radial)/dr:
+///   det J(t) = R·ρ' + t·(R·ℓ + m·q) + t²·det L
+///            = 1 + ℓ·t + (4a1 + det L)·t² + (a1·ℓ + 2k1·q)·t³ + (6a2 + 3a1²)·t⁴
+///              + (a2·ℓ + 4k2·u·q)·t⁵ + 8a1·a2·t⁶ + 5a2²·t⁸.
+/// Without tangential terms det J = R·ρ': positive up to the first zero of
+/// ρ' = 1 + 3k1·r² + 5k2·r⁴ (the radial fold; R = ρ/r is the mean of ρ' over [0, r], so it is
+/// positive there too); a test of R, ρ' or det J at the root alone would pass a far-branch root
+/// where ρ' has turned positive again.
+bool fold_free_ray(const PinholeRadtanCamera& c, const Eigen::Vector2d& xy) {
+  const double x = xy.x(), y = xy.y();
+  const double u = x * x + y * y;
+  const double a1 = c.k1 * u, a2 = c.k2 * u * u;
+  const double l11 = 2.0 * c.p1 * y + 6.0 * c.p2 * x, l22 = 6.0 * c.p1 * y + 2.0 * c.p2 * x;
+  const double l12 = 2.0 * c.p1 * x + 2.0 * c.p2 * y;
+  const double trace = l11 + l22, det_l = l11 * l22 - l12 * l12;
+  const double q = l11 * y * y - 2.0 * l12 * x * y + l22 * x * x;
+  const std::array<double, 9> det_j{1.0,
+                                    trace,
+                                    4.0 * a1 + det_l,
+                                    a1 * trace + 2.0 * c.k1 * q,
+                                    6.0 * a2 + 3.0 * a1 * a1,
+                                    a2 * trace + 4.0 * c.k2 * u * q,
+                                    8.0 * a1 * a2,
+                                    0.0,
+                                    5.0 * a2 * a2};
+  return vision_detail::positive_on_unit_interval(det_j);
+}
+
+}  // namespace
 
 Eigen::Vector2d PinholeRadtanCamera::distort(const Eigen::Vector2d& xy,
                                              Eigen::Matrix2d* d_xd_d_xy) const {
@@ -39,15 +84,20 @@ Eigen::Vector2d PinholeRadtanCamera::project(const Eigen::Vector3d& p_c) const {
 bool PinholeRadtanCamera::undistort(const Eigen::Vector2d& uv_px, Eigen::Vector2d& xy) const {
   const Eigen::Vector2d xd((uv_px.x() - cx) / fx, (uv_px.y() - cy) / fy);
   xy = xd;
-  for (int it = 0; it < 20; ++it) {
+  bool converged = false;
+  for (int it = 0; it < 20 && !converged; ++it) {
     Eigen::Matrix2d J;
     const Eigen::Vector2d r = distort(xy, &J) - xd;
     const Eigen::Vector2d step = J.lu().solve(r);
     xy -= step;
     if (!xy.allFinite()) return false;
-    if (step.squaredNorm() < 1e-20) return true;
+    converged = step.squaredNorm() < 1e-20;
   }
-  return (distort(xy) - xd).norm() < 1e-10;
+  if (!converged && !((distort(xy) - xd).norm() < 1e-10)) return false;
+  // A root is not yet the pixel's ray: past the distortion's fold (barrel k1 < 0 bends the
+  // distorted radius back, and a pixel beyond its maximum has no physical preimage) the
+  // iteration converges as readily to a mirrored or far-branch root that reprojects exactly.
+  return fold_free_ray(*this, xy);
 }
 
 PinholeRadtanCamera PinholeRadtanCamera::ideal(int width, int height, double f_px) {

@@ -1,7 +1,7 @@
 lpvimo_add_test(lpvimo_vision_test
   SOURCES camera_test.cpp feature_tracker_test.cpp euroc_tracking_test.cpp
           polarized_low_texture_test.cpp epipolar_inliers_test.cpp
-          shi_tomasi_test.cpp image_border_test.cpp
+          shi_tomasi_test.cpp image_border_test.cpp positive_on_unit_interval_test.cpp
           true_body_pose_test.cpp rotation_from_tracks_test.cpp epipolar_distance_test.cpp
           feature_channels_test.cpp reprojection_factor_test.cpp triangulation_test.cpp
           simulated_triangulation_test.cpp velocity_from_tracks_test.cpp

@@ -31,7 +31,10 @@ struct PinholeRadtanCamera {
   /// Camera-frame point (z > 0) → pixel.
   Eigen::Vector2d project(const Eigen::Vector3d& p_c) const;
   /// Pixel → normalized undistorted point by Gauss-Newton on distort(x) = x_d (≤ 20 steps).
-  /// Returns false (and the last iterate) if it has not converged to 1e-10.
+  /// Returns false (and the last iterate) if it has not converged to 1e-10, or if the root is
+  /// not the physical one: the distortion must not fold (det ∂x_d/∂x > 0) anywhere on the
+  /// segment from the optical axis to it. Pixels beyond the fold of a barrel distortion (k1 < 0,
+  /// past the largest distorted radius a ray reaches) have no physical preimage and return false.
   bool undistort(const Eigen::Vector2d& uv_px, Eigen::Vector2d& xy) const;
 
   /// A distortion-free camera of `width`×`height` px, focal `f_px`, principal point at the centre.
