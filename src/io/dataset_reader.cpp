@@ -1,6 +1,7 @@
 #include "lpvimo/io/dataset_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -145,10 +146,13 @@ DatasetReader::DatasetReader(const std::string& root) {
         f.v_y_mps = t.number(r, 2);
         f.height_m = t.number(r, 3);
       }
-      f.quality = static_cast<int>(t.number(r, t.cols() - 1));
-      if (f.quality < 0 || f.quality > 255) {
-        throw InputError(t.where(r) + ": quality " + std::to_string(f.quality) + " outside 0..255");
+      // Checked as read: a cast of a value outside int's range is undefined.
+      const double quality = t.number(r, t.cols() - 1);
+      if (!(quality >= 0.0 && quality <= 255.0) || quality != std::floor(quality)) {
+        throw InputError(t.where(r) + ": quality " + t.text(r, t.cols() - 1) +
+                         " is not an integer in 0..255");
       }
+      f.quality = static_cast<int>(quality);
       flow_.push_back(f);
     }
   }

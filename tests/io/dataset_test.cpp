@@ -257,6 +257,41 @@ TEST(Dataset, AnUnreadableFileIsReportedAndTheReplayGoesOn) {
   EXPECT_EQ(std::count(tolerant.order.begin(), tolerant.order.end(), 'i'), 40);
 }
 
+// The flow's quality is an integer in 0..255; anything else is named, not cast.
+TEST(Dataset, AFlowQualityOutsideItsRangeIsAnError) {
+  const fs::path dir = temp_dir("flow_quality");
+  DatasetCalib calib;
+  calib.imu = ImuCalib{};
+  calib.flow = FlowCalib{};
+  {
+    DatasetWriter w(dir.string(), calib);
+    FlowSample f;
+    f.t_ns = 10;
+    f.quality = 200;
+    w.on_flow(f);
+    w.finish();
+  }
+  const fs::path csv = dir / "flow0" / "data.csv";
+  std::string good;
+  {
+    std::ifstream in(csv);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_NE(good.find(",200"), std::string::npos) << good;
+  EXPECT_NO_THROW(DatasetReader(dir.string()));
+  for (const std::string quality : {"4294967396", "254.9", "-1", "nan"}) {
+    std::string bad = good;
+    bad.replace(bad.rfind(",200"), 4, "," + quality);
+    std::ofstream(csv) << bad;
+    try {
+      const DatasetReader r(dir.string());
+      ADD_FAILURE() << "quality " << quality << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(quality), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Dataset, StrictCalibRejectsUnknownKeys) {
   EXPECT_THROW(
       DatasetCalib::load(ConfigReader::from_string(
