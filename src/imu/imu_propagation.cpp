@@ -24,22 +24,29 @@ std::vector<NavState> propagate_states(const NavState& start, const std::vector<
   sample_at(samples, times_ns.back());
   auto next = std::upper_bound(samples.begin(), samples.end(), start.t_ns,
                                [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
-  auto step_to = [&](const ImuSample& s) {
+  // The gap is measured from the last raw sample stepped to (or the start), not from `current`:
+  // a query stamp inside an outage makes `current` an interpolated sample there, and the pieces
+  // of the outage would each pass the limit (samples at 0 and 0.15 s, limit 0.1 s: queries
+  // {0.075, 0.15 s} were two accepted 0.075 s steps, {0.15 s} alone an InputError). So a batch
+  // of queries throws exactly when its last query alone does.
+  TimeNs gap_from_ns = start.t_ns;
+  auto step_to = [&](const ImuSample& s, bool raw) {
     if (s.t_ns == current.t_ns) return;
-    if (ns_to_s(s.t_ns - current.t_ns) > params.max_sample_gap_s) {
-      throw InputError("propagate_states: IMU gap from " + std::to_string(current.t_ns) + " to " +
+    if (ns_to_s(s.t_ns - gap_from_ns) > params.max_sample_gap_s) {
+      throw InputError("propagate_states: IMU gap from " + std::to_string(gap_from_ns) + " to " +
                        std::to_string(s.t_ns) +
                        " ns exceeds max_sample_gap_s = " + std::to_string(params.max_sample_gap_s));
     }
     imu_detail::midpoint_step(current, s, x.b_a, x.b_g, g_w, x.q_w_b, x.v_w, x.p_w_b);
     current = s;
+    if (raw) gap_from_ns = s.t_ns;
   };
   out.reserve(times_ns.size());
   for (const TimeNs t : times_ns) {
-    for (; next != samples.end() && next->t_ns <= t; ++next) step_to(*next);
+    for (; next != samples.end() && next->t_ns <= t; ++next) step_to(*next, true);
     // t lies inside (current, *next): the interpolated sample ends this step and starts the
     // next one. Splitting a step changes the result only at the rule's O(δt³) local error.
-    if (t > current.t_ns) step_to(interpolate(current, *next, t));
+    if (t > current.t_ns) step_to(interpolate(current, *next, t), false);
     x.t_ns = t;
     out.push_back(x);
   }

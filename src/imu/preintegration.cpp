@@ -79,12 +79,33 @@ void ImuPreintegration::add_range(const std::vector<ImuSample>& samples, TimeNs 
     throw InputError("add_range: t_j " + std::to_string(t_j_ns) + " ns must follow t_i " +
                      std::to_string(t_i_ns) + " ns");
   }
-  // Continuing a preintegration that already ends at t_i: its last sample is the start.
-  if (samples_.empty() || samples_.back().t_ns != t_i_ns) add(sample_at(samples, t_i_ns));
   auto it = std::upper_bound(samples.begin(), samples.end(), t_i_ns,
                              [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
-  for (; it != samples.end() && it->t_ns < t_j_ns; ++it) add(*it);
-  add(sample_at(samples, t_j_ns));
+  // add() measures each gap from the previous sample, which may be an interpolated end: a range
+  // continuing from one inside an outage split it into pieces that each passed (samples at 0
+  // and 0.15 s, limit 0.1 s: ranges [0, 0.075] and [0.075, 0.15] s). Gaps are therefore
+  // measured from the last raw sample of `samples` (or a fresh range's start, as before), so
+  // consecutive ranges throw exactly when the one range over their union does.
+  TimeNs gap_from_ns = t_i_ns;
+  const auto add_checked = [&](const ImuSample& s, bool raw) {
+    if (ns_to_s(s.t_ns - gap_from_ns) > params_.max_sample_gap_s) {
+      throw InputError(
+          "add_range: IMU gap of " + std::to_string(ns_to_s(s.t_ns - gap_from_ns)) + " s between " +
+          std::to_string(gap_from_ns) + " and " + std::to_string(s.t_ns) +
+          " ns exceeds max_sample_gap_s = " + std::to_string(params_.max_sample_gap_s));
+    }
+    add(s);
+    if (raw) gap_from_ns = s.t_ns;
+  };
+  if (samples_.empty() || samples_.back().t_ns != t_i_ns) {
+    add(sample_at(samples, t_i_ns));
+  } else if (it != samples.begin()) {
+    // Continuing a preintegration that already ends at t_i: its last sample is the start, and
+    // the raw sample at or before t_i the origin of the first gap.
+    gap_from_ns = (it - 1)->t_ns;
+  }
+  for (; it != samples.end() && it->t_ns < t_j_ns; ++it) add_checked(*it, true);
+  add_checked(sample_at(samples, t_j_ns), false);
 }
 
 // One midpoint step: mean (midpoint_step.hpp), then the residual covariance and the bias

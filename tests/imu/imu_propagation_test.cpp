@@ -68,5 +68,65 @@ TEST(ImuPropagation, RejectsUncoveredOrUnsortedStamps) {
   EXPECT_THROW(propagate_state(start, gappy, imu.ideal[80].t_ns), InputError);
 }
 
+// A query stamp inside an outage split it: samples at 0 and 0.15 s with the 0.1 s limit, and a
+// query at 0.075 s, made two 0.075 s steps that each passed a per-step check. Gaps now count
+// from the last raw sample (or the start), so a batch of queries throws exactly when its last
+// query alone does, wherever the earlier ones fall.
+TEST(ImuPropagation, QueryStampsInsideAGapDoNotSplitIt) {
+  const auto stream = [](std::vector<double> t_s) {
+    std::vector<ImuSample> out;
+    for (const double t : t_s) {
+      ImuSample s;
+      s.t_ns = s_to_ns(t);
+      s.acc_mps2 = Eigen::Vector3d(0.1, 0.0, 9.81);
+      s.gyro_radps = Eigen::Vector3d(0.0, 0.0, 0.2);
+      out.push_back(s);
+    }
+    return out;
+  };
+  PropagationParams params;
+  ASSERT_EQ(params.max_sample_gap_s, 0.1);
+  const std::vector<ImuSample> gappy = stream({0.0, 0.15});
+  NavState start;
+  EXPECT_THROW(propagate_states(start, gappy, {s_to_ns(0.15)}, params), InputError);
+  EXPECT_THROW(propagate_states(start, gappy, {s_to_ns(0.075), s_to_ns(0.15)}, params), InputError);
+  EXPECT_THROW(propagate_states(start, gappy, {s_to_ns(0.05), s_to_ns(0.12)}, params), InputError);
+  // Knots a few ms apart over a sweep into the outage (LiDAR deskew).
+  std::vector<TimeNs> knots;
+  for (int k = 0; k <= 30; ++k) knots.push_back(s_to_ns(0.005 * k));
+  EXPECT_THROW(propagate_states(start, gappy, knots, params), InputError);
+
+  // Batch ≡ last query alone, over starts and query sets in and around the gaps of two streams.
+  for (const auto& samples : {gappy, stream({0.0, 0.05, 0.1, 0.3, 0.35})}) {
+    for (const double t0 : {0.0, 0.03, 0.05, 0.1}) {
+      NavState s0;
+      s0.t_ns = s_to_ns(t0);
+      for (const double t_last : {0.1, 0.12, 0.15, 0.19, 0.22, 0.3, 0.35}) {
+        if (t_last > ns_to_s(samples.back().t_ns) + 1e-9 || t_last < t0) continue;
+        bool single_throws = false;
+        try {
+          propagate_states(s0, samples, {s_to_ns(t_last)}, params);
+        } catch (const InputError&) {
+          single_throws = true;
+        }
+        std::vector<TimeNs> times;
+        for (double t = t0; t < t_last; t += 0.013) times.push_back(s_to_ns(t));
+        times.push_back(s_to_ns(t_last));
+        bool batch_throws = false;
+        try {
+          propagate_states(s0, samples, times, params);
+        } catch (const InputError&) {
+          batch_throws = true;
+        }
+        EXPECT_EQ(batch_throws, single_throws) << "start " << t0 << " s, last query " << t_last;
+      }
+    }
+  }
+  // No error for gaps outside the span or at the limit, and the results are unchanged.
+  const std::vector<ImuSample> late_gap = stream({0.0, 0.05, 0.1, 0.3});
+  EXPECT_NO_THROW(propagate_states(start, late_gap, {s_to_ns(0.03), s_to_ns(0.1)}, params));
+  EXPECT_NO_THROW(propagate_states(start, stream({0.0, 0.1}), {s_to_ns(0.05), s_to_ns(0.1)}));
+}
+
 }  // namespace
 }  // namespace lpvimo

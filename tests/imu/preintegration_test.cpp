@@ -201,6 +201,66 @@ TEST(Preintegration, AddRangeInterpolatesEnds) {
   EXPECT_THROW(other.add_range(imu.ideal, t_i, imu.ideal.back().t_ns + 1), InputError);
 }
 
+// add_range's interpolated ends split a raw gap: samples at 0 and 0.15 s with the 0.1 s limit,
+// ranges [0, 0.075] and [0.075, 0.15] s made two 0.075 s steps that each passed add()'s check.
+// Consecutive ranges must throw exactly when the one range over their union does.
+TEST(Preintegration, ConsecutiveRangesDoNotSplitARawGap) {
+  const auto stream = [](std::vector<double> t_s) {
+    std::vector<ImuSample> out;
+    for (const double t : t_s) {
+      ImuSample s;
+      s.t_ns = s_to_ns(t);
+      s.acc_mps2 = Eigen::Vector3d(0.1, 0.0, 9.81);
+      out.push_back(s);
+    }
+    return out;
+  };
+  PreintegrationParams params;
+  ASSERT_EQ(params.max_sample_gap_s, 0.1);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  const std::vector<ImuSample> gappy = stream({0.0, 0.15});
+  {
+    ImuPreintegration pim(params, zero, zero);
+    EXPECT_THROW(pim.add_range(gappy, 0, s_to_ns(0.15)), InputError);
+  }
+  {
+    ImuPreintegration pim(params, zero, zero);
+    pim.add_range(gappy, 0, s_to_ns(0.075));  // 0.075 s into the gap: fine so far
+    EXPECT_THROW(pim.add_range(gappy, s_to_ns(0.075), s_to_ns(0.15)), InputError);
+  }
+  {
+    ImuPreintegration pim(params, zero, zero);  // three pieces, the last one inside the gap
+    pim.add_range(gappy, 0, s_to_ns(0.04));
+    pim.add_range(gappy, s_to_ns(0.04), s_to_ns(0.08));
+    EXPECT_THROW(pim.add_range(gappy, s_to_ns(0.08), s_to_ns(0.12)), InputError);
+  }
+  // Consecutive ranges ≡ one range, over split points in and around the gaps of a stream.
+  const std::vector<ImuSample> two_gaps = stream({0.0, 0.05, 0.1, 0.3, 0.35, 0.5});
+  for (const double t_m : {0.02, 0.05, 0.08, 0.12, 0.2, 0.32}) {
+    for (const double t_j : {0.15, 0.19, 0.25, 0.3, 0.35, 0.42, 0.5}) {
+      if (t_j <= t_m) continue;
+      const auto throws = [&](std::vector<double> ends) {
+        ImuPreintegration pim(params, zero, zero);
+        try {
+          for (size_t k = 1; k < ends.size(); ++k) {
+            pim.add_range(two_gaps, s_to_ns(ends[k - 1]), s_to_ns(ends[k]));
+          }
+        } catch (const InputError&) {
+          return true;
+        }
+        return false;
+      };
+      EXPECT_EQ(throws({0.0, t_m, t_j}), throws({0.0, t_j}))
+          << "split at " << t_m << " s, end " << t_j << " s";
+    }
+  }
+  // A gap outside the range is no error, nor one at the limit.
+  ImuPreintegration ok(params, zero, zero);
+  EXPECT_NO_THROW(ok.add_range(stream({0.0, 0.05, 0.1, 0.3}), s_to_ns(0.01), s_to_ns(0.1)));
+  ImuPreintegration at_limit(params, zero, zero);
+  EXPECT_NO_THROW(at_limit.add_range(stream({0.0, 0.1}), s_to_ns(0.05), s_to_ns(0.1)));
+}
+
 TEST(Preintegration, RejectsBadSamples) {
   PreintegrationParams params;
   ImuPreintegration pim(params, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
