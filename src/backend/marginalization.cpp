@@ -174,6 +174,11 @@ void schur_complement(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n_
   // H_mm is inverted through its eigen-decomposition so that a rank-deficient block (e.g. an
   // unobservable yaw) is pseudo-inverted instead of producing infinities.
   const int n_keep = static_cast<int>(H.rows()) - n_drop;
+  if (n_drop == 0) {  // nothing to eliminate (and Eigen's solvers refuse a 0×0 matrix)
+    *H_star = 0.5 * (H + H.transpose());
+    *g_star = g;
+    return;
+  }
   const Eigen::MatrixXd Hmm =
       0.5 * (H.topLeftCorner(n_drop, n_drop) + H.topLeftCorner(n_drop, n_drop).transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es_m(Hmm);
@@ -193,23 +198,34 @@ void schur_complement(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n_
 MarginalizationPrior marginalize(const std::vector<Factor>& factors,
                                  const std::vector<ParameterBlock>& blocks,
                                  const std::vector<double*>& drop, double rank_threshold) {
+  return marginalize(factors, {}, blocks, drop, rank_threshold);
+}
+
+MarginalizationPrior marginalize(const std::vector<Factor>& factors,
+                                 const std::vector<Factor>& carried,
+                                 const std::vector<ParameterBlock>& blocks,
+                                 const std::vector<double*>& drop, double rank_threshold) {
   std::map<double*, ParameterBlock> info;
   for (const auto& b : blocks) info[b.data] = b;
   const auto is_dropped = [&](double* p) {
     return std::find(drop.begin(), drop.end(), p) != drop.end();
   };
 
-  // Factors touching a dropped block, and the column layout [dropped..., kept...].
+  // Factors touching a dropped block, then the carried ones, and the column layout
+  // [dropped..., kept...].
   std::vector<const Factor*> involved;
   std::vector<double*> order(drop.begin(), drop.end());
-  for (const auto& f : factors) {
-    if (std::none_of(f.blocks.begin(), f.blocks.end(), is_dropped)) continue;
+  const auto involve = [&](const Factor& f) {
     involved.push_back(&f);
     for (double* p : f.blocks) {
       if (!info.count(p)) throw Error("marginalize: a factor reads an undescribed block");
       if (std::find(order.begin(), order.end(), p) == order.end()) order.push_back(p);
     }
+  };
+  for (const auto& f : factors) {
+    if (std::any_of(f.blocks.begin(), f.blocks.end(), is_dropped)) involve(f);
   }
+  for (const auto& f : carried) involve(f);
   std::vector<ParameterBlock> ordered;
   int n_drop = 0;
   for (double* p : order) {
@@ -222,6 +238,9 @@ MarginalizationPrior marginalize(const std::vector<Factor>& factors,
   MarginalizationPrior prior;
   schur_complement(sys.H, sys.g, n_drop, rank_threshold, &prior.H, &prior.g);
   const int n_keep = static_cast<int>(prior.H.rows());
+  // Nothing kept is connected to the dropped blocks: the prior is empty (and Eigen's solver
+  // refuses the 0×0 H*).
+  if (n_keep == 0) return prior;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(prior.H);
   const double max_k = n_keep > 0 ? std::max(es.eigenvalues().maxCoeff(), 0.0) : 0.0;
   std::vector<int> kept_modes;

@@ -195,7 +195,18 @@ void SlidingWindow::marginalize_oldest() {
     });
   };
   if (states_.size() > 1) {
-    prior_ = marginalize(factors_with_prior(), all_blocks(), drop, options_.rank_threshold);
+    // The new prior replaces the old one, so the old one is always folded in, even when it does
+    // not touch the dropped blocks (marginalize() alone would leave it out, and its information
+    // would be lost). Re-linearizing it at the current estimate keeps that information: it is
+    // r₀ + J·(x ⊟ x̄), linear in the tangent, so its H = (J·D)ᵀ(J·D), with D = d(x ⊟ x̄)/dδ
+    // the identity on Euclidean blocks and J_r⁻¹ of the rotation offset on poses; its gradient
+    // moves to the current estimate, where the new prior's x̄ lies. When the old prior touches
+    // the dropped blocks this is what happened before (same factors, same order).
+    std::vector<Factor> carried;
+    if (prior_ && prior_->J.rows() > 0) carried.push_back(prior_->make_factor());
+    prior_ = marginalize(factors_, carried, all_blocks(), drop, options_.rank_threshold);
+    // Nothing kept connected to the dropped state (and no old prior): no prior at all.
+    if (prior_->blocks.empty()) prior_.reset();
   } else {
     prior_.reset();
   }

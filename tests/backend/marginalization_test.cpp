@@ -143,6 +143,79 @@ TEST(Marginalization, MatchesFullProblemOnLinearGaussianChain) {
   EXPECT_LT((full[3] - reduced[1]).norm(), 1e-8);
 }
 
+// Dropped blocks that connect to nothing kept leave an empty prior (marginalize() used to abort
+// in Eigen on the 0×0 H*); a Schur complement of nothing is the system itself.
+TEST(Marginalization, NothingKeptGivesAnEmptyPrior) {
+  std::mt19937 rng(4);
+  Eigen::Vector2d a = Eigen::Vector2d::Random(), b = Eigen::Vector2d::Random();
+  std::vector<Factor> factors;
+  factors.push_back(
+      {std::make_shared<LinearCost>(std::vector<Eigen::MatrixXd>{random_matrix(rng, 2, 2)},
+                                    random_matrix(rng, 2, 1)),
+       nullptr,
+       {a.data()}});
+  factors.push_back(
+      {std::make_shared<LinearCost>(std::vector<Eigen::MatrixXd>{random_matrix(rng, 3, 2)},
+                                    random_matrix(rng, 3, 1)),
+       nullptr,
+       {b.data()}});
+  const std::vector<ParameterBlock> blocks = {{a.data(), 2, nullptr}, {b.data(), 2, nullptr}};
+  const MarginalizationPrior prior = marginalize(factors, blocks, {a.data()});
+  EXPECT_TRUE(prior.blocks.empty());
+  EXPECT_EQ(prior.J.rows(), 0);
+  EXPECT_EQ(prior.r0.size(), 0);
+  EXPECT_EQ(prior.H.size(), 0);
+  EXPECT_EQ(prior.g.size(), 0);
+
+  const Eigen::MatrixXd A = random_matrix(rng, 4, 3);
+  const Eigen::MatrixXd H = A.transpose() * A;
+  const Eigen::VectorXd g = random_matrix(rng, 3, 1);
+  Eigen::MatrixXd H_star;
+  Eigen::VectorXd g_star;
+  schur_complement(H, g, 0, 1e-12, &H_star, &g_star);
+  EXPECT_LT((H_star - H).norm(), 1e-15 * H.norm());
+  EXPECT_EQ(g_star, g);
+}
+
+// A carried factor (the previous prior) enters the new prior even when it touches no dropped
+// block: x1 — x2 with a measurement on x1, carried a factor on x3 alone. Dropping x1 leaves
+// H* on x2 and the carried factor's AᵀA on x3, uncoupled.
+TEST(Marginalization, CarriedFactorsEnterThePriorWithoutTouchingDroppedBlocks) {
+  std::mt19937 rng(8);
+  Eigen::Vector2d x[3];
+  for (auto& xi : x) xi = Eigen::Vector2d::Random();
+  const Eigen::MatrixXd A0 = random_matrix(rng, 2, 2), A01 = random_matrix(rng, 3, 2),
+                        A11 = random_matrix(rng, 3, 2), A2 = random_matrix(rng, 2, 2);
+  std::vector<Factor> factors, carried;
+  factors.push_back(
+      {std::make_shared<LinearCost>(std::vector<Eigen::MatrixXd>{A0}, random_matrix(rng, 2, 1)),
+       nullptr,
+       {x[0].data()}});
+  factors.push_back({std::make_shared<LinearCost>(std::vector<Eigen::MatrixXd>{A01, A11},
+                                                  random_matrix(rng, 3, 1)),
+                     nullptr,
+                     {x[0].data(), x[1].data()}});
+  carried.push_back(
+      {std::make_shared<LinearCost>(std::vector<Eigen::MatrixXd>{A2}, random_matrix(rng, 2, 1)),
+       nullptr,
+       {x[2].data()}});
+  std::vector<ParameterBlock> blocks;
+  for (auto& xi : x) blocks.push_back({xi.data(), 2, nullptr});
+  const MarginalizationPrior prior = marginalize(factors, carried, blocks, {x[0].data()});
+  ASSERT_EQ(prior.blocks.size(), 2u);
+  EXPECT_EQ(prior.blocks[0].data, x[1].data());
+  EXPECT_EQ(prior.blocks[1].data, x[2].data());
+  const Eigen::MatrixXd Hmm = A0.transpose() * A0 + A01.transpose() * A01;
+  const Eigen::MatrixXd H_x2 =
+      A11.transpose() * A11 - A11.transpose() * A01 * Hmm.inverse() * A01.transpose() * A11;
+  EXPECT_LT((prior.H.topLeftCorner(2, 2) - H_x2).norm(), 1e-9 * H_x2.norm());
+  EXPECT_LT(prior.H.topRightCorner(2, 2).norm(), 1e-12);
+  EXPECT_LT((prior.H.bottomRightCorner(2, 2) - A2.transpose() * A2).norm(),
+            1e-9 * A2.squaredNorm());
+  // Without the carried factor x3 is not part of the prior.
+  EXPECT_EQ(marginalize(factors, blocks, {x[0].data()}).blocks.size(), 1u);
+}
+
 // A relative-pose factor between two PoseManifold blocks: r = Log-style residual of T_a⁻¹T_b vs z.
 class RelativePoseCost final : public ceres::SizedCostFunction<6, 7, 7> {
  public:

@@ -175,6 +175,89 @@ TEST(SlidingWindow, AVelocityShiftMovesThePriorsMeanWithTheStates) {
   EXPECT_GT(w.optimize().initial_cost, cost + 0.01);
 }
 
+// r = W·(x_j − x_i − z) on two 3-vectors.
+struct LinearDelta final : public ceres::SizedCostFunction<3, 3, 3> {
+  Eigen::Vector3d z;
+  Eigen::Matrix3d W;
+  LinearDelta(Eigen::Vector3d z_, Eigen::Matrix3d W_) : z(z_), W(W_) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    Eigen::Map<Eigen::Vector3d> res(r);
+    res = W * (Eigen::Vector3d(x[1]) - Eigen::Vector3d(x[0]) - z);
+    using Mat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    if (J && J[0]) Eigen::Map<Mat3>{J[0]} = -W;
+    if (J && J[1]) Eigen::Map<Mat3>{J[1]} = W;
+    return true;
+  }
+};
+
+// States A, B, C: priors on A, a velocity link A–C, priors on B (and, with `link_b_to_c`, an
+// accelerometer-bias link B–C). Marginalizing A leaves a prior on C that B's factors do not
+// touch; marginalizing B must keep it (it used to be replaced by B's marginal alone: without
+// the link, that one was empty and marginalize() aborted on a 0×0 matrix; with it, C's
+// velocity information from A was silently lost, leaving only C's weak own measurement).
+// Everything is linear, so C's covariance must equal the batch's over all three states.
+void expect_prior_survives_unrelated_marginalization(bool link_b_to_c) {
+  SlidingWindow::Options opts;
+  opts.max_iterations = 50;
+  opts.function_tolerance = 1e-15;
+  SlidingWindow batch(opts), window(opts);
+  const auto unary = [](double* b, double w, const Eigen::Vector3d& z) {
+    return Factor{
+        std::make_shared<ceres::NormalPrior>(w * Eigen::Matrix3d::Identity(), z), nullptr, {b}};
+  };
+  for (SlidingWindow* w : {&batch, &window}) {
+    WindowState* st[3];
+    for (int i = 0; i < 3; ++i) {
+      NavState s;
+      s.t_ns = (i + 1) * 100'000'000LL;
+      st[i] = &w->push(s);
+      w->add_factor({make_pose_prior_factor(SE3(), (2.0 + i) * Matrix6d::Identity()),
+                     nullptr,
+                     {st[i]->pose.data()}});
+      w->add_factor(unary(st[i]->b_a.data(), 1.0 + i, Eigen::Vector3d(0.1, 0.2, 0.3 * i)));
+      w->add_factor(unary(st[i]->b_g.data(), 3.0, Eigen::Vector3d::Zero()));
+      // C's velocity is measured weakly, the rest of its information comes through A.
+      w->add_factor(unary(st[i]->v_w.data(), i < 2 ? 0.5 + i : 0.3, Eigen::Vector3d(1.0, -i, 0.5)));
+    }
+    w->add_factor({std::make_shared<LinearDelta>(Eigen::Vector3d(0.2, 0.1, -0.3),
+                                                 Eigen::Vector3d(4.0, 2.0, 1.0).asDiagonal()),
+                   nullptr,
+                   {st[0]->v_w.data(), st[2]->v_w.data()}});
+    if (link_b_to_c) {
+      w->add_factor({std::make_shared<LinearDelta>(Eigen::Vector3d(0.01, 0.0, -0.02),
+                                                   5.0 * Eigen::Matrix3d::Identity()),
+                     nullptr,
+                     {st[1]->b_a.data(), st[2]->b_a.data()}});
+    }
+  }
+  ASSERT_TRUE(window.optimize().usable);
+  window.marginalize_oldest();  // A: a prior on C's velocity
+  ASSERT_TRUE(window.has_prior());
+  ASSERT_TRUE(window.optimize().usable);
+  window.marginalize_oldest();  // B: touches nothing of that prior
+  ASSERT_EQ(window.size(), 1u);
+  ASSERT_TRUE(window.has_prior());
+  ASSERT_TRUE(batch.optimize().usable);
+  ASSERT_TRUE(window.optimize().usable);
+  const auto Pb = batch.newest_covariance();
+  const auto Pw = window.newest_covariance();
+  EXPECT_LT((Pw - Pb).cwiseAbs().maxCoeff(), 1e-9 * Pb.cwiseAbs().maxCoeff())
+      << "velocity block, window:\n"
+      << Pw.block<3, 3>(6, 6) << "\nbatch:\n"
+      << Pb.block<3, 3>(6, 6);
+  // And the same minimiser: C's velocity is where A's measurement and the link put it.
+  const Eigen::Vector3d vb(batch.newest().v_w.data()), vw(window.newest().v_w.data());
+  EXPECT_LT((vb - vw).norm(), 1e-7) << vb.transpose() << " vs " << vw.transpose();
+}
+
+TEST(SlidingWindow, MarginalizingAStateConnectedToNothingKeptKeepsThePrior) {
+  expect_prior_survives_unrelated_marginalization(false);
+}
+
+TEST(SlidingWindow, MarginalizingAStateKeepsAPriorItDoesNotTouch) {
+  expect_prior_survives_unrelated_marginalization(true);
+}
+
 TEST(SlidingWindow, RejectsForeignBlocksAndNonIncreasingStamps) {
   SlidingWindow w(SlidingWindow::Options{});
   NavState s;

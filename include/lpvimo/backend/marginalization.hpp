@@ -61,8 +61,18 @@ void schur_complement(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, int n_
 /// Marginalizes `drop` out of `factors`. `blocks` must describe every block that any factor
 /// reads. Factors that touch no dropped block are ignored (they stay in the problem). Blocks
 /// only connected to dropped ones through these factors become the kept blocks of the prior.
-/// `rank_threshold` is relative to the largest eigenvalue of H*.
+/// `rank_threshold` is relative to the largest eigenvalue of H*. When nothing kept is connected
+/// to the dropped blocks, the prior is empty (no blocks, 0×0 J and H).
 MarginalizationPrior marginalize(const std::vector<Factor>& factors,
+                                 const std::vector<ParameterBlock>& blocks,
+                                 const std::vector<double*>& drop, double rank_threshold = 1e-12);
+
+/// As above, and every factor of `carried` (the previous prior) is folded in, linearized at the
+/// current values after `factors`, whether or not it touches a dropped block: its information
+/// moves into the new prior instead of being left out of both (the caller replaces the old
+/// prior by the new one).
+MarginalizationPrior marginalize(const std::vector<Factor>& factors,
+                                 const std::vector<Factor>& carried,
                                  const std::vector<ParameterBlock>& blocks,
                                  const std::vector<double*>& drop, double rank_threshold = 1e-12);
 
