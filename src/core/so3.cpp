@@ -52,8 +52,9 @@ Eigen::Vector3d quat_log(const Eigen::Quaterniond& q_in) {
   const Eigen::Vector3d v = q.vec();
   const double s = v.norm();  // sin(θ/2)
   if (s < kSmallAngle) {
-    // θ/sin(θ/2) ≈ 2/w·(1 + s²/(6w²)) to second order.
-    return (2.0 / q.w()) * (1.0 + s * s / (6.0 * q.w() * q.w())) * v;
+    // θ/sin(θ/2) = θ/s with θ = 2·atan(s/w) and atan x = x − x³/3 + O(x⁵):
+    //   θ/s = (2/s)·(s/w − s³/(3w³) + O(s⁵)) = (2/w)·(1 − s²/(3w²)) + O(s⁴).
+    return (2.0 / q.w()) * (1.0 - s * s / (3.0 * q.w() * q.w())) * v;
   }
   const double theta = 2.0 * std::atan2(s, q.w());
   return (theta / s) * v;

@@ -65,6 +65,26 @@ TEST(So3, LogOfExactPiRotationHasAnglePi) {
   EXPECT_NEAR(std::abs(phi.y()), M_PI, 1e-12);
 }
 
+// The small-angle branch of quat_log (s = |q.vec| = sin(θ/2) below 1e-4) against the exact
+// θ/s·v = 2·atan2(s, w)/s·v. Its series is θ/s = (2/w)·(1 − s²/(3w²)) + O(s⁴): a wrong s² term
+// shows as a relative error ~s² ≈ 1e-8 just below the threshold, far above the 1e-14 tolerance.
+TEST(So3, QuaternionLogSmallAngleBranchMatchesExactFormula) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (const double s : {2e-5, 5e-5, 8e-5, 9.5e-5, 9.99e-5}) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      const Eigen::Vector3d xyz = s * axis;
+      const Eigen::Quaterniond q =
+          Eigen::Quaterniond(std::sqrt(1.0 - s * s), xyz.x(), xyz.y(), xyz.z()).normalized();
+      const double s_q = q.vec().norm();
+      ASSERT_LT(s_q, 1e-4);  // the branch under test
+      const Eigen::Vector3d exact = (2.0 * std::atan2(s_q, q.w()) / s_q) * q.vec();
+      EXPECT_LT((quat_log(q) - exact).norm(), 1e-14 * exact.norm()) << "s = " << s;
+    }
+  }
+}
+
 TEST(So3, QuaternionLogIgnoresSign) {
   const Eigen::Quaterniond q = quat_exp(Eigen::Vector3d(0.2, -0.5, 0.9));
   Eigen::Quaterniond minus_q;
