@@ -263,6 +263,9 @@ LidarScan load_point_cloud(const std::string& path) {
   const Field* intensity = cloud.find({"intensity", "scalar_intensity", "reflectivity"});
   const Field* ring = cloud.find({"ring"});
   const Field* time = cloud.find({"time", "t"});
+  // "time" is seconds after the scan's stamp (Velodyne drivers, our own files); an Ouster's "t"
+  // is an unsigned integer of nanoseconds. A float "t" is taken as seconds.
+  const double time_scale = time && time->name == "t" && time->kind != 'F' ? 1e-9 : 1.0;
   LidarScan scan;
   scan.has_ring = ring != nullptr;
   scan.has_time = time != nullptr;
@@ -274,7 +277,7 @@ LidarScan load_point_cloud(const std::string& path) {
     p.z = static_cast<float>(cloud.value(i, *z));
     if (intensity) p.intensity = static_cast<float>(cloud.value(i, *intensity));
     if (ring) p.ring = static_cast<std::uint16_t>(std::clamp(cloud.value(i, *ring), 0.0, 65535.0));
-    if (time) p.time = static_cast<float>(cloud.value(i, *time));
+    if (time) p.time = static_cast<float>(cloud.value(i, *time) * time_scale);
   }
   return scan;
 }

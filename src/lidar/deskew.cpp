@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "lpvimo/core/error.hpp"
@@ -48,22 +49,29 @@ DeskewStats deskew_scan(LidarScan& scan, const ScanMotion& motion, const SE3& T_
   stats.deskewed = true;
   const SE3 T_l_b = T_b_l.inverse();
   // p_l0 = T_l_b · T_b0_bt · T_b_l · p_lt = R·p + t with (R, t) = T_l0_lt. A firing's points share
-  // one time, so the transform is cached while the time does not change.
-  float cached_time = 0.0f;
-  Eigen::Matrix3f R = Eigen::Matrix3f::Identity();
-  Eigen::Vector3f t = Eigen::Vector3f::Zero();
-  bool have_cache = false;
+  // one time, so the motion is queried once per distinct time: consecutive points of a firing
+  // reuse the last transform, and a cloud stored beam after beam (an Ouster's rows) finds its
+  // firing's transform in the table.
+  struct Transform {
+    Eigen::Matrix3f R;
+    Eigen::Vector3f t;
+  };
+  std::unordered_map<float, Transform> by_time;
+  const Transform* last = nullptr;
+  float last_time = 0.0f;
   for (LidarPoint& p : scan.points) {
-    if (!have_cache || p.time != cached_time) {
-      const SE3 T_l0_lt = T_l_b * motion.T_start_t(static_cast<double>(p.time)) * T_b_l;
-      R = T_l0_lt.rotation().cast<float>();
-      t = T_l0_lt.translation().cast<float>();
-      cached_time = p.time;
-      have_cache = true;
-      ++stats.motion_queries;
-      stats.max_time_s = std::max(stats.max_time_s, static_cast<double>(p.time));
+    if (!last || p.time != last_time) {
+      auto [it, inserted] = by_time.try_emplace(p.time);
+      if (inserted) {
+        const SE3 T_l0_lt = T_l_b * motion.T_start_t(static_cast<double>(p.time)) * T_b_l;
+        it->second = {T_l0_lt.rotation().cast<float>(), T_l0_lt.translation().cast<float>()};
+        ++stats.motion_queries;
+        stats.max_time_s = std::max(stats.max_time_s, static_cast<double>(p.time));
+      }
+      last = &it->second;
+      last_time = p.time;
     }
-    const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+    const Eigen::Vector3f q = last->R * Eigen::Vector3f(p.x, p.y, p.z) + last->t;
     p.x = q.x();
     p.y = q.y();
     p.z = q.z();

@@ -427,9 +427,13 @@ RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& m
   }
   const std::size_t num_features = features.planes.size() + features.edges.size();
   if (static_cast<double>(ne.inliers) < config.min_inlier_ratio * num_features) {
+    // A failure returns the guess (the header's contract), with no information.
     result.status = RegistrationStatus::kLowInlierRatio;
     result.message =
         std::to_string(ne.inliers) + " inliers of " + std::to_string(num_features) + " features";
+    result.T_m_l = result.measurement_T_m_l = T_m_l_guess;
+    result.information.setZero();
+    result.information_unreduced.setZero();
     return result;
   }
   result.status = RegistrationStatus::kOk;

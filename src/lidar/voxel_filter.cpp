@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <unordered_map>
 
 #include "lpvimo/core/error.hpp"
@@ -11,15 +12,30 @@
 namespace lpvimo {
 namespace {
 
-// 21 bits per axis (±1,048,576 voxels), packed in one 64-bit key.
-std::uint64_t voxel_key(const Eigen::Vector3f& p, float inv_leaf) {
-  constexpr std::int64_t kOffset = 1 << 20;
-  constexpr std::int64_t kMask = (1 << 21) - 1;
+// A voxel's integer coordinates, compared in full: no range limit, so points far apart never
+// share a voxel (a packed 64-bit key would have to clamp or wrap somewhere).
+struct VoxelIndex {
+  std::int64_t x, y, z;
+  bool operator==(const VoxelIndex& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+struct VoxelIndexHash {
+  std::size_t operator()(const VoxelIndex& v) const {
+    return static_cast<std::size_t>(v.x * 73856093LL ^ v.y * 19349663LL ^ v.z * 83492791LL);
+  }
+};
+
+VoxelIndex voxel_index(const Eigen::Vector3f& p, float inv_leaf) {
   auto axis = [&](float v) {
-    const std::int64_t i = static_cast<std::int64_t>(std::floor(v * inv_leaf)) + kOffset;
-    return static_cast<std::uint64_t>(std::clamp<std::int64_t>(i, 0, kMask));
+    const float i = std::floor(v * inv_leaf);
+    // Beyond ±2⁶² voxels the cast would be undefined (and NaN has no voxel at all).
+    if (!(std::abs(i) < 4.6e18f)) {
+      throw InputError("voxel_downsample: point coordinate " + std::to_string(v) +
+                       " m has no voxel (non-finite or beyond range)");
+    }
+    return static_cast<std::int64_t>(i);
   };
-  return (axis(p.x()) << 42) | (axis(p.y()) << 21) | axis(p.z());
+  return {axis(p.x()), axis(p.y()), axis(p.z())};
 }
 
 }  // namespace
@@ -28,14 +44,14 @@ PointCloud3f voxel_downsample(const PointCloud3f& points, double leaf_m,
                               VoxelPoint representative) {
   if (!(leaf_m > 0.0)) throw InputError("voxel_downsample: leaf_m must be > 0");
   const float inv_leaf = static_cast<float>(1.0 / leaf_m);
-  std::unordered_map<std::uint64_t, std::size_t> slot_of_voxel;
+  std::unordered_map<VoxelIndex, std::size_t, VoxelIndexHash> slot_of_voxel;
   slot_of_voxel.reserve(points.size());
   std::vector<Eigen::Vector3d> sums;
   std::vector<int> counts;
   std::vector<std::size_t> slot_of_point;  // only for kNearestToCentroid's second pass
   if (representative == VoxelPoint::kNearestToCentroid) slot_of_point.reserve(points.size());
   for (const Eigen::Vector3f& p : points) {
-    const auto [it, inserted] = slot_of_voxel.try_emplace(voxel_key(p, inv_leaf), sums.size());
+    const auto [it, inserted] = slot_of_voxel.try_emplace(voxel_index(p, inv_leaf), sums.size());
     if (inserted) {
       sums.push_back(Eigen::Vector3d::Zero());
       counts.push_back(0);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -100,6 +102,20 @@ TEST(CloudIo, PcdFieldsInAnyOrderUnknownOnesSkippedUndecodableRefused) {
   EXPECT_THROW(load_point_cloud(pcd("F2")), InputError);
 }
 
+// An Ouster's "t" is an unsigned integer of nanoseconds after the scan's stamp; "time" (and a
+// float "t") is seconds.
+TEST(CloudIo, AnIntegerTFieldIsNanoseconds) {
+  for (const std::string type : {"U 4", "F 4"}) {
+    const std::string value = type[0] == 'U' ? "50000000" : "0.05";
+    const LidarScan scan = load_point_cloud(
+        temp_file("lpvimo_io_t.pcd", "VERSION 0.7\nFIELDS x y z t\nSIZE 4 4 4 " + type.substr(2) +
+                                         "\nTYPE F F F " + type.substr(0, 1) +
+                                         "\nPOINTS 1\nDATA ascii\n1 2 3 " + value + "\n"));
+    ASSERT_TRUE(scan.has_time);
+    EXPECT_FLOAT_EQ(scan.points.at(0).time, 0.05f) << type;
+  }
+}
+
 TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
   EXPECT_THROW(load_point_cloud("/nonexistent/cloud.ply"), InputError);
   const std::string truncated = temp_file(
@@ -125,6 +141,15 @@ TEST(VoxelFilter, AveragesPointsPerVoxel) {
   EXPECT_NEAR(out[0].x(), 0.2f, 1e-6);
   EXPECT_NEAR(out[1].x(), 1.5f, 1e-6);
   EXPECT_THROW(voxel_downsample(pts, 0.0), InputError);
+}
+
+// Voxels far from the origin stay apart (a packed key used to clamp every index beyond 2^20
+// voxels onto one boundary voxel); a coordinate without a voxel is an error.
+TEST(VoxelFilter, FarVoxelsStayApartAndNonFinitePointsAreRefused) {
+  const PointCloud3f far{{200e3f, 0, 0}, {300e3f, 0, 0}, {-250e3f, 0, 0}, {0, 0, 0}};
+  EXPECT_EQ(voxel_downsample(far, 0.1).size(), 4u);
+  const PointCloud3f bad{{0, 0, 0}, {std::numeric_limits<float>::quiet_NaN(), 0, 0}};
+  EXPECT_THROW(voxel_downsample(bad, 0.1), InputError);
 }
 
 TEST(VoxelFilter, NearestPointStaysOnTheSurfacesOfACorner) {

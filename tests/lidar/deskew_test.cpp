@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 #include "ray_caster.hpp"
@@ -47,6 +49,27 @@ TEST(Deskew, MovesEveryPointToTheStampPoseRotationAndTranslation) {
   const double after = rig.max_error_m(sim.scan, sim.hits_w);
   EXPECT_GT(before, 1.0);  // 0.15 rad of yaw over a sweep moves far points by metres
   EXPECT_LT(after, 1e-4);  // float storage only
+}
+
+// A cloud stored beam after beam (an Ouster's rows) changes time at every point: the motion is
+// still queried once per firing, and the points move exactly as in firing order.
+TEST(Deskew, PointsOutOfFiringOrderQueryTheMotionOncePerFiring) {
+  const MovingRig rig;
+  test::SimScan sim = rig.scan();
+  LidarScan by_ring = sim.scan;
+  std::stable_sort(by_ring.points.begin(), by_ring.points.end(),
+                   [](const LidarPoint& a, const LidarPoint& b) { return a.ring < b.ring; });
+  ASSERT_NE(by_ring.points[0].time, by_ring.points[1].time);  // a new time at every point
+  const ConstantTwistMotion motion(rig.omega_b, rig.v_b);
+  const DeskewStats stats = deskew_scan(by_ring, motion, rig.T_b_l);
+  EXPECT_EQ(stats.motion_queries, 1800u);
+  deskew_scan(sim.scan, motion, rig.T_b_l);
+  std::stable_sort(sim.scan.points.begin(), sim.scan.points.end(),
+                   [](const LidarPoint& a, const LidarPoint& b) { return a.ring < b.ring; });
+  for (std::size_t i = 0; i < by_ring.points.size(); ++i) {
+    ASSERT_EQ(by_ring.points[i].x, sim.scan.points[i].x) << i;
+    ASSERT_EQ(by_ring.points[i].z, sim.scan.points[i].z) << i;
+  }
 }
 
 TEST(Deskew, RotationOnlyIsNotEnough) {

@@ -89,6 +89,23 @@ TEST(ScanRegistration, FailsClearlyWithoutMapOrCorrespondences) {
             RegistrationStatus::kTooFewCorrespondences);
 }
 
+// A failed registration returns the guess and no information, whichever check failed last.
+TEST(ScanRegistration, TooFewInliersReturnsTheGuess) {
+  const test::SimScene scene = test::room_scene();
+  const LocalMap map = test::map_from_poses(scene, test::vlp16(), {kMapPose}, 0.01);
+  const ScanFeatures f = test::static_scan_features(scene, test::vlp16(), kScanPose, 0.01, 7);
+  RegistrationConfig config;
+  config.min_inlier_ratio = 1.0;     // every feature an inlier,
+  config.inlier_threshold_m = 1e-4;  // within 0.1 mm, under 1 cm of range noise
+  const SE3 guess = perturbed(kScanPose, 0.3, -0.2, 0.1, 0.03, -0.02, 0.08);
+  const RegistrationResult r = register_scan(f, map, guess, config);
+  EXPECT_EQ(r.status, RegistrationStatus::kLowInlierRatio);
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(r.T_m_l.matrix().isApprox(guess.matrix(), 1e-12));
+  EXPECT_TRUE(r.measurement_T_m_l.matrix().isApprox(guess.matrix(), 1e-12));
+  EXPECT_EQ(r.information.norm(), 0.0);
+}
+
 TEST(ScanRegistration, ConfigLoadsWithItsDegeneracySection) {
   const auto reader = ConfigReader::from_string(
       "max_iterations: 12\nrobust_scale_m: 0.2\ndegeneracy:\n  min_normalized_eigenvalue: 0.05\n",
