@@ -2,13 +2,24 @@
 #include "lpvimo/eval/associate.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/eval/report.hpp"
 #include "lpvimo/io/trajectory_io.hpp"
 
 namespace lpvimo {
 namespace {
+
+/// |a − b| in unsigned arithmetic: exact even when the difference does not fit in int64.
+std::uint64_t abs_diff(TimeNs a, TimeNs b) {
+  const auto ua = static_cast<std::uint64_t>(a);
+  const auto ub = static_cast<std::uint64_t>(b);
+  return a > b ? ua - ub : ub - ua;
+}
 
 /// Index of the stamp in `sorted` nearest to `t` (the earlier one on a tie, like numpy's argmin).
 std::size_t nearest(const std::vector<TimeNs>& sorted, TimeNs t) {
@@ -16,7 +27,42 @@ std::size_t nearest(const std::vector<TimeNs>& sorted, TimeNs t) {
   if (it == sorted.begin()) return 0;
   if (it == sorted.end()) return sorted.size() - 1;
   const std::size_t after = static_cast<std::size_t>(it - sorted.begin());
-  return (t - sorted[after - 1] <= *it - t) ? after - 1 : after;
+  return abs_diff(t, sorted[after - 1]) <= abs_diff(*it, t) ? after - 1 : after;
+}
+
+/// 2^63 ns in seconds: the first duration that int64 nanoseconds cannot hold.
+constexpr double kInt64RangeS = 9.223372036854775808e9;
+
+/// The largest accepted stamp difference [ns]; one at or beyond the int64 range accepts any.
+std::uint64_t max_diff_ns(double max_diff_s) {
+  if (!(max_diff_s >= 0.0)) {
+    throw InputError("associate: max time difference must be >= 0 s, got " +
+                     format_double(max_diff_s));
+  }
+  if (max_diff_s >= kInt64RangeS) return std::numeric_limits<std::uint64_t>::max();
+  return static_cast<std::uint64_t>(s_to_ns(max_diff_s));
+}
+
+/// The estimate stamps plus the offset, InputError when the offset or a shifted stamp is outside
+/// the int64 ns range.
+std::vector<TimeNs> shifted_stamps(const PoseTrajectory& est, double offset_s) {
+  if (!std::isfinite(offset_s) || !(std::abs(offset_s) < kInt64RangeS)) {
+    throw InputError("associate: time offset " + format_double(offset_s) +
+                     " s is not finite or beyond ±9.2e9 s (the int64 nanosecond range)");
+  }
+  const TimeNs offset_ns = s_to_ns(offset_s);
+  std::vector<TimeNs> shifted(est.t_ns);
+  for (TimeNs& t : shifted) {
+    const bool overflow = offset_ns > 0 ? t > std::numeric_limits<TimeNs>::max() - offset_ns
+                                        : t < std::numeric_limits<TimeNs>::min() - offset_ns;
+    if (overflow) {
+      throw InputError("associate: time offset " + format_double(offset_s) + " s moves stamp " +
+                       format_ns_as_seconds(t) + " s of '" + est.name +
+                       "' outside the int64 nanosecond range");
+    }
+    t += offset_ns;
+  }
+  return shifted;
 }
 
 void require_increasing(const PoseTrajectory& t) {
@@ -57,25 +103,19 @@ Association associate(const PoseTrajectory& ref, const PoseTrajectory& est,
       a.est_index.push_back(i);
     }
   } else {
-    if (!(options.max_diff_s >= 0.0)) {
-      throw InputError("associate: max time difference must be >= 0 s");
-    }
+    const std::uint64_t max_diff = max_diff_ns(options.max_diff_s);
     require_increasing(ref);
     require_increasing(est);
-    const TimeNs max_diff_ns = s_to_ns(options.max_diff_s);
-    const TimeNs offset_ns = s_to_ns(options.offset_s);
-    std::vector<TimeNs> est_shifted(est.t_ns);
-    for (TimeNs& t : est_shifted) t += offset_ns;
-    // evo walks the shorter trajectory (the reference when both are equally long).
-    const bool est_shorter = est.size() < ref.size();
-    const std::vector<TimeNs>& walk = est_shorter ? est_shifted : ref.t_ns;
-    const std::vector<TimeNs>& search = est_shorter ? ref.t_ns : est_shifted;
+    const std::vector<TimeNs> est_shifted = shifted_stamps(est, options.offset_s);
+    // evo walks the reference only when the estimate is longer (snd_longer), else the estimate.
+    const bool walk_ref = est.size() > ref.size();
+    const std::vector<TimeNs>& walk = walk_ref ? ref.t_ns : est_shifted;
+    const std::vector<TimeNs>& search = walk_ref ? est_shifted : ref.t_ns;
     for (std::size_t i = 0; i < walk.size(); ++i) {
       const std::size_t j = nearest(search, walk[i]);
-      const TimeNs diff = walk[i] > search[j] ? walk[i] - search[j] : search[j] - walk[i];
-      if (diff > max_diff_ns) continue;
-      a.ref_index.push_back(est_shorter ? j : i);
-      a.est_index.push_back(est_shorter ? i : j);
+      if (abs_diff(walk[i], search[j]) > max_diff) continue;
+      a.ref_index.push_back(walk_ref ? i : j);
+      a.est_index.push_back(walk_ref ? j : i);
     }
     if (a.ref_index.empty()) {
       throw InputError(

@@ -2,6 +2,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/eval/associate.hpp"
 #include "test_trajectories.hpp"
@@ -50,6 +52,59 @@ TEST(Associate, ShorterTrajectoryIsWalkedAndTiesPickTheEarlierStamp) {
       associate(stamped({0, 100'000'000}, "ref"),
                 stamped({-2'000'000, 1'000'000, 4'000'000, 99'000'000, 130'000'000}, "est"));
   EXPECT_EQ(b.est_index, (std::vector<std::size_t>{1, 3}));
+}
+
+TEST(Associate, EquallyLongTrajectoriesWalkTheEstimate) {
+  // evo walks the reference only when the estimate is strictly longer. With equal lengths every
+  // estimate pose looks for its nearest reference pose: the one at 5 ms pairs with the reference
+  // at 0 (matched twice) and the reference at 1 s stays unmatched. Walking the reference instead
+  // drops the estimate at 5 ms: 3 pairs instead of 4.
+  const PoseTrajectory ref = stamped({0, 1'000'000'000, 2'000'000'000, 3'000'000'000}, "ref");
+  const PoseTrajectory est = stamped({0, 5'000'000, 2'000'000'000, 3'000'000'000}, "est");
+  const Association a = associate(ref, est, {0.01, 0.0});
+  EXPECT_EQ(a.ref_index, (std::vector<std::size_t>{0, 0, 2, 3}));
+  EXPECT_EQ(a.est_index, (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(a.est.t_ns[1], 5'000'000);
+}
+
+TEST(Associate, MaxDiffBeyondTheNanosecondRangeAcceptsAnyDifference) {
+  const PoseTrajectory ref = stamped({0, 1'000'000'000, 2'000'000'000}, "ref");
+  const PoseTrajectory est = stamped({400'000'000'000}, "est");  // 398 s after the last one
+  for (const double max_diff : {std::numeric_limits<double>::infinity(), 1e10, 9.3e9, 9e9}) {
+    const Association a = associate(ref, est, {max_diff, 0.0});
+    EXPECT_EQ(a.ref_index, (std::vector<std::size_t>{2})) << max_diff;
+    EXPECT_EQ(a.est_index, (std::vector<std::size_t>{0})) << max_diff;
+  }
+  // Stamps 1.8e19 ns apart: the difference does not fit in int64 and must not wrap to a small one.
+  const PoseTrajectory early = stamped({-9'000'000'000'000'000'000}, "early");
+  const PoseTrajectory late = stamped({9'000'000'000'000'000'000}, "late");
+  EXPECT_THROW(associate(early, late, {1.0, 0.0}), InputError);
+  EXPECT_EQ(associate(early, late, {std::numeric_limits<double>::infinity(), 0.0}).ref.size(), 1u);
+}
+
+TEST(Associate, RejectsOffsetsOutsideTheNanosecondRange) {
+  const PoseTrajectory ref = stamped({0, 1'000'000'000}, "ref");
+  const PoseTrajectory est = stamped({0, 1'000'000'000}, "est");
+  for (const double bad :
+       {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN(), 1e10, -9.3e9}) {
+    EXPECT_THAT(
+        [&] {
+          associate(ref, est, {0.01, bad});
+        },
+        ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("time offset")))
+        << bad;
+  }
+  // In range itself, but it moves an estimate stamp (1.4e18 ns) past the int64 range.
+  const PoseTrajectory late = stamped({1'400'000'000'000'000'000}, "late");
+  EXPECT_THAT(
+      [&] {
+        associate(late, late, {0.01, 8e9});
+      },
+      ::testing::ThrowsMessage<InputError>(
+          ::testing::HasSubstr("moves stamp 1400000000.000000000 s of 'late'")));
+  // A large offset that keeps the stamps in range is accepted.
+  EXPECT_EQ(associate(late, late, {std::numeric_limits<double>::infinity(), -8e9}).ref.size(), 1u);
 }
 
 TEST(Associate, RejectsStampsThatDoNotIncrease) {
