@@ -1,15 +1,29 @@
 // Relative pose error and evo's pair selection (see metrics.hpp).
-#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/eval/metrics.hpp"
+#include "lpvimo/eval/report.hpp"
 
 namespace lpvimo {
 namespace {
 
 using IdPairs = std::vector<std::pair<std::size_t, std::size_t>>;
+
+/// The first k in [lo, hi) for which pred(k) holds, hi if none; pred must be false, then true.
+template <typename Pred>
+std::size_t first_where(std::size_t lo, std::size_t hi, Pred pred) {
+  while (lo < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (pred(mid)) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
+  }
+  return lo;
+}
 
 IdPairs pairs_by_frames(std::size_t n, std::size_t d, bool all_pairs) {
   IdPairs pairs;
@@ -44,12 +58,21 @@ IdPairs pairs_by_path(const PoseTrajectory& traj, double delta_m, double tol_m, 
     dist[i] = dist[i - 1] + (traj.position(i) - traj.position(i - 1)).norm();
   }
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double target = dist[i] + delta_m;
-    auto it =
-        std::lower_bound(dist.begin() + static_cast<std::ptrdiff_t>(i) + 1, dist.end(), target);
-    std::size_t j = it == dist.end() ? n - 1 : static_cast<std::size_t>(it - dist.begin());
-    if (j > i + 1 && std::abs(dist[j - 1] - target) <= std::abs(dist[j] - target)) --j;
-    if (std::abs(dist[j] - target) <= tol_m) pairs.emplace_back(i, j);
+    // evo: the first j > i of least |(dist[j] − dist[i]) − delta| (np.argmin), in its arithmetic.
+    // The signed excess never decreases with j (rounding is monotonic), so that j is the first
+    // one with excess ≥ 0 or, when closer, the first of the run of equal excesses just below it
+    // (the path stands still there); on a tie the lower index.
+    const auto excess = [&](std::size_t j) { return (dist[j] - dist[i]) - delta_m; };
+    const std::size_t above =
+        first_where(i + 1, n, [&](std::size_t j) { return excess(j) >= 0.0; });
+    std::size_t j = above;
+    if (above > i + 1) {
+      const double below_excess = excess(above - 1);
+      const std::size_t below =
+          first_where(i + 1, above, [&](std::size_t k) { return excess(k) >= below_excess; });
+      if (above == n || -below_excess <= excess(above)) j = below;
+    }
+    if (std::abs(excess(j)) <= tol_m) pairs.emplace_back(i, j);
   }
   return pairs;
 }
@@ -80,14 +103,17 @@ std::vector<std::pair<std::size_t, std::size_t>> rpe_pairs(const PoseTrajectory&
       throw ConfigError("RPE delta in frames must be an integer, got " +
                         std::to_string(options.delta));
     }
-    pairs = pairs_by_frames(trajectory.size(), static_cast<std::size_t>(options.delta),
-                            options.all_pairs);
+    // A delta of the length or more gives no pair (reported below); it may not fit in size_t.
+    if (options.delta < static_cast<double>(trajectory.size())) {
+      pairs = pairs_by_frames(trajectory.size(), static_cast<std::size_t>(options.delta),
+                              options.all_pairs);
+    }
   } else {
     pairs = pairs_by_path(trajectory, options.delta, options.delta * options.rel_tol,
                           options.all_pairs);
   }
   if (pairs.empty()) {
-    throw InputError("RPE: delta " + std::to_string(options.delta) +
+    throw InputError("RPE: delta " + format_double(options.delta) +
                      (options.unit == RpeUnit::kFrames ? " frames" : " m") +
                      " gives no pose pairs on '" + trajectory.name + "' (" +
                      std::to_string(trajectory.size()) + " poses, " +

@@ -1,7 +1,9 @@
 // Error statistics, APE, and RPE with evo's pair selection.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
@@ -12,6 +14,17 @@ namespace lpvimo {
 namespace {
 
 using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
+
+/// Unrotated poses at the given x positions, 1 s apart.
+PoseTrajectory along_x(std::initializer_list<double> xs) {
+  PoseTrajectory t;
+  t.name = "along_x";
+  for (const double x : xs) {
+    t.push_back(static_cast<TimeNs>(t.size()) * 1'000'000'000,
+                SE3(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x, 0, 0)));
+  }
+  return t;
+}
 
 TEST(ComputeStats, MatchesNumpyDefinitions) {
   const ErrorStats s = compute_stats({4.0, 1.0, 3.0, 2.0});
@@ -86,6 +99,50 @@ TEST(RpePairs, MetresFollowEvoConsecutiveRule) {
   EXPECT_EQ(all.front(), (std::pair<std::size_t, std::size_t>{0, 10}));
   EXPECT_EQ(all[24], (std::pair<std::size_t, std::size_t>{24, 34}));
   EXPECT_EQ(all.back(), (std::pair<std::size_t, std::size_t>{25, 34}));
+}
+
+TEST(RpePairs, FramesDeltaAtOrBeyondTheLengthGivesNoPairs) {
+  // A delta too large for size_t must not be cast (undefined; it came out as 0: pairs (i, i)).
+  const PoseTrajectory t = test::straight_line(10);
+  RpeOptions o;
+  o.all_pairs = true;
+  o.delta = 1e30;
+  ASSERT_THAT([&] { rpe_pairs(t, o); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("gives no pose pairs")));
+  for (const bool all_pairs : {true, false}) {
+    o.all_pairs = all_pairs;
+    for (const double delta : {1e30, 1.8446744073709552e19, 1e19, 11.0, 10.0}) {
+      o.delta = delta;
+      EXPECT_THAT([&] { rpe_pairs(t, o); },
+                  ::testing::ThrowsMessage<InputError>(::testing::HasSubstr("gives no pose pairs")))
+          << delta << (all_pairs ? " all pairs" : "");
+    }
+    o.delta = 9.0;
+    EXPECT_EQ(rpe_pairs(t, o), (Pairs{{0, 9}}));
+  }
+}
+
+TEST(RpePairs, MetresAllPairsTakeTheFirstClosestPose) {
+  // evo: for each i the first j of least |path(i → j) − delta| (np.argmin). Path from pose 0:
+  // 0, 1, 1, 1, 3 m. With delta 1.05 m poses 1, 2, 3 are equally close (0.05 m): j = 1, not the
+  // last pose before the path passes the delta.
+  const PoseTrajectory est = along_x({0, 1, 1, 1, 3});
+  RpeOptions o;
+  o.delta = 1.05;
+  o.unit = RpeUnit::kMeters;
+  o.all_pairs = true;
+  EXPECT_EQ(rpe_pairs(est, o), (Pairs{{0, 1}}));
+  // Against a reference that moves on while the estimate stands: pair (0, 1) has no error, the
+  // pair (0, 3) would have 0.4 m.
+  const RpeResult r = compute_rpe(along_x({0, 1, 1.2, 1.4, 3}), est, o);
+  EXPECT_EQ(r.pairs, (Pairs{{0, 1}}));
+  EXPECT_EQ(r.translation.max, 0.0);
+  // Equally close below and above the delta (0.5 m each side, 1 and 2 m), with stretches of
+  // standing still on both sides: the lowest index wins.
+  o.delta = 1.5;
+  o.rel_tol = 0.5;
+  EXPECT_EQ(rpe_pairs(along_x({0, 1, 1, 2, 2}), o), (Pairs{{0, 1}, {1, 3}, {2, 3}}));
+  EXPECT_EQ(rpe_pairs(along_x({0, 1, 2}), o), (Pairs{{0, 1}, {1, 2}}));
 }
 
 TEST(ComputeRpe, ZeroForARigidlyMovedEstimateAndScaleShowsUp) {

@@ -67,8 +67,9 @@ struct RpeOptions {
 /// frames: consecutive (0, d), (d, 2d), … or all (i, i + d); metres, consecutive: walk the path,
 /// record an index each time the distance travelled since the last record reaches delta (the
 /// first record is the first index whose path from the start reaches delta) and pair consecutive
-/// records; metres, all pairs: for each i the j whose path length from i is closest to delta,
-/// kept when within the tolerance. InputError when no pair results.
+/// records; metres, all pairs: for each i the first j whose path length from i is closest to
+/// delta (np.argmin: the lowest index on a tie), kept when within the tolerance. InputError when
+/// no pair results (also for a delta in frames of the length or more).
 std::vector<std::pair<std::size_t, std::size_t>> rpe_pairs(const PoseTrajectory& trajectory,
                                                            const RpeOptions& options);
 
