@@ -1,5 +1,6 @@
 // Readers of TUM, KITTI and EuRoC/ASL trajectory files (see trajectory_io.hpp).
 #include <Eigen/Geometry>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -80,6 +81,47 @@ TimeNs to_stamp_ns(std::string_view field, int scale_pow10, const std::string& p
   return *value;
 }
 
+/// Whether a decimal accepted by parse_scaled_decimal has a non-zero fraction: "0.5", "15e-1",
+/// "1e-20" do; "2", "2.000", "1.5e3", "25000e-1" do not.
+bool has_fraction(std::string_view text) {
+  std::size_t i = 0;
+  if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+  std::string digits;  // of the mantissa, without the point
+  long shift = 0;      // value = digits · 10^shift
+  bool seen_point = false;
+  for (; i < text.size(); ++i) {
+    const char c = text[i];
+    if (std::isdigit(static_cast<unsigned char>(c))) {
+      digits.push_back(c);
+      if (seen_point) --shift;
+    } else if (c == '.') {
+      seen_point = true;
+    } else {
+      break;
+    }
+  }
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    const bool negative = i < text.size() && text[i] == '-';
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    long exponent = 0;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) {
+      if (exponent < 100000) exponent = exponent * 10 + (text[i] - '0');
+    }
+    shift += negative ? -exponent : exponent;
+  }
+  while (!digits.empty() && digits.back() == '0') {
+    digits.pop_back();
+    ++shift;
+  }
+  return !digits.empty() && shift < 0;
+}
+
+/// Removes a UTF-8 byte order mark from the start of the first line.
+void strip_bom(std::string& line) {
+  if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+}
+
 std::ifstream open_or_throw(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open trajectory file");
@@ -93,6 +135,7 @@ std::vector<DataLine> read_data_lines(const std::string& path, bool commas,
   std::vector<std::size_t> numbers;
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (number == 1) strip_bom(line);
     if (!is_data_line(line)) continue;
     storage.push_back(line);
     numbers.push_back(number);
@@ -155,6 +198,7 @@ TrajectoryFormat detect_trajectory_format(const std::string& path) {
   std::ifstream in = open_or_throw(path);
   std::string line;
   for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (number == 1) strip_bom(line);
     if (!is_data_line(line)) continue;
     if (line.find(',') != std::string::npos) return TrajectoryFormat::kAsl;
     const std::size_t n = split_fields(line, false).size();
@@ -203,6 +247,11 @@ PoseTrajectory read_trajectory(const std::string& path, TrajectoryFormat format,
       case TrajectoryFormat::kAsl:
         require_fields(l, 8, true, "ASL", path);
         traj.t_ns.push_back(to_stamp_ns(l.fields[0], 0, path, l.number));
+        if (has_fraction(l.fields[0])) {
+          throw InputError(where(path, l.number) + "ASL stamp '" + std::string(l.fields[0]) +
+                           "' has a fraction: ASL stamps are integer nanoseconds; this looks "
+                           "like seconds (TUM is 't x y z qx qy qz qw', blank-separated)");
+        }
         traj.T_w_b.push_back(pose_from_quaternion({num(1), num(2), num(3)}, num(4), num(5), num(6),
                                                   num(7), path, l.number));
         break;

@@ -108,6 +108,40 @@ TEST(ReadTrajectory, AslNanosecondsQuaternionWFirstExtraColumnsIgnored) {
   EXPECT_TRUE(t.position(1).isApprox(Eigen::Vector3d(1.5, -2, 0.25)));
 }
 
+TEST(ReadTrajectory, AslStampsWithAFractionAreRejected) {
+  // A comma-separated file with stamps in seconds is detected as ASL; its stamps must not be
+  // rounded to whole nanoseconds (0.5 → 1 ns, 1.5 → 2 ns).
+  const std::string seconds = "0.5,0,0,0,1,0,0,0\n1.5,1,0,0,1,0,0,0\n";
+  EXPECT_THAT(read_error("frac1.csv", seconds), HasSubstr("frac1.csv:1: ASL stamp '0.5'"));
+  EXPECT_THAT(read_error("frac1.csv", seconds), HasSubstr("integer nanoseconds"));
+  EXPECT_THAT(read_error("frac2.csv", "1403715273262142976.25,0,0,0,1,0,0,0\n"),
+              HasSubstr("frac2.csv:1: ASL stamp"));
+  EXPECT_THAT(read_error("frac3.csv", "1,0,0,0,1,0,0,0\n15e-1,0,0,0,1,0,0,0\n"),
+              HasSubstr("frac3.csv:2: ASL stamp '15e-1'"));
+  // Whole numbers of nanoseconds written with a point or an exponent are fine.
+  const PoseTrajectory t =
+      read_trajectory(write_temp("frac4.csv",
+                                 "1e3,0,0,0,1,0,0,0\n1.5e3,0,0,0,1,0,0,0\n2000.000,0,0,0,1,0,0,0\n"
+                                 "25000e-1,0,0,0,1,0,0,0\n1403715273262142976.0,0,0,0,1,0,0,0\n"));
+  EXPECT_EQ(t.t_ns, (std::vector<TimeNs>{1000, 1500, 2000, 2500, 1403715273262142976}));
+}
+
+TEST(ReadTrajectory, Utf8ByteOrderMarkAtTheStartIsSkipped) {
+  const std::string bom = "\xEF\xBB\xBF";
+  const std::string asl =
+      write_temp("bom.csv", bom +
+                                "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n0,0,0,0,1,0,0,0\n"
+                                "1000000000,1,0,0,1,0,0,0\n");
+  EXPECT_EQ(detect_trajectory_format(asl), TrajectoryFormat::kAsl);
+  EXPECT_EQ(read_trajectory(asl).t_ns, (std::vector<TimeNs>{0, 1000000000}));
+  const std::string tum = write_temp("bom.txt", bom + "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n");
+  EXPECT_EQ(detect_trajectory_format(tum), TrajectoryFormat::kTum);
+  EXPECT_EQ(read_trajectory(tum).t_ns, (std::vector<TimeNs>{0, 1000000000}));
+  // Only at the start of the file: elsewhere it is text that is not a number.
+  EXPECT_THAT(read_error("bom2.txt", "0 0 0 0 0 0 0 1\n" + bom + "1 1 0 0 0 0 0 1\n"),
+              HasSubstr("bom2.txt:2: '" + bom + "1' is not a valid time stamp"));
+}
+
 TEST(ReadTrajectory, KittiRotationKeptExactlyAsPrinted) {
   LPVIMO_REQUIRE_DATA(path, "evo/KITTI_00_ORB.txt");
   const PoseTrajectory t = read_trajectory(path);
