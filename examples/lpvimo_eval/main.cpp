@@ -50,6 +50,11 @@ int run(const Args& args) {
   if (!args.est_times.empty() && args.est_times.size() != args.est_paths.size()) {
     throw ConfigError("give one --est-times per --est or none");
   }
+  if (args.precision < 0) {
+    throw ConfigError("--precision must be >= 0 (0 = full round-trip precision), got " +
+                      std::to_string(args.precision));
+  }
+  const PlotPlane plot_plane = parse_plot_plane(args.plot_plane);
   EvalReport report;
   report.ref_path = args.ref_path;
   report.align = parse_align_mode(args.align);
@@ -103,8 +108,7 @@ int run(const Args& args) {
   if (!args.no_plots) {
     const std::string align_text =
         report.align == AlignMode::kNone ? "no alignment" : to_string(report.align) + " alignment";
-    write_top_view_png((out / "trajectory_top.png").string(), ref, aligned_estimates,
-                       parse_plot_plane(args.plot_plane),
+    write_top_view_png((out / "trajectory_top.png").string(), ref, aligned_estimates, plot_plane,
                        "Trajectories, top view (" + align_text + ")");
     write_ape_png((out / "ape_xyz.png").string(), curves,
                   ref.has_stamps() ? "time since start [s]" : "frame index",

@@ -24,4 +24,20 @@ if(TARGET lpvimo_eval AND EXISTS ${LPVIMO_EVO_DIR}/KITTI_00_gt.txt)
     set_tests_properties(lpvimo_eval_cli_rpe_${est} PROPERTIES
       PASS_REGULAR_EXPRESSION "RPE translation \\[m\\] +${rpe}" LABELS unit)
   endforeach()
+  # A bad --plot-plane or --precision is refused before anything is computed or written (the
+  # plot plane was first looked at when drawing, after stats.json). Plots on: they read the plane.
+  foreach(case "plot_plane;--plot-plane;zz;unknown plot plane 'zz'"
+               "precision;--precision;-3;--precision must be >= 0")
+    list(GET case 0 name)
+    list(GET case 1 option)
+    list(GET case 2 value)
+    list(GET case 3 message)
+    add_test(NAME lpvimo_eval_cli_bad_${name}
+      COMMAND lpvimo_eval --ref ${LPVIMO_EVO_DIR}/KITTI_00_gt.txt
+              --est ${LPVIMO_EVO_DIR}/KITTI_00_ORB.txt ${option} ${value}
+              --out ${CMAKE_CURRENT_BINARY_DIR}/cli_bad_${name})
+    set_tests_properties(lpvimo_eval_cli_bad_${name} PROPERTIES
+      PASS_REGULAR_EXPRESSION "lpvimo_eval: error: ${message}" FAIL_REGULAR_EXPRESSION "wrote"
+      LABELS unit)
+  endforeach()
 endif()
