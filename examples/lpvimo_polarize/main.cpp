@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                 out.gray.width, out.gray.height, out_dir.c_str(), ms);
     std::printf("superpixels %ld, dark %ld, saturated %ld (DoP 0, AoP 0 there)\n",
                 stats.superpixels, stats.dark, stats.saturated);
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_polarize: %s\n", e.what());
     return 1;
   }

@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
                 << '\n';
       return 2;
     }
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::cerr << "lpvimo_run: " << e.what() << '\n';
     return 1;
   }

@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
       std::printf(
           "%s: imu %zu, gt %zu, mag %zu, flow %zu, range %zu, lidar %zu (%zu points), cam %zu\n",
           dir.c_str(), c.imu, c.gt, c.mag, c.flow, c.range, c.lidar, c.points, c.cam);
-    } catch (const lpvimo::Error& e) {
+    } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
       std::fprintf(stderr, "%s: %s\n", dir.c_str(), e.what());
       ++failures;
     }

@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
         wall_run, wall() - wall_run, counts.imu, counts.lidar, counts.lidar_points,
         counts.lidar_missed, counts.camera, counts.mag, counts.flow, counts.flow_dropouts);
     std::printf("%s", stats.summary_yaml(degenerate_threshold).c_str());
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_sim: %s\n", e.what());
     return 1;
   }

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     if (!cv::imwrite(dir + "/lidar_degeneracy.png", img, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
       throw lpvimo::InputError(dir + "/lidar_degeneracy.png: cannot write");
     }
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_sim_plot: %s\n", e.what());
     return 1;
   }

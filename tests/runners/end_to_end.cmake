@@ -59,6 +59,17 @@ if(named EQUAL -1)
   message(FATAL_ERROR "lpvimo_run on a missing dataset does not name it:\n${out}\n${err}")
 endif()
 
+# An output folder that cannot be created (a file is in its way): the std::filesystem error is a
+# message and exit code 1, not an abort.
+execute_process(COMMAND ${RUN} --dataset ${WORK_DIR}/dataset --config ${CONFIG}
+                        --out ${WORK_DIR}/run/summary.txt/sub --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${err}" "lpvimo_run: " named)
+if(NOT rc EQUAL 1 OR named EQUAL -1)
+  message(FATAL_ERROR "lpvimo_run with --out under a file: exit '${rc}', expected 1 and a "
+                      "message:\n${out}\n${err}")
+endif()
+
 # A misspelt override is refused with the key's name (the config's unknown-key check).
 execute_process(COMMAND ${RUN} --dataset ${WORK_DIR}/dataset --config ${CONFIG}
                         --out ${WORK_DIR}/run_typo --set pose_grap.enabled=true
