@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <cstdio>
+#include <exception>
 #include <vector>
 
 #include "lpvimo/aiding/ellipsoid_fit.hpp"
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     std::printf("soft_iron: [%.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f]\n", S(0, 0),
                 S(0, 1), S(0, 2), S(1, 0), S(1, 1), S(1, 2), S(2, 0), S(2, 1), S(2, 2));
     std::printf("field_uT: %.4f\n", fit.field_uT);
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_magcal: %s\n", e.what());
     return 1;
   }

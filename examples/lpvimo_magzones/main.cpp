@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
     inside.print("inside");
     outside.print("outside");
     strong.print("strong");
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_magzones: %s\n", e.what());
     return 1;
   }

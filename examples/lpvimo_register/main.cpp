@@ -5,6 +5,7 @@
 // Rz(yaw)·Ry(pitch)·Rx(roll).
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <vector>
 
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
                 r.plane_correspondences, r.edge_correspondences, r.inliers, r.iterations,
                 r.converged ? "" : " (not converged)");
     return 0;
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::cerr << "error: " << e.what() << "\n";
     return 1;
   }

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <vector>
 
@@ -375,7 +376,7 @@ int main(int argc, char** argv) {
     const double g = median(gray.tracked);
     std::printf("ratio polarized / gray (median tracked): %.2f\n",
                 g > 0 ? median(polarized.tracked) / g : 0.0);
-  } catch (const lpvimo::Error& e) {
+  } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
     std::fprintf(stderr, "lpvimo_track: %s\n", e.what());
     return 1;
   }
