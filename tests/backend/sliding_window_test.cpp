@@ -15,6 +15,21 @@ namespace {
 // A chain of states whose velocities are linked by noisy differences and observed directly,
 // poses held by unary priors. The velocity part is linear-Gaussian, so a window of 3 that
 // marginalizes as it slides must give the newest velocity exactly as a batch over all states.
+// r = W·(x_j − x_i − z) on two 3-vectors.
+struct LinearDelta final : public ceres::SizedCostFunction<3, 3, 3> {
+  Eigen::Vector3d z;
+  Eigen::Matrix3d W;
+  LinearDelta(Eigen::Vector3d z_, Eigen::Matrix3d W_) : z(z_), W(W_) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    Eigen::Map<Eigen::Vector3d> res(r);
+    res = W * (Eigen::Vector3d(x[1]) - Eigen::Vector3d(x[0]) - z);
+    using Mat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+    if (J && J[0]) Eigen::Map<Mat3>{J[0]} = -W;
+    if (J && J[1]) Eigen::Map<Mat3>{J[1]} = W;
+    return true;
+  }
+};
+
 TEST(SlidingWindow, SlidingMatchesBatchOnLinearChain) {
   constexpr int kStates = 12;
   std::mt19937 rng(5);
@@ -27,20 +42,7 @@ TEST(SlidingWindow, SlidingMatchesBatchOnLinearChain) {
   const Eigen::Matrix3d W_v = 0.5 * Eigen::Matrix3d::Identity();
   const Eigen::Matrix3d W_dv = 3.0 * Eigen::Matrix3d::Identity();
   // v_j − v_i − z as a NormalPrior on the 6-vector [v_i; v_j] is not available, so use a
-  // tiny linear cost: r = W·(v_j − v_i − z).
-  struct DeltaCost final : public ceres::SizedCostFunction<3, 3, 3> {
-    Eigen::Vector3d z;
-    Eigen::Matrix3d W;
-    DeltaCost(Eigen::Vector3d z_, Eigen::Matrix3d W_) : z(z_), W(W_) {}
-    bool Evaluate(double const* const* x, double* r, double** J) const override {
-      Eigen::Map<Eigen::Vector3d> res(r);
-      res = W * (Eigen::Vector3d(x[1]) - Eigen::Vector3d(x[0]) - z);
-      using Mat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-      if (J && J[0]) Eigen::Map<Mat3>{J[0]} = -W;
-      if (J && J[1]) Eigen::Map<Mat3>{J[1]} = W;
-      return true;
-    }
-  };
+  // tiny linear cost (LinearDelta).
   const auto add_all = [&](SlidingWindow& w, int i) {
     NavState s;
     s.t_ns = (i + 1) * 100'000'000LL;
@@ -58,8 +60,9 @@ TEST(SlidingWindow, SlidingMatchesBatchOnLinearChain) {
          {st.b_g.data()}});
     if (w.size() > 1) {
       WindowState& prev = w.state(w.size() - 2);
-      w.add_factor(
-          {std::make_shared<DeltaCost>(z_dv[i], W_dv), nullptr, {prev.v_w.data(), st.v_w.data()}});
+      w.add_factor({std::make_shared<LinearDelta>(z_dv[i], W_dv),
+                    nullptr,
+                    {prev.v_w.data(), st.v_w.data()}});
     }
   };
 
@@ -174,21 +177,6 @@ TEST(SlidingWindow, AVelocityShiftMovesThePriorsMeanWithTheStates) {
   }
   EXPECT_GT(w.optimize().initial_cost, cost + 0.01);
 }
-
-// r = W·(x_j − x_i − z) on two 3-vectors.
-struct LinearDelta final : public ceres::SizedCostFunction<3, 3, 3> {
-  Eigen::Vector3d z;
-  Eigen::Matrix3d W;
-  LinearDelta(Eigen::Vector3d z_, Eigen::Matrix3d W_) : z(z_), W(W_) {}
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    Eigen::Map<Eigen::Vector3d> res(r);
-    res = W * (Eigen::Vector3d(x[1]) - Eigen::Vector3d(x[0]) - z);
-    using Mat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-    if (J && J[0]) Eigen::Map<Mat3>{J[0]} = -W;
-    if (J && J[1]) Eigen::Map<Mat3>{J[1]} = W;
-    return true;
-  }
-};
 
 // States A, B, C: priors on A, a velocity link A–C, priors on B (and, with `link_b_to_c`, an
 // accelerometer-bias link B–C). Marginalizing A leaves a prior on C that B's factors do not

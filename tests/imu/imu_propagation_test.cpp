@@ -73,17 +73,7 @@ TEST(ImuPropagation, RejectsUncoveredOrUnsortedStamps) {
 // from the last raw sample (or the start), so a batch of queries throws exactly when its last
 // query alone does, wherever the earlier ones fall.
 TEST(ImuPropagation, QueryStampsInsideAGapDoNotSplitIt) {
-  const auto stream = [](std::vector<double> t_s) {
-    std::vector<ImuSample> out;
-    for (const double t : t_s) {
-      ImuSample s;
-      s.t_ns = s_to_ns(t);
-      s.acc_mps2 = Eigen::Vector3d(0.1, 0.0, 9.81);
-      s.gyro_radps = Eigen::Vector3d(0.0, 0.0, 0.2);
-      out.push_back(s);
-    }
-    return out;
-  };
+  const auto stream = test::constant_samples_at;
   PropagationParams params;
   ASSERT_EQ(params.max_sample_gap_s, 0.1);
   const std::vector<ImuSample> gappy = stream({0.0, 0.15});

@@ -53,4 +53,18 @@ inline std::pair<double, double> chi2_mean_band95(int dof, int n) {
   return {q(-1.959964), q(1.959964)};
 }
 
+/// Constant samples (specific force 0.1 m/s² forward plus gravity, 0.2 rad/s of yaw) at the
+/// given stamps [s]: a stream with gaps where the stamps leave them.
+inline std::vector<ImuSample> constant_samples_at(const std::vector<double>& t_s) {
+  std::vector<ImuSample> out;
+  for (const double t : t_s) {
+    ImuSample s;
+    s.t_ns = s_to_ns(t);
+    s.acc_mps2 = Eigen::Vector3d(0.1, 0.0, 9.81);
+    s.gyro_radps = Eigen::Vector3d(0.0, 0.0, 0.2);
+    out.push_back(s);
+  }
+  return out;
+}
+
 }  // namespace lpvimo::test

@@ -205,16 +205,7 @@ TEST(Preintegration, AddRangeInterpolatesEnds) {
 // ranges [0, 0.075] and [0.075, 0.15] s made two 0.075 s steps that each passed add()'s check.
 // Consecutive ranges must throw exactly when the one range over their union does.
 TEST(Preintegration, ConsecutiveRangesDoNotSplitARawGap) {
-  const auto stream = [](std::vector<double> t_s) {
-    std::vector<ImuSample> out;
-    for (const double t : t_s) {
-      ImuSample s;
-      s.t_ns = s_to_ns(t);
-      s.acc_mps2 = Eigen::Vector3d(0.1, 0.0, 9.81);
-      out.push_back(s);
-    }
-    return out;
-  };
+  const auto stream = test::constant_samples_at;
   PreintegrationParams params;
   ASSERT_EQ(params.max_sample_gap_s, 0.1);
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
