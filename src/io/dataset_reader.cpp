@@ -181,6 +181,25 @@ CameraFrame DatasetReader::camera(std::size_t i) const {
   return f;
 }
 
+namespace {
+
+// Reads one listed file and hands it on; a file that cannot be read goes to on_unreadable (only
+// the reading is guarded: an error of the consumer's own is not taken for one).
+template <typename Read, typename Deliver>
+void read_then(DatasetConsumer& consumer, const char* sensor, TimeNs t_ns, Read read,
+               Deliver deliver) {
+  decltype(read()) message;
+  try {
+    message = read();
+  } catch (const InputError& e) {
+    consumer.on_unreadable(sensor, t_ns, e.what());
+    return;
+  }
+  deliver(message);
+}
+
+}  // namespace
+
 void DatasetConsumer::on_unreadable(const std::string& /*sensor*/, TimeNs /*t_ns*/,
                                     const std::string& what) {
   throw InputError(what);
@@ -226,28 +245,16 @@ void DatasetReader::replay(DatasetConsumer& consumer) const {
       case 4:
         consumer.on_range(range_[i]);
         break;
-      case 5: {
-        LidarScan scan;
-        try {
-          scan = lidar(i);
-        } catch (const InputError& e) {
-          consumer.on_unreadable("lidar", lidar_stamps_[i], e.what());
-          break;
-        }
-        consumer.on_lidar(scan);
+      case 5:
+        read_then(
+            consumer, "lidar", lidar_stamps_[i], [&] { return lidar(i); },
+            [&](const LidarScan& scan) { consumer.on_lidar(scan); });
         break;
-      }
-      default: {
-        CameraFrame frame;
-        try {
-          frame = camera(i);
-        } catch (const InputError& e) {
-          consumer.on_unreadable("camera", camera_stamps_[i], e.what());
-          break;
-        }
-        consumer.on_camera(frame);
+      default:
+        read_then(
+            consumer, "camera", camera_stamps_[i], [&] { return camera(i); },
+            [&](const CameraFrame& frame) { consumer.on_camera(frame); });
         break;
-      }
     }
   }
 }
