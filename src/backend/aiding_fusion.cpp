@@ -8,6 +8,7 @@
 #include "lpvimo/aiding/flow_dropped_frames.hpp"
 #include "lpvimo/aiding/flow_factor.hpp"
 #include "lpvimo/aiding/heading_factor.hpp"
+#include "lpvimo/aiding/range_at_stamp.hpp"
 #include "lpvimo/aiding/robust_loss.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/imu/preintegration.hpp"
@@ -60,8 +61,10 @@ AidingFusion::AidingFusion(const EstimatorConfig& config, const DatasetCalib& ca
     if (!flow_) throw ConfigError("Estimator: accelerometer_fault.enabled needs use_flow");
     acc_fault_.emplace(cfg_.acc_fault);
   }
-  if (flow_ && flow_->angular && !range_ && !cfg_.flow.distance_from_state) {
-    throw ConfigError("Estimator: raw angular flow needs use_range or flow.distance_from_state");
+  if (flow_ && flow_->angular && !range_) {
+    // d = range reading, or d from the state above the range's ground level: a range either way
+    // (the ground is not at the first body pose's height).
+    throw ConfigError("Estimator: raw angular flow needs use_range with a range0 calibration");
   }
 }
 
@@ -123,8 +126,13 @@ void AidingFusion::add_factors(SlidingWindow& window, WindowState& prev, WindowS
   if (mag_) add_mag(window, state, predicted, batch.mag, health);
   if (range_) {
     for (const auto& r : batch.range) {
-      last_range_ = r;
+      recent_ranges_.push_back(r);
       add_height(window, state, predicted, range_beam_, r.range_m, r.t_ns, health, &health.range);
+    }
+    // Enough history for this batch's flow readings, which lie within a state interval.
+    while (recent_ranges_.size() > 2 &&
+           recent_ranges_.front().t_ns < recent_ranges_.back().t_ns - s_to_ns(2.0)) {
+      recent_ranges_.pop_front();
     }
   } else if (ground_) {
     // The flow module's height, measured along its view axis.
@@ -152,6 +160,17 @@ void AidingFusion::add_mag(SlidingWindow& window, WindowState& state, const NavS
   }
   health.mag.superseded += nearest ? mags.size() - 1 : 0;  // the nearest one stands for them
   if (!nearest) return;
+  if (!heading_initialized_) {
+    // No reading in the static window: the world's yaw is the first body pose's, not ENU, and a
+    // heading factor would pull it by an arbitrary offset. The magnetometer sits this run out.
+    ++health.mag.ignored;
+    health.mag.status = SubsystemStatus::kDegraded;
+    health.mag.last_error =
+        "no magnetometer reading in the static window, so no initial heading: heading factors "
+        "off for this run (t = " +
+        std::to_string(nearest->t_ns) + " ns)";
+    return;
+  }
   const Eigen::Vector3d B_b = mag_->calibrated_b(nearest->field_uT);
   const MagnetometerGateResult gate =
       mag_gate_->evaluate(B_b, predicted.R_w_b(), heading_initialized_);
@@ -259,15 +278,25 @@ void AidingFusion::add_flow(SlidingWindow& window, WindowState& state, const Nav
     // (the latest reading), or the state.
     double d_m = f.height_m;
     if (f.angular && !c.distance_from_state) {
-      if (!last_range_ || std::llabs(last_range_->t_ns - f.t_ns) > s_to_ns(0.2)) {
+      const std::optional<double> range_m = range_at_stamp(recent_ranges_, f.t_ns, 0.2);
+      if (!range_m) {
         ++health.flow.rejected_invalid;
         health.flow.last_error =
-            "angular flow without a recent range (t = " + std::to_string(f.t_ns) + " ns)";
+            "angular flow without a range within 0.2 s (t = " + std::to_string(f.t_ns) + " ns)";
         continue;
       }
-      d_m = last_range_->range_m + cfg_.range.offset_m;
+      d_m = *range_m + cfg_.range.offset_m;
     } else if (f.angular) {
-      d_m = 1.0;  // checked by the factor itself from the state
+      // The factor takes d from the state; the gate judges the state's d at the prediction.
+      if (!distance_to_ground(flow_mount_, predicted.p_w_b, predicted.R_w_b(), ground_->ground_z(),
+                              d_m) ||
+          !(d_m > 0.0)) {
+        ++health.flow.gated;
+        health.flow.last_error =
+            "angular flow: the predicted state has no distance to the ground (t = " +
+            std::to_string(f.t_ns) + " ns)";
+        continue;
+      }
     }
     const FlowGateReason gate = flow_gate_->evaluate(f, d_m, cos_down);
     health.flow_gates = flow_gate_->counts();

@@ -3,6 +3,7 @@
 // docs/factors.md). Each aiding message is attached to the window state nearest in time.
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -100,8 +101,8 @@ class AidingFusion {
   std::optional<RangeCalib> range_;
   RangeBeam range_beam_;
   std::optional<GroundLevelTracker> ground_;
-  std::optional<RangeSample> last_range_;               // for the distance of raw angular flow
-  std::optional<TimeNs> last_flow_t_ns_;                // for the frames dropped before a reading
+  std::deque<RangeSample> recent_ranges_;  // for the distance of raw angular flow (range_at_stamp)
+  std::optional<TimeNs> last_flow_t_ns_;   // for the frames dropped before a reading
   std::optional<FramePeriodCheck> frame_period_check_;  // of optical_flow.frame_period_s
   std::optional<AccelerometerFaultMonitor> acc_fault_;
   std::vector<PoseGraphHeight> fused_heights_;

@@ -117,6 +117,30 @@ TEST(EstimatorInput, LateAndFarAheadAidingMessagesAreRejected) {
   EXPECT_EQ(est.health().mag.rejected_invalid, 1u);
 }
 
+// A magnetometer whose first reading comes after the static window gives no initial heading:
+// the world's yaw is then the first pose's, and heading factors would pull it by an arbitrary
+// offset. Its readings are counted as ignored, with the reason, instead of being fused.
+TEST(EstimatorInput, AMagnetometerWithoutAnInitialHeadingSitsTheRunOut) {
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
+  cfg.use_lidar = cfg.use_flow = cfg.use_range = false;
+  const DatasetCalib calib = simulated_calib();
+  Estimator est(cfg, calib);
+  const TimeNs t0 = 1'000'000'000;
+  feed_rest(est, t0, t0 + s_to_ns(2.0));  // initialized at t0 + 1 s, no magnetometer yet
+  ASSERT_TRUE(est.initialized());
+  const TimeNs offset = s_to_ns(calib.mag->base.time_offset_s);
+  for (TimeNs t = t0 + s_to_ns(2.0); t < t0 + s_to_ns(4.0); t += 20'000'000) {
+    feed_rest(est, t, t + 20'000'000);
+    ASSERT_EQ(est.add_magnetometer({t - offset, {20.0, 0.0, -40.0}}), MessageStatus::kAccepted);
+  }
+  est.flush();
+  const SensorHealth& m = est.health().mag;
+  EXPECT_EQ(m.used, 0u);
+  EXPECT_GT(m.ignored, 5u);
+  EXPECT_EQ(m.received, accounted(m));
+  EXPECT_NE(m.last_error.find("no initial heading"), std::string::npos) << m.last_error;
+}
+
 // A scan of missed returns only (non-finite, or every point at the origin) holds no return.
 TEST(EstimatorInput, AScanWithoutAFiniteReturnIsInvalid) {
   Estimator est(test::lio_config(), simulated_calib());

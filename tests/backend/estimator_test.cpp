@@ -406,6 +406,22 @@ TEST(Estimator, RangeHoldsTheHeightOfAVehicleThatStartsAboveItsGround) {
   EXPECT_EQ(est.health().lidar.rejected_invalid, 0u);
 }
 
+// Raw angular flow needs a range: its distance is the range reading, or with
+// distance_from_state the state's height above the range's ground level (not the first pose's).
+TEST(Estimator, RawAngularFlowWithoutARangeIsAConfigError) {
+  const SceneSimulator simulator(make_scene('a'), cart_with_raw_flow_and_range(1.0));
+  for (const char* from_state : {"false", "true"}) {
+    EXPECT_THROW(Estimator(EstimatorConfig::load(ConfigReader::from_string(
+                               std::string("use_lidar: false\nuse_flow: true\nuse_range: false\n"
+                                           "optical_flow:\n  distance_from_state: ") +
+                                   from_state + "\n",
+                               "flow_no_range")),
+                           simulator.calib()),
+                 ConfigError)
+        << from_state;
+  }
+}
+
 // A flow frame period written for another sensor (the PMW3901's 9.9 ms against a 50 Hz module)
 // is found out from the reading gaps and reported, and the dropped-frame rescaling stops; the
 // sensor's own period passes.
