@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
     std::printf("# lpvimo_magcal: %zu readings from %s\n", fit.samples, csv.c_str());
     std::printf("# | |S^-1(m-h)| - F |: rms %.4f uT, max %.4f uT; normal-equation condition %.3g\n",
                 fit.norm_rms_uT, fit.norm_max_uT, fit.condition);
+    std::printf("# hard-iron sigma %.4f uT (max %.4f), direction coverage %.4f (min %.4f)\n",
+                fit.hard_iron_sigma_uT, lpvimo::kEllipsoidMaxHardIronSigmaOfField * fit.field_uT,
+                fit.coverage, lpvimo::kEllipsoidMinCoverage);
     std::printf("hard_iron_uT: [%.6f, %.6f, %.6f]\n", h.x(), h.y(), h.z());
     std::printf("soft_iron: [%.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f, %.6f]\n", S(0, 0),
                 S(0, 1), S(0, 2), S(1, 0), S(1, 1), S(1, 2), S(2, 0), S(2, 1), S(2, 2));
