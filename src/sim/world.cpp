@@ -1,6 +1,7 @@
 #include "lpvimo/sim/world.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -62,6 +63,8 @@ Eigen::Vector3d Primitive::center_at(double t_s) const {
 }
 
 void World::finalize(double cell_m) {
+  static std::atomic<std::uint64_t> finalized{0};
+  generation_ = ++finalized;
   if (primitives.empty()) {
     bounds_ = Eigen::Vector4d(-1, -1, 1, 1);
   } else {
@@ -193,7 +196,7 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   // Moving objects are put into their own grid once per time (the rays of one LiDAR column or
   // of one camera frame share it), so a ray tests only those in the cells it crosses.
   struct MovingCache {
-    const World* world = nullptr;
+    std::uint64_t generation = 0;  // of the World the cells were built for (0: none)
     double t = std::numeric_limits<double>::quiet_NaN();
     std::vector<Eigen::Vector3d> centers;  // per primitive index (moving only)
     std::vector<std::vector<int>> cells;   // moving primitive indices per cell
@@ -201,8 +204,8 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
   };
   thread_local MovingCache mc;
   const bool use_moving = dynamic && !moving_.empty();
-  if (use_moving && (mc.world != this || mc.t != t_s)) {
-    if (mc.world != this) {
+  if (use_moving && (mc.generation != generation_ || mc.t != t_s)) {
+    if (mc.generation != generation_) {
       mc.cells.assign(cells_.size(), {});
       mc.touched.clear();
       mc.centers.assign(primitives.size(), Eigen::Vector3d::Zero());
@@ -230,7 +233,7 @@ bool World::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_ma
         }
       }
     }
-    mc.world = this;
+    mc.generation = generation_;
     mc.t = t_s;
   }
   // 2-D DDA through the grid (Amanatides & Woo), clipped to the grid's x/y box.

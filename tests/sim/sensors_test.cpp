@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "lpvimo/core/so3.hpp"
 #include "lpvimo/sim/flow_simulator.hpp"
@@ -46,6 +47,33 @@ LidarSimConfig noise_free_lidar() {
   return cfg;
 }
 const SE3 kLidarMount(rotation_from_rpy(0.02, -0.01, -M_PI / 2), Eigen::Vector3d(0.1, 0, 0.3));
+
+// The moving objects' cells are cached per thread and time; a World rebuilt at the same address
+// (or another World there) must not see the previous one's pedestrians at the same time.
+TEST(World, ARebuiltWorldDoesNotSeeThePreviousOnesMovingObjects) {
+  std::optional<World> w;
+  for (const double x : {5.0, 15.0}) {
+    w.emplace();
+    w->materials.resize(1);
+    Primitive walker;
+    walker.kind = Primitive::Kind::kCylinder;
+    walker.radius_m = 0.3;
+    walker.half_extent = {0.3, 0.3, 1.0};
+    walker.center = {x, 0.0, 1.0};
+    walker.moving = true;
+    walker.walk_amplitude_m = 0.5;
+    w->primitives.push_back(walker);
+    Primitive box;
+    box.kind = Primitive::Kind::kBox;
+    box.center = {x + 20.0, 0.0, 1.0};  // a wider grid each time
+    box.half_extent = {0.1, 0.1, 0.1};
+    w->primitives.push_back(box);
+    w->finalize();
+    RayHit hit;
+    ASSERT_TRUE(w->cast({0.0, 0.0, 1.0}, {1.0, 0.0, 0.0}, 100.0, 0.0, hit)) << x;
+    EXPECT_NEAR(hit.t, x - 0.3, 1e-9) << "walker at x = " << x;
+  }
+}
 
 TEST(LidarSimulator, DeskewedPointsLieOnTheSurfaces) {
   const World w = wall_world();

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,9 @@ class World {
  private:
   bool hit_primitive(const Primitive& p, const Eigen::Vector3d& c, const Eigen::Vector3d& o,
                      const Eigen::Vector3d& d, double t_min, double t_best, RayHit& hit) const;
+  // Names this finalized content for the per-thread cache of the moving objects' cells in
+  // cast(): an address alone could be a later World's (or this one rebuilt).
+  std::uint64_t generation_ = 0;
   double cell_m_ = 2.0;
   int nx_ = 0, ny_ = 0;
   Eigen::Vector4d bounds_ = Eigen::Vector4d::Zero();
