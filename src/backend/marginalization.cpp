@@ -242,7 +242,7 @@ MarginalizationPrior marginalize(const std::vector<Factor>& factors,
   // refuses the 0×0 H*).
   if (n_keep == 0) return prior;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(prior.H);
-  const double max_k = n_keep > 0 ? std::max(es.eigenvalues().maxCoeff(), 0.0) : 0.0;
+  const double max_k = std::max(es.eigenvalues().maxCoeff(), 0.0);
   std::vector<int> kept_modes;
   for (int i = 0; i < n_keep; ++i) {
     if (es.eigenvalues()[i] > rank_threshold * max_k && es.eigenvalues()[i] > 0) {

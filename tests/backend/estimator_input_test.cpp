@@ -13,6 +13,8 @@
 namespace lpvimo {
 namespace {
 
+using test::accounted;
+
 constexpr TimeNs kImuPeriodNs = 5'000'000;  // 200 Hz
 
 // An IMU at rest, level.
@@ -42,11 +44,6 @@ EstimatorConfig imu_only_config() {
   EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
   cfg.use_camera = false;
   return cfg;
-}
-
-std::uint64_t accounted(const SensorHealth& h) {
-  return h.used + h.rejected_invalid + h.rejected_order + h.rejected_late + h.pending + h.skipped +
-         h.unprocessed + h.ignored + h.superseded + h.gated;
 }
 
 // One sample stamped far ahead (a corrupt clock value) is held until the next sample shows the

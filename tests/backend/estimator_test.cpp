@@ -18,6 +18,7 @@
 namespace lpvimo {
 namespace {
 
+using test::accounted;
 using test::Harness;
 using test::lio_config;
 
@@ -65,11 +66,6 @@ TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
 // LIOMO: the magnetometer makes the world frame ENU, so the estimate must agree with the
 // simulator's (ENU) ground truth in yaw without any yaw alignment; flow and height factors are
 // fused and every gate is exercised.
-std::uint64_t accounted(const SensorHealth& h) {
-  return h.used + h.superseded + h.skipped + h.pending + h.unprocessed + h.rejected_invalid +
-         h.rejected_order + h.rejected_late + h.ignored + h.gated;
-}
-
 TEST(Estimator, LiomoFusesMagnetometerFlowAndHeight) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 10.0;

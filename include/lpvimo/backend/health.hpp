@@ -34,11 +34,11 @@ struct SensorHealth {
   std::uint64_t rejected_late = 0;     ///< older than the estimator's processed horizon
   std::uint64_t pending = 0;           ///< buffered, waiting for data to cover it
   std::uint64_t skipped = 0;           ///< before initialisation, or lost to a restart
-  std::uint64_t gated = 0;  ///< not fused: a gate or the ground-level tracker judged it (Health)
-  std::uint64_t unprocessed = 0;  ///< left over at flush() (no IMU data covered it)
-  std::uint64_t ignored = 0;      ///< not fused: the sensor is off in this configuration (or run)
-  std::uint64_t superseded = 0;   ///< not fused: a reading nearer the state stood for it
-  std::string last_error;         ///< why the last message was rejected
+  std::uint64_t gated = 0;             ///< not fused: judged by a gate or the ground tracker
+  std::uint64_t unprocessed = 0;       ///< left over at flush() (no IMU data covered it)
+  std::uint64_t ignored = 0;     ///< not fused: the sensor is off (in the config, or for this run)
+  std::uint64_t superseded = 0;  ///< not fused: a reading nearer the state stood for it
+  std::string last_error;        ///< why the last message was rejected
 };
 
 /// LiDAR front-end statistics.
