@@ -895,8 +895,15 @@ class Estimator::Impl {
   Health health_;
 };
 
+namespace {
+EstimatorConfig validated(EstimatorConfig config) {
+  config.validate();
+  return config;
+}
+}  // namespace
+
 Estimator::Estimator(EstimatorConfig config, DatasetCalib calib)
-    : impl_(std::make_unique<Impl>(std::move(config), std::move(calib))) {}
+    : impl_(std::make_unique<Impl>(validated(std::move(config)), std::move(calib))) {}
 Estimator::~Estimator() = default;
 MessageStatus Estimator::add_imu(const ImuSample& sample) { return impl_->add_imu(sample); }
 MessageStatus Estimator::add_lidar_scan(const LidarScan& scan) {

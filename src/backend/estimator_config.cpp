@@ -1,5 +1,8 @@
 #include "lpvimo/backend/estimator_config.hpp"
 
+#include <functional>
+#include <string>
+
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/config_reader.hpp"
 
@@ -7,6 +10,30 @@ namespace lpvimo {
 namespace {
 void require_positive(const ConfigReader& r, const std::string& key, double v) {
   if (!(v > 0.0)) throw ConfigError(r.where(key) + " must be > 0");
+}
+
+// The values the estimator's structure depends on; `where` names a key in the message.
+void check_structure(const EstimatorConfig& c,
+                     const std::function<std::string(const std::string&)>& where) {
+  const auto fail = [&where](const std::string& key, const std::string& rule, double value) {
+    throw ConfigError(where(key) + " must be " + rule + " (got " + std::to_string(value) + ")");
+  };
+  if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
+  if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
+  if (!(c.state_rate_hz > 0.0)) fail("state_rate_hz", "> 0", c.state_rate_hz);
+  if (!(c.static_window_s > 0.0)) fail("static_window_s", "> 0", c.static_window_s);
+  if (!c.allow_moving_start && c.static_window_s < c.static_init.min_duration_s) {
+    // The window would fail its own duration check at every attempt: never initialized.
+    fail("static_window_s",
+         "≥ static_init.min_duration_s (" + std::to_string(c.static_init.min_duration_s) +
+             " s) unless allow_moving_start is set",
+         c.static_window_s);
+  }
+  if (!(c.imu_buffer_s > 0.0)) fail("imu_buffer_s", "> 0", c.imu_buffer_s);
+  if (!(c.reorder_tolerance_s >= 0.0)) fail("reorder_tolerance_s", "≥ 0", c.reorder_tolerance_s);
+  if (!(c.max_stamp_lead_s >= c.reorder_tolerance_s)) {
+    fail("max_stamp_lead_s", "≥ reorder_tolerance_s", c.max_stamp_lead_s);
+  }
 }
 }  // namespace
 
@@ -50,8 +77,6 @@ WindowConfig WindowConfig::load(const ConfigReader& r) {
   r.get("max_iterations", c.max_iterations);
   r.get("keyframe_time_s", c.keyframe_time_s);
   r.get("lidar_huber_scale", c.lidar_huber_scale);
-  if (c.size < 2) throw ConfigError(r.where("size") + " must be ≥ 2");
-  if (c.max_iterations < 1) throw ConfigError(r.where("max_iterations") + " must be ≥ 1");
   require_positive(r, "keyframe_time_s", c.keyframe_time_s);
   require_positive(r, "lidar_huber_scale", c.lidar_huber_scale);
   return c;
@@ -76,8 +101,15 @@ LidarFrontendConfig LidarFrontendConfig::load(const ConfigReader& r) {
 EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   EstimatorConfig c;
   if (root.has("imu")) c.imu = PreintegrationParams::load(root.section("imu"));
-  if (root.has("static_init")) c.static_init = StaticInitParams::load(root.section("static_init"));
-  // Gravity is configured once, in imu.gravity_mps2.
+  if (root.has("static_init")) {
+    const ConfigReader section = root.section("static_init");
+    // Gravity is configured once, in imu.gravity_mps2 (the static window's check uses it).
+    if (section.has("gravity_mps2")) {
+      throw ConfigError(section.where("gravity_mps2") +
+                        ": gravity is set once, in imu.gravity_mps2");
+    }
+    c.static_init = StaticInitParams::load(section);
+  }
   c.static_init.gravity_mps2 = c.imu.gravity_mps2;
   root.get("imu_noise_scale", c.imu_noise_scale);
   require_positive(root, "imu_noise_scale", c.imu_noise_scale);
@@ -107,20 +139,17 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
     c.acc_fault = AccFaultConfig::load(root.section("accelerometer_fault"));
   }
   if (root.has("pose_graph")) c.pose_graph = PoseGraphConfig::load(root.section("pose_graph"));
-  require_positive(root, "state_rate_hz", c.state_rate_hz);
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);
   root.get("max_stamp_lead_s", c.max_stamp_lead_s);
-  require_positive(root, "static_window_s", c.static_window_s);
-  require_positive(root, "imu_buffer_s", c.imu_buffer_s);
-  if (c.reorder_tolerance_s < 0.0) {
-    throw ConfigError(root.where("reorder_tolerance_s") + " must be ≥ 0");
-  }
-  if (!(c.max_stamp_lead_s >= c.reorder_tolerance_s)) {
-    throw ConfigError(root.where("max_stamp_lead_s") + " must be ≥ reorder_tolerance_s");
-  }
   root.check_no_unknown_keys();
+  check_structure(c, [&root](const std::string& key) { return root.where(key); });
   return c;
+}
+
+void EstimatorConfig::validate() const {
+  check_structure(*this,
+                  [](const std::string& key) { return "EstimatorConfig: key '" + key + "'"; });
 }
 
 EstimatorConfig EstimatorConfig::load_file(const std::string& path,

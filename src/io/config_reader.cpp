@@ -30,6 +30,29 @@ ConfigReader& ConfigReader::operator=(const ConfigReader& o) {
 ConfigReader::~ConfigReader() = default;
 
 namespace {
+// yaml-cpp keeps a repeated key in the map and node[key] returns its first copy, so a block
+// appended to a preset to override it would be ignored without a word: refuse it.
+void check_no_duplicate_keys(const YAML::Node& node, const std::string& prefix,
+                             const std::string& source) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_no_duplicate_keys(node[i], prefix + std::to_string(i) + ".", source);
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.Scalar();
+    if (!seen.insert(kv.first.Scalar()).second) {
+      throw ConfigError(source + ": duplicate key '" + key + "' (line " +
+                        std::to_string(kv.first.Mark().line + 1) +
+                        "): each key may appear once per section");
+    }
+    check_no_duplicate_keys(kv.second, key + ".", source);
+  }
+}
+
 std::unique_ptr<ConfigReader::Impl> make_root(YAML::Node node, const std::string& source) {
   auto impl = std::make_unique<ConfigReader::Impl>();
   impl->used = std::make_shared<std::set<std::string>>();
@@ -37,6 +60,7 @@ std::unique_ptr<ConfigReader::Impl> make_root(YAML::Node node, const std::string
   impl->source = source;
   if (node.IsNull()) node.reset(YAML::Node(YAML::NodeType::Map));  // empty file = empty map
   if (!node.IsMap()) throw ConfigError(source + ": the top level must be a mapping of keys");
+  check_no_duplicate_keys(node, "", source);
   impl->node.reset(node);  // rebind; operator= on a YAML::Node would write into the tree
   return impl;
 }
@@ -171,7 +195,18 @@ void ConfigReader::get(const std::string& key, double& out) const {
 
 void ConfigReader::get(const std::string& key, int& out) const {
   if (!has(key)) return;
-  out = convert<int>(impl_->node[key], where(key), "an integer");
+  // yaml-cpp reads "010" as octal 8 and "0x14" as 20; a config means decimal.
+  const YAML::Node& n = impl_->node[key];
+  const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
+  std::size_t i = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
+  const bool decimal = i < text.size() && (text[i] != '0' || i + 1 == text.size()) &&
+                       text.find_first_not_of("0123456789", i) == std::string::npos;
+  const int v = convert<int>(n, where(key), "an integer");
+  if (!decimal) {
+    throw ConfigError(where(key) + " must be a decimal integer (no leading zeros), got '" + text +
+                      "'");
+  }
+  out = v;
 }
 
 void ConfigReader::get(const std::string& key, bool& out) const {

@@ -1,5 +1,6 @@
 #include "lpvimo/estimator.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,6 +22,7 @@ namespace {
 using test::accounted;
 using test::Harness;
 using test::lio_config;
+using ::testing::HasSubstr;
 
 TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   SimulationConfig sim = SimulationConfig::defaults();
@@ -517,6 +519,42 @@ TEST(EstimatorConfig, LoadsPresetAndRejectsUnknownKeys) {
   EXPECT_THROW(
       EstimatorConfig::load(ConfigReader::from_string("window:\n  size: 1\n", "small.yaml")),
       ConfigError);
+}
+
+TEST(EstimatorConfig, GravityIsSetOnceAndTheStaticWindowMustBeUsable) {
+  // static_init.gravity_mps2 used to be read and then overwritten by imu.gravity_mps2.
+  try {
+    EstimatorConfig::load(
+        ConfigReader::from_string("static_init:\n  gravity_mps2: 9.7\n", "g.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'static_init.gravity_mps2'"));
+  }
+  // A static window shorter than the static check's minimum never initializes.
+  try {
+    EstimatorConfig::load(ConfigReader::from_string("static_window_s: 0.3\n", "w.yaml"));
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("w.yaml: key 'static_window_s' must be ≥ static_init"));
+  }
+  EXPECT_NO_THROW(EstimatorConfig::load(ConfigReader::from_string(
+      "static_window_s: 0.3\nallow_moving_start: true\n", "moving.yaml")));
+}
+
+TEST(EstimatorConfig, AConfigBuiltInCodeIsCheckedByTheConstructor) {
+  // window.size = 0 used to throw "newest_covariance: empty window" from inside add_lidar_scan.
+  EstimatorConfig c = lio_config();
+  c.window.size = 0;
+  try {
+    Estimator est(c, DatasetCalib{});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("EstimatorConfig: key 'window.size' must be ≥ 2"));
+  }
+  c = lio_config();
+  c.state_rate_hz = 0.0;
+  EXPECT_THROW(c.validate(), ConfigError);
+  EXPECT_NO_THROW(lio_config().validate());
 }
 
 TEST(Estimator, LidarEnabledWithoutLidarCalibrationIsAConfigError) {

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "lpvimo/core/error.hpp"
 
@@ -141,6 +144,41 @@ TEST(ConfigReader, SetRejectsMalformedAssignmentsAndTyposStayErrors) {
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("'imu.rate_hz' (given by an override) must be an integer"));
+  }
+}
+
+TEST(ConfigReader, ARepeatedKeyIsAnErrorNotAnIgnoredOverride) {
+  // yaml-cpp returns the first copy of a repeated key: a block appended to a preset to override
+  // it would be ignored silently.
+  try {
+    ConfigReader::from_string("window:\n  size: 12\n  size: 20\n", "dup.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("dup.yaml: duplicate key 'window.size' (line 3)"));
+  }
+  try {
+    ConfigReader::from_string("window:\n  size: 12\nimu:\n  rate_hz: 200\nwindow:\n  size: 20\n",
+                              "dup.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("duplicate key 'window' (line 5)"));
+  }
+  EXPECT_NO_THROW(ConfigReader::from_string("a:\n  size: 1\nb:\n  size: 2\n", "ok.yaml"));
+}
+
+TEST(ConfigReader, IntegersAreDecimal) {
+  // yaml-cpp reads 010 as octal 8 and 0x14 as 20.
+  for (const char* text : {"010", "0x14", "0o7"}) {
+    const auto root = ConfigReader::from_string(std::string("n: ") + text + "\n", "int.yaml");
+    int n = 0;
+    EXPECT_THROW(root.get("n", n), ConfigError) << text;
+  }
+  for (const auto& [text, value] :
+       std::vector<std::pair<std::string, int>>{{"0", 0}, {"10", 10}, {"-3", -3}, {"+7", 7}}) {
+    const auto root = ConfigReader::from_string("n: " + text + "\n", "int.yaml");
+    int n = 99;
+    root.get("n", n);
+    EXPECT_EQ(n, value) << text;
   }
 }
 

@@ -119,11 +119,16 @@ struct EstimatorConfig {
   /// A LiDAR, camera or aiding message stamped more than this ahead of the newest IMU sample
   /// is rejected as invalid: the IMU is the estimator's clock [s].
   double max_stamp_lead_s = 1.0;
-  /// IMU history kept behind the oldest window state [s].
+  /// IMU history kept behind the newest IMU sample [s].
   double imu_buffer_s = 5.0;
 
-  /// Reads a whole config file (sections imu, static_init, initial_prior, divergence, window,
-  /// lidar) and rejects unknown keys.
+  /// Checks the values the estimator's structure depends on (window size and iterations, state
+  /// rate, static window, IMU buffer, stamp tolerances): ConfigError naming the key. load() and
+  /// the Estimator's constructor call it, so a config built in code is checked as a file is.
+  void validate() const;
+  /// Reads a whole config file (the top-level keys and the sections imu, static_init,
+  /// initial_prior, divergence, window, lidar, magnetometer, camera, optical_flow, range,
+  /// accelerometer_fault, pose_graph; docs/configuration.md), rejects unknown and repeated keys.
   static EstimatorConfig load(const ConfigReader& root);
   /// The file with `overrides` ("a.b=VALUE" each, ConfigReader::set) applied before reading.
   static EstimatorConfig load_file(const std::string& path,
