@@ -13,6 +13,7 @@ option(LPVIMO_BUILD_TESTS "Build the GoogleTest suite" ${LPVIMO_MASTER_PROJECT})
 option(LPVIMO_BUILD_EXAMPLES "Build the example runners" ${LPVIMO_MASTER_PROJECT})
 option(LPVIMO_BUILD_BENCH "Build lpvimo_bench (Google Benchmark)" ${LPVIMO_MASTER_PROJECT})
 option(LPVIMO_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(LPVIMO_WERROR "Treat compiler warnings in lpvimo's own targets as errors" OFF)
 
 if(LPVIMO_MASTER_PROJECT AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -1,10 +1,16 @@
 # Small helpers shared by the library, tests, examples and benchmarks.
 include(GNUInstallDirs)
 
-# Warnings for our own targets only; never -Werror or machine-specific -m flags for consumers.
+# Warnings for our own targets only; no machine-specific -m flags for consumers. A missing
+# return is undefined behaviour, always an error; LPVIMO_WERROR (on in scripts/test.sh's release
+# build) makes every warning one.
 function(lpvimo_target_warnings target)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter
+                                             -Werror=return-type)
+    if(LPVIMO_WERROR)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
   endif()
 endfunction()
 

@@ -11,7 +11,8 @@ bash scripts/setup-deps.sh
 
 # Release optimisation with assertions kept on (no -DNDEBUG).
 echo "== release build (assertions on) =="
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O2" \
+  -DLPVIMO_WERROR=ON
 cmake --build build/release -j "$JOBS"
 ctest --test-dir build/release --output-on-failure -j "$JOBS" --timeout 900
 

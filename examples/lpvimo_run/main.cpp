@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
          << g.iterations << " iterations" << (g.converged ? " (converged)" : " (not converged)")
          << ", cost " << g.initial_cost << " -> " << g.final_cost << ", " << graph_s << " s\n";
       graph_summary = os.str();
+    } else {
+      // A smoothed trajectory of an earlier run into the same folder would pass for this one's.
+      std::filesystem::remove(out_dir + "/trajectory_smoothed.tum");
     }
 
     std::ostringstream summary;

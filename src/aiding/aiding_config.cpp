@@ -51,6 +51,7 @@ RangeAidingConfig RangeAidingConfig::load(const ConfigReader& s) {
   read_non_negative(s, "min_range_m", c.min_range_m);
   read_positive(s, "max_range_m", c.max_range_m);
   read_positive(s, "max_tilt_deg", c.max_tilt_deg);
+  if (c.max_tilt_deg > 90.0) throw ConfigError(s.where("max_tilt_deg") + ": must be ≤ 90");
   if (c.max_range_m <= c.min_range_m) {
     throw ConfigError(s.where("max_range_m") + ": must be > min_range_m");
   }

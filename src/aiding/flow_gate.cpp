@@ -16,6 +16,7 @@ FlowGateConfig FlowGateConfig::load(const ConfigReader& s) {
   read_positive(s, "min_distance_m", c.min_distance_m);
   read_positive(s, "max_distance_m", c.max_distance_m);
   read_positive(s, "max_tilt_deg", c.max_tilt_deg);
+  if (c.max_tilt_deg > 90.0) throw ConfigError(s.where("max_tilt_deg") + ": must be ≤ 90");
   if (c.max_distance_m <= c.min_distance_m) {
     throw ConfigError(s.where("max_distance_m") + ": must be > min_distance_m");
   }

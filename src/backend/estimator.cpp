@@ -292,10 +292,14 @@ class Estimator::Impl {
   // Whether the next pose-graph node is linked to the last one (not after a reinitialization).
   bool graph_chain_continues() const { return !graph_chain_broken_ && !graph_nodes_.empty(); }
 
-  // A state leaving the window, as the window left it, becomes a pose-graph node.
-  void record_graph_node(const WindowState& s) {
-    if (!cfg_.pose_graph.enabled) return;
-    graph_nodes_.push_back({s.t_ns, s.nav_state().T_w_b(), graph_chain_continues()});
+  // A state leaving the window, as the window left it, becomes a pose-graph node; so do, at a
+  // reinitialization, the states reported before it, as the last good solve left them. The
+  // state a reinitialization restarts from was never reported and is no node: one smoothed pose
+  // per reported state.
+  void record_graph_node(TimeNs t_ns, const SE3& T_w_b) {
+    if (!cfg_.pose_graph.enabled || t_ns == restart_state_ns_) return;
+    if (!graph_nodes_.empty() && t_ns <= graph_nodes_.back().t_ns) return;  // recorded already
+    graph_nodes_.push_back({t_ns, T_w_b, graph_chain_continues()});
     graph_chain_broken_ = false;
   }
 
@@ -307,6 +311,7 @@ class Estimator::Impl {
     bool follows = graph_chain_continues();
     for (std::size_t i = 0; i < window_.size(); ++i) {
       const WindowState& s = window_.state(i);
+      if (s.t_ns == restart_state_ns_) continue;
       nodes.push_back({s.t_ns, s.nav_state().T_w_b(), follows});
       follows = true;
     }
@@ -693,11 +698,11 @@ class Estimator::Impl {
       add_aiding(prev_state, *state, predicted, P_predicted.block<3, 3>(6, 6));
       update->magnetometer = aiding_.take_mag_decision();
       if (visual_) {
+        // Every state, with or without frames: the gyro's rotation between frames and the
+        // blind-camera timer run on (a camera that stops sending is reported blind).
         const std::vector<CameraFrame> frames = take_until(cam_, t_ns, health_.camera, "camera");
-        if (!frames.empty()) {
-          visual_->add_frames(window_, prev_state, prev, *state, predicted, frames,
-                              imu_between(prev.t_ns, t_ns), aiding_.imu_params(cfg_.imu), health_);
-        }
+        visual_->add_frames(window_, prev_state, prev, *state, predicted, frames,
+                            imu_between(prev.t_ns, t_ns), aiding_.imu_params(cfg_.imu), health_);
       }
       if (registered) {
         const BodyPoseMeasurement m =
@@ -743,7 +748,7 @@ class Estimator::Impl {
 
     t = StageClock::now();
     while (static_cast<int>(window_.size()) > cfg_.window.size) {
-      record_graph_node(window_.state(0));
+      record_graph_node(window_.state(0).t_ns, window_.state(0).nav_state().T_w_b());
       if (visual_) visual_->before_marginalize(window_, window_.state(0), health_);
       window_.marginalize_oldest();
     }
@@ -815,8 +820,10 @@ class Estimator::Impl {
     health_.estimator = SubsystemStatus::kReinit;
     health_.last_event = "reinitialized: " + why;
     NavState good = last_good_;
-    // The window's states are not kept for the pose graph (the solution diverged there); the
-    // graph's chain restarts after them.
+    // The window's states that were reported enter the pose graph as the last good solve left
+    // them (the failed one diverged); the graph's chain restarts after them.
+    for (const PoseGraphNode& n : last_good_window_) record_graph_node(n.t_ns, n.T_w_b);
+    last_good_window_.clear();
     graph_chain_broken_ = true;
     window_.clear();
     if (visual_) visual_->clear();
@@ -844,6 +851,7 @@ class Estimator::Impl {
       good.t_ns = t_ns;
     }
     WindowState& w = window_.push(good);
+    restart_state_ns_ = w.t_ns;
     add_state_priors(w, good, cfg_.initial_prior.reinit_inflation);
     aiding_.add_first_state_factors(window_, w);
     newest_covariance_ = window_.newest_covariance();
@@ -852,6 +860,13 @@ class Estimator::Impl {
 
   void update_keyframe_poses() {
     last_good_ = window_.newest().nav_state();
+    if (cfg_.pose_graph.enabled) {
+      last_good_window_.clear();
+      for (std::size_t i = 0; i < window_.size(); ++i) {
+        const WindowState& s = window_.state(i);
+        last_good_window_.push_back({s.t_ns, s.nav_state().T_w_b(), true});
+      }
+    }
     for (std::size_t i = 0; i < window_.size(); ++i) {
       const WindowState& s = window_.state(i);
       if (!s.keyframe) continue;
@@ -892,6 +907,8 @@ class Estimator::Impl {
   std::vector<std::uint8_t> last_camera_image_;  // the last accepted frame (repeat test)
   std::optional<TimeNs> last_camera_ns_;         // and its stamp as given
   bool graph_chain_broken_ = false;              // a reinitialization since the last node
+  std::vector<PoseGraphNode> last_good_window_;  // the window after its last good solve
+  std::optional<TimeNs> restart_state_ns_;       // the last reinitialization's own state
   Health health_;
 };
 

@@ -5,6 +5,8 @@
 #include <ceres/solver.h>
 
 #include <algorithm>
+#include <functional>
+#include <string>
 #include <array>
 #include <cmath>
 #include <map>
@@ -18,6 +20,22 @@
 
 namespace lpvimo {
 
+namespace {
+void check(const PoseGraphConfig& c, const std::function<std::string(const std::string&)>& where) {
+  for (const auto& [k, v] : {std::pair{"step_position_sigma_m", c.step_position_sigma_m},
+                             {"step_rotation_sigma_rad", c.step_rotation_sigma_rad},
+                             {"anchor_position_sigma_m", c.anchor_position_sigma_m},
+                             {"anchor_rotation_sigma_rad", c.anchor_rotation_sigma_rad},
+                             {"flat_window_m", c.flat_window_m},
+                             {"max_ground_slope", c.max_ground_slope}}) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw ConfigError(where(k) + ": must be > 0 and finite (got " + std::to_string(v) + ")");
+    }
+  }
+  if (c.max_iterations < 1) throw ConfigError(where("max_iterations") + ": must be ≥ 1");
+}
+}  // namespace
+
 PoseGraphConfig PoseGraphConfig::load(const ConfigReader& r) {
   PoseGraphConfig c;
   r.get("enabled", c.enabled);
@@ -28,16 +46,12 @@ PoseGraphConfig PoseGraphConfig::load(const ConfigReader& r) {
   r.get("flat_window_m", c.flat_window_m);
   r.get("max_ground_slope", c.max_ground_slope);
   r.get("max_iterations", c.max_iterations);
-  for (const auto& [k, v] : {std::pair{"step_position_sigma_m", c.step_position_sigma_m},
-                             {"step_rotation_sigma_rad", c.step_rotation_sigma_rad},
-                             {"anchor_position_sigma_m", c.anchor_position_sigma_m},
-                             {"anchor_rotation_sigma_rad", c.anchor_rotation_sigma_rad},
-                             {"flat_window_m", c.flat_window_m},
-                             {"max_ground_slope", c.max_ground_slope}}) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(r.where(k) + ": must be > 0");
-  }
-  if (c.max_iterations < 1) throw ConfigError(r.where("max_iterations") + ": must be ≥ 1");
+  check(c, [&r](const std::string& key) { return r.where(key); });
   return c;
+}
+
+void PoseGraphConfig::validate() const {
+  check(*this, [](const std::string& key) { return "PoseGraphConfig: key '" + key + "'"; });
 }
 
 namespace {
@@ -91,9 +105,23 @@ SmoothedTrajectory solve_pose_graph(const std::vector<PoseGraphNode>& nodes,
                                     const std::vector<PoseGraphHeight>& heights,
                                     const PoseGraphConfig& config,
                                     const RobustLossConfig& height_loss) {
+  config.validate();
   SmoothedTrajectory out;
   PoseGraphReport& rep = out.report;
   rep.nodes = nodes.size();
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const SE3& T = nodes[k].T_w_b;
+    if (!T.translation().allFinite() || !T.quaternion().coeffs().allFinite()) {
+      throw InputError("solve_pose_graph: node " + std::to_string(k) + " (t = " +
+                       std::to_string(nodes[k].t_ns) + " ns) has a non-finite pose");
+    }
+  }
+  for (const PoseGraphHeight& h : heights) {
+    if (!std::isfinite(h.range_m) || !std::isfinite(h.ground_z_m) || !(h.sigma_m > 0.0)) {
+      throw InputError("solve_pose_graph: the height reading at t = " + std::to_string(h.t_ns) +
+                       " ns has a non-finite range or ground, or a σ that is not > 0");
+    }
+  }
   for (std::size_t k = 1; k < nodes.size(); ++k) {
     if (nodes[k].t_ns <= nodes[k - 1].t_ns) {
       throw InputError("solve_pose_graph: node " + std::to_string(k) + " (t = " +
@@ -187,7 +215,8 @@ SmoothedTrajectory solve_pose_graph(const std::vector<PoseGraphNode>& nodes,
   so.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  rep.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  // summary.iterations starts with Ceres' iteration 0 (none when the solve was refused).
+  rep.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   rep.initial_cost = summary.initial_cost;
   rep.final_cost = summary.final_cost;
   rep.converged = summary.termination_type == ceres::CONVERGENCE;

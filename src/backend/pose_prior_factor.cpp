@@ -51,8 +51,8 @@ Matrix6d sqrt_information_from(const Matrix6d& information) {
   const Matrix6d I = 0.5 * (information + information.transpose());
   Eigen::LLT<Matrix6d> llt(I);
   if (llt.info() == Eigen::Success) return llt.matrixU();
-  // Not positive definite (e.g. a degenerate direction with zero information): use the
-  // symmetric square root of the clamped spectrum.
+  // Not positive definite (e.g. a degenerate direction with zero information): W = √Λ·Vᵀ from
+  // the clamped spectrum (neither triangular nor symmetric; WᵀW = V·Λ·Vᵀ is what matters).
   Eigen::SelfAdjointEigenSolver<Matrix6d> es(I);
   const Vector6d s = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
   return s.asDiagonal() * es.eigenvectors().transpose();

@@ -172,7 +172,8 @@ SolveReport SlidingWindow::optimize() {
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   report.usable = summary.IsSolutionUsable();
-  report.iterations = static_cast<int>(summary.iterations.size());
+  // summary.iterations starts with Ceres' iteration 0, the evaluation at the initial values.
+  report.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
   report.initial_cost = summary.initial_cost;
   report.final_cost = summary.final_cost;
   report.message = summary.message;

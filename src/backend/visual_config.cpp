@@ -38,6 +38,9 @@ VisualConfig VisualConfig::load(const ConfigReader& s) {
     read_positive(r, "max_sigma_mps", v.max_sigma_mps);
     read_positive(r, "max_correction_mps", v.max_correction_mps);
     read_positive(r, "min_correction_mps", v.min_correction_mps);
+    if (!(v.min_correction_mps <= v.max_correction_mps)) {
+      throw ConfigError(r.where("min_correction_mps") + " must be ≤ max_correction_mps");
+    }
     read_non_negative(r, "min_chi2", v.min_chi2);
     read_positive(r, "min_tracks", v.solver.min_tracks);
     read_positive(r, "huber_rad", v.solver.huber_rad);

@@ -124,7 +124,13 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
   std::set<std::uint64_t> touched;
   const std::uint64_t zupts_before = health.vision.zero_velocity_updates;
   if (!gyro_bias_ref_) gyro_bias_ref_ = prev_estimate.b_g;
-  if (!gyro_cursor_ns_) gyro_cursor_ns_ = prev.t_ns;
+  if (!gyro_cursor_ns_ || *gyro_cursor_ns_ < prev.t_ns) {
+    // `imu` starts at prev: an older cursor (the first call, or after a reinitialization) has
+    // no gyro rotation to the next frame, which then gets no rotation prior.
+    if (gyro_cursor_ns_) last_T_w_bf_.reset();
+    R_b_since_frame_.setIdentity();
+    gyro_cursor_ns_ = prev.t_ns;
+  }
   bool image_still = false;  // the last frame passed the still-image test
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no
@@ -157,16 +163,8 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
     image_still = still;
     ++health.camera.used;
 
-    std::set<std::uint64_t> alive(ids.begin(), ids.end());
-    for (auto it = tracks_.begin(); it != tracks_.end();) {
-      it->second.alive = alive.count(it->first) > 0;
-      // A finished track without a landmark has nothing left to give.
-      if (!it->second.alive && !it->second.landmark) {
-        it = tracks_.erase(it);
-      } else {
-        ++it;
-      }
-    }
+    const std::set<std::uint64_t> alive(ids.begin(), ids.end());
+    for (auto& [id, t] : tracks_) t.alive = alive.count(id) > 0;
 
     const double dt_prev_s = ns_to_s(frame.t_ns - prev.t_ns);
     const double dt_state_s = ns_to_s(state.t_ns - frame.t_ns);
@@ -203,18 +201,25 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
   // Rest is the zero-velocity update's to decide (image and IMU together): a still image that
   // the IMU contradicts (a frozen picture while driving) is not checked against.
   const bool held_at_rest = health.vision.zero_velocity_updates > zupts_before;
-  if (cfg_.velocity_check.enabled && !held_at_rest && !image_still &&
+  if (cfg_.velocity_check.enabled && !frames.empty() && !held_at_rest && !image_still &&
       (!last_velocity_check_ns_ ||
        ns_to_s(state.t_ns - *last_velocity_check_ns_) >= cfg_.velocity_check.interval_s)) {
     last_velocity_check_ns_ = state.t_ns;
-    check_velocity(window, health);
+    // The landmarks it removed are made again on the corrected poses, finished tracks too.
+    const std::vector<std::uint64_t> removed = check_velocity(window, health);
+    touched.insert(removed.begin(), removed.end());
   }
   if (cfg_.test_rotation_from_gyro) {
     R_b_since_frame_ =
         R_b_since_frame_ * gyro_rotation(imu, *gyro_cursor_ns_, state.t_ns, imu_params);
   }
   gyro_cursor_ns_ = state.t_ns;
-  for (const std::uint64_t id : touched) fuse(window, id, tracks_[id], health);
+  for (const std::uint64_t id : touched) fuse(window, id, tracks_.at(id), health);
+  // A finished track without a landmark has nothing left to give. Only now, after the fusion:
+  // a track that ended within this state's frames still brought its last observations.
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    it = !it->second.alive && !it->second.landmark ? tracks_.erase(it) : std::next(it);
+  }
   health.vision.active_landmarks = static_cast<int>(window.num_landmarks());
   update_blind(window, state.t_ns, held_at_rest, health);
 }
@@ -227,7 +232,7 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
 // velocity leaves the scale, along the motion, to the IMU); the newest velocity keeps them as a
 // prior with the estimate's information, and the landmarks, triangulated on the poses before
 // the correction, are made again from their observations.
-void VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
+std::vector<std::uint64_t> VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
   const WindowState& newest = window.newest();
   std::vector<std::vector<TimedView>> tracks;
   for (const auto& [id, t] : tracks_) {
@@ -242,7 +247,7 @@ void VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
   ++health.vision.velocity_checks;
   const VisualConfig::VelocityCheck& c = cfg_.velocity_check;
   const VelocityFromTracks r = velocity_from_tracks(tracks, c.solver);
-  if (!r.ok) return;
+  if (!r.ok) return {};
   // In units of the reprojection σ: sqrt_info_ is diag(f_x, f_y)/σ on the normalized plane.
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(r.information * sqrt_info_(0, 0) *
                                                            sqrt_info_(1, 1));
@@ -259,21 +264,24 @@ void VisualFusion::check_velocity(SlidingWindow& window, Health& health) {
   const double chi2 = (r.cost_at_zero - r.cost) * sqrt_info_(0, 0) * sqrt_info_(1, 1);
   if (A.rows() == 0 || !(dv.norm() >= c.min_correction_mps) ||
       !(dv.norm() <= c.max_correction_mps) || !(chi2 >= c.min_chi2)) {
-    return;
+    return {};
   }
   window.shift_velocity(dv);
-  // The landmarks were triangulated on the poses before the correction: each is made again
-  // from its observations when its track is next seen.
+  // The landmarks were triangulated on the poses before the correction: the caller makes each
+  // again from its observations.
+  std::vector<std::uint64_t> removed;
   for (auto& [id, t] : tracks_) {
     if (!t.landmark) continue;
     remove_landmark(window, id, t);
     for (Observation& o : t.obs) o.fused = false;
+    removed.push_back(id);
   }
   WindowState& n = window.newest();
   const Eigen::VectorXd v_newest = Eigen::Map<const Eigen::Vector3d>(n.v_w.data());
   window.add_factor({std::make_shared<ceres::NormalPrior>(A, v_newest), nullptr, {n.v_w.data()}});
   ++health.vision.velocity_corrections;
   health.vision.last_velocity_correction_mps = dv.norm();
+  return removed;
 }
 
 // Without landmarks the window's motion comes from the other sensors; in a VIO that is the IMU

@@ -4,7 +4,8 @@
 // into the camera extrinsic, and a track seen in enough frames becomes a landmark: triangulated
 // on the window's poses, one inverse depth anchored at its first observation's state, one
 // reprojection factor per further observation (lpvimo/vision/reprojection_factor.hpp).
-// A landmark leaves with its anchor state (marginalized into the prior) or as an outlier.
+// A landmark leaves with its anchor state (marginalized into the prior, or dropped for too
+// little parallax), as an outlier, or when a velocity correction re-triangulates it.
 #pragma once
 
 #include <cstdint>
@@ -35,8 +36,8 @@ class VisualFusion {
   /// polarization mosaic, or the camera calibration is unusable.
   VisualFusion(const VisualConfig& config, const CameraCalib& calib);
 
-  /// Tracks `frames` (stamps on the IMU clock, in (prev.t, state.t]) and adds the observations,
-  /// landmarks and factors they make. `prev_estimate` is prev's current value, `predicted` the
+  /// Tracks `frames` (stamps on the IMU clock, in (prev.t, state.t]; called for every new
+  /// state, `frames` possibly empty) and adds the observations, landmarks and factors they make. `prev_estimate` is prev's current value, `predicted` the
   /// new state's initial value; `imu` covers [prev.t, state.t].
   void add_frames(SlidingWindow& window, const WindowState& prev, const NavState& prev_estimate,
                   const WindowState& state, const NavState& predicted,
@@ -92,8 +93,9 @@ class VisualFusion {
   void remove_landmark(SlidingWindow& window, std::uint64_t id, Track& t);
   /// Removes the track's landmark with its factors; the track is not made a landmark again.
   void reject(SlidingWindow& window, std::uint64_t id, Track& t, Health& health);
-  /// Velocity recovery of a window without landmarks (VisualConfig::VelocityCheck).
-  void check_velocity(SlidingWindow& window, Health& health);
+  /// Velocity recovery of a window without landmarks (VisualConfig::VelocityCheck). Returns
+  /// the ids of the landmarks a correction removed (to be triangulated again by the caller).
+  std::vector<std::uint64_t> check_velocity(SlidingWindow& window, Health& health);
   /// Blindness bookkeeping at a new state (VisualConfig::blind_after_s).
   void update_blind(const SlidingWindow& window, TimeNs t_ns, bool held_at_rest, Health& health);
   Factor make_factor(SlidingWindow& window, std::uint64_t id, const Observation& anchor,

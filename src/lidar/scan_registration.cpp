@@ -64,6 +64,9 @@ void RegistrationConfig::validate() const {
   if (!(rematch_translation_m >= 0.0) || !(rematch_rotation_rad >= 0.0)) {
     throw ConfigError("rematch_translation_m and rematch_rotation_rad must be >= 0");
   }
+  if (!(converged_translation_m >= 0.0) || !(converged_rotation_rad >= 0.0)) {
+    throw ConfigError("converged_translation_m and converged_rotation_rad must be >= 0");
+  }
   degeneracy.validate();
 }
 

@@ -66,6 +66,13 @@ TEST(AidingConfig, BadValuesNameTheKey) {
   EXPECT_THROW(FlowAidingConfig::load(range_order), ConfigError);
   EXPECT_THROW(FlowAidingConfig::load(ConfigReader::from_string("frame_period_s: -0.01", "d.yaml")),
                ConfigError);
+  // A tilt beyond 90° would accept a beam pointing up (both were accepted).
+  EXPECT_THROW(RangeAidingConfig::load(ConfigReader::from_string("max_tilt_deg: 200", "e.yaml")),
+               ConfigError);
+  EXPECT_THROW(
+      FlowAidingConfig::load(ConfigReader::from_string("gate: {max_tilt_deg: 120}", "f.yaml")),
+      ConfigError);
+  EXPECT_NO_THROW(RangeAidingConfig::load(ConfigReader::from_string("max_tilt_deg: 90", "g.yaml")));
 }
 
 }  // namespace

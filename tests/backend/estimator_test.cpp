@@ -65,6 +65,27 @@ TEST(Estimator, LidarInertialOdometryOnShortSimulatedSequence) {
   EXPECT_THROW(Estimator(without, simulator.calib()).smoothed_trajectory(), ConfigError);
 }
 
+// With reinitializations the smoothed trajectory used to miss the window's states of each
+// restart (reported online, never nodes) and hold each restart's own state (never reported):
+// now it has exactly the reported stamps.
+TEST(Estimator, TheSmoothedTrajectoryHasOnePosePerReportedStateAcrossReinitializations) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 8.0;
+  sim.camera = sim.mag = sim.flow = false;
+  const SceneSimulator simulator(make_scene('a'), sim);
+  EstimatorConfig cfg = lio_config();
+  cfg.divergence.max_speed_mps = 0.6;  // the cart drives faster: a restart at every state
+  Estimator est(cfg, simulator.calib());
+  Harness h(est, simulator.calib());
+  simulator.run(h);
+  est.flush();
+  ASSERT_GT(est.health().reinitializations, 3u);
+  std::vector<TimeNs> reported, smoothed;
+  for (const StateUpdate& r : h.results) reported.push_back(r.t_ns);
+  for (const auto& n : est.smoothed_trajectory().poses) smoothed.push_back(n.t_ns);
+  EXPECT_EQ(smoothed, reported);
+}
+
 // LIOMO: the magnetometer makes the world frame ENU, so the estimate must agree with the
 // simulator's (ENU) ground truth in yaw without any yaw alignment; flow and height factors are
 // fused and every gate is exercised.
@@ -298,9 +319,10 @@ TEST(Estimator, RecoversFromAnImuOutage) {
   EXPECT_GT(h.updates.back().t_ns, t0 + s_to_ns(8.5));
   EXPECT_LT(h.updates.back().state.v_w.norm(), 5.0);
   EXPECT_EQ(health.estimator, SubsystemStatus::kOk);
-  // The pose graph leaves out the states of the diverged window and restarts its chain.
+  // The pose graph keeps every reported state (those of the window at the restart as the last
+  // good solve left them) and restarts its chain after them.
   const SmoothedTrajectory smoothed = est.smoothed_trajectory();
-  EXPECT_LT(smoothed.poses.size(), h.updates.size());
+  EXPECT_EQ(smoothed.poses.size(), h.updates.size());
   EXPECT_LT(smoothed.report.relative_factors + 1, smoothed.poses.size());  // a break
   EXPECT_GE(smoothed.report.relative_factors + 1 + health.reinitializations,
             smoothed.poses.size());  // at most one per reinitialization

@@ -151,6 +151,112 @@ TEST(EstimatorVisual, AFrozenImageWhileDrivingIsReportedBlind) {
   EXPECT_EQ(est.health().camera.status, SubsystemStatus::kDegraded);
 }
 
+// A camera that sends no frames for a while: [from_s, to_s) of the sensor clock dropped.
+struct CameraGap : test::Harness {
+  CameraGap(Estimator& est, const DatasetCalib& calib, double from_s, double to_s)
+      : Harness(est, calib), from_ns(s_to_ns(from_s)), to_ns(s_to_ns(to_s)) {}
+  TimeNs from_ns, to_ns;
+  void on_camera(const CameraFrame& f) override {
+    if (f.t_ns < from_ns || f.t_ns >= to_ns) Harness::on_camera(f);
+  }
+};
+
+// 12 s of scene a (3.3 s at rest, then driving), rendered once for the camera-gap tests.
+struct SceneA12s {
+  SceneA12s() : sim(make_scene('a'), test::camera_imu_only(12.0)) { sim.run(data); }
+  SceneSimulator sim;
+  test::Recording data;
+};
+const SceneA12s& scene_a_12s() {
+  static const SceneA12s s;
+  return s;
+}
+
+// A state without frames used to skip the camera altogether: with the gyro's rotation as the
+// outlier test's prior (test_rotation_from_gyro) the next frame then asked the IMU for a
+// rotation from an older state's stamp, outside the samples it was given, and the window was
+// reinitialized (one per gap; with a camera slower than the states, nearly one per frame).
+TEST(EstimatorVisual, ACameraGapKeepsTheWindowWithTheGyrosRotation) {
+  const SceneA12s& a = scene_a_12s();
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+  cfg.camera.test_rotation_from_gyro = true;
+  Estimator est(cfg, a.sim.calib());
+  CameraGap h(est, a.sim.calib(), 6.0, 6.45);
+  a.data.replay(h);
+  est.flush();
+  EXPECT_EQ(est.health().reinitializations, 0u) << est.health().last_event;
+  EXPECT_GT(est.health().vision.landmarks_created, 10u);
+  EXPECT_LT(h.first_pose_aligned_rmse(), 0.1);
+}
+
+// A camera that stops sending frames was never reported blind (the blind timer ran only on
+// frames): the VIO went on on the IMU alone with the camera's status ok. Frames end at 5 s; the
+// window's landmarks last until their anchors leave it (3 s), then blind_after_s (3 s) passes.
+TEST(EstimatorVisual, ACameraThatStopsSendingIsReportedBlind) {
+  const SceneA12s& a = scene_a_12s();
+  Estimator est(EstimatorConfig::load_file("configs/vio.yaml"), a.sim.calib());
+  CameraGap h(est, a.sim.calib(), 5.0, 1e9);
+  a.data.replay(h);
+  est.flush();
+  const VisionHealth& v = est.health().vision;
+  EXPECT_EQ(v.blind_episodes, 1u);
+  EXPECT_EQ(est.health().camera.status, SubsystemStatus::kDegraded);
+  EXPECT_EQ(v.active_landmarks, 0);
+}
+
+// A velocity correction removes every landmark of the window (triangulated on the poses before
+// it) to make it again on the corrected poses; the landmarks of tracks that had already ended
+// used to be left out and were lost, about half of the window's each time.
+TEST(EstimatorVisual, AVelocityCorrectionTriangulatesTheWindowsLandmarksAgain) {
+  const SceneA12s& a = scene_a_12s();
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
+  VisualConfig::VelocityCheck& check = cfg.camera.velocity_check;
+  check.enabled = true;  // corrections forced at small velocity errors
+  check.min_correction_mps = 0.02;
+  check.min_chi2 = 0.0;
+  check.max_sigma_mps = 1.0;
+  Estimator est(cfg, a.sim.calib());
+  test::Harness h(est, a.sim.calib());
+  std::uint64_t corrections = 0;
+  int landmarks = 0;
+  double kept = 0.0;
+  int corrected_states = 0;
+  est.set_update_callback([&](const StateUpdate&) {
+    const VisionHealth& v = est.health().vision;
+    if (v.velocity_corrections > corrections && landmarks > 0) {
+      kept += static_cast<double>(v.active_landmarks) / landmarks;
+      ++corrected_states;
+    }
+    corrections = v.velocity_corrections;
+    landmarks = v.active_landmarks;
+  });
+  a.data.replay(h);
+  est.flush();
+  std::printf("%d states with a velocity correction, landmarks kept %.2f on average\n",
+              corrected_states, corrected_states ? kept / corrected_states : 0.0);
+  ASSERT_GE(corrected_states, 3);
+  EXPECT_GT(kept / corrected_states, 1.0);  // 0.75 before, 1.37 after (2026-12-25)
+}
+
+// With a 20 Hz camera and 5 Hz states two or three frames attach to each state. A track seen
+// in one of them and lost in the next used to be dropped before the state's fusion, with the
+// observations that would have made it a landmark: 285 landmarks over these 12 s, 304 with
+// them kept until after the fusion (the same run before and after the change, 2026-12-25).
+TEST(EstimatorVisual, ATrackEndingAmongAStatesFramesStillBringsItsObservations) {
+  SimulationConfig sc = test::camera_imu_only(12.0);
+  sc.camera_config.rate_hz = 20.0;
+  const SceneSimulator sim(make_scene('a'), sc);
+  test::Recording data;
+  sim.run(data);
+  const test::VisualRun vio = test::run(data, sim.calib(), true);
+  const VisionHealth& v = vio.health.vision;
+  std::printf("20 Hz camera, 5 Hz states: %llu landmarks, %llu factors, ATE %.4f m\n",
+              static_cast<unsigned long long>(v.landmarks_created),
+              static_cast<unsigned long long>(v.factors_added), vio.rmse_m);
+  EXPECT_EQ(vio.health.reinitializations, 0u);
+  EXPECT_GE(v.landmarks_created, 295u);
+}
+
 // The hall f at rest (its first 3.2 s): the strongest corners of its smooth surfaces are weak,
 // and their tracks jitter by 0.35-0.5 px per frame at the median while a tenth of them stand
 // still (below 0.06 px): the median test never sees the rest, a low quantile does.
@@ -220,6 +326,11 @@ TEST(EstimatorVisual, TheCameraPresetsLoad) {
   EXPECT_TRUE(lvi.use_camera && lvi.use_lidar);
   EXPECT_FALSE(lvi.use_magnetometer || lvi.use_flow || lvi.use_range);
   EXPECT_FALSE(lvi.camera.tracker.use_dop || lvi.camera.tracker.use_aop);
+  // A correction bound below the threshold would make the velocity check do nothing.
+  EXPECT_THROW(EstimatorConfig::load_file("configs/vio.yaml",
+                                          {"camera.velocity_check.min_correction_mps=10",
+                                           "camera.velocity_check.max_correction_mps=1"}),
+               ConfigError);
 }
 
 // The paper's "Harsh" rows are the presets with one override (lpvimo_run --set).

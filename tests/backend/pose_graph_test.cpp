@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "cost_check.hpp"
@@ -141,6 +142,28 @@ TEST(PoseGraph, ChainBreaksUnmatchedReadingsAndBadInput) {
   std::swap(p.odometry[3], p.odometry[4]);
   EXPECT_THROW(solve_pose_graph(p.odometry, p.heights, cfg, RobustLossConfig{}), InputError);
   EXPECT_TRUE(solve_pose_graph({}, {}, cfg, RobustLossConfig{}).poses.empty());
+}
+
+// A config built in code, a NaN pose or a NaN range used to run Ceres into a failed solve
+// that returned the input poses unchanged (or NaN), and a NaN range dropped its neighbours'
+// readings as sloped ground: each is refused with the reason.
+TEST(PoseGraph, RefusesABadConfigAndNonFiniteInput) {
+  const TiltedPath p = make_tilted_path(5.7e-3);
+  PoseGraphConfig cfg;
+  cfg.anchor_position_sigma_m = 0.0;
+  EXPECT_THROW(solve_pose_graph(p.odometry, p.heights, cfg, RobustLossConfig{}), ConfigError);
+  cfg = PoseGraphConfig{};
+  cfg.max_iterations = -1;
+  EXPECT_THROW(cfg.validate(), ConfigError);
+  cfg = PoseGraphConfig{};
+  std::vector<PoseGraphNode> nodes = p.odometry;
+  nodes[10].T_w_b = SE3(Eigen::Quaterniond::Identity(),
+                        Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  EXPECT_THROW(solve_pose_graph(nodes, p.heights, cfg, RobustLossConfig{}), InputError);
+  std::vector<PoseGraphHeight> heights = p.heights;
+  heights[5].range_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(solve_pose_graph(p.odometry, heights, cfg, RobustLossConfig{}), InputError);
+  EXPECT_NO_THROW(solve_pose_graph(p.odometry, p.heights, cfg, RobustLossConfig{}));
 }
 
 }  // namespace

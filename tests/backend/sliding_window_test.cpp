@@ -8,6 +8,7 @@
 
 #include "lpvimo/backend/pose_prior_factor.hpp"
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/core/so3.hpp"
 
 namespace lpvimo {
 namespace {
@@ -92,6 +93,30 @@ TEST(SlidingWindow, SlidingMatchesBatchOnLinearChain) {
   // And it is the inverse of the information one would expect to be at least the direct
   // measurement's: variance ≤ 1/0.25.
   EXPECT_LT(Pw(6, 6), 4.0);
+}
+
+// The report counts the iterations made, not Ceres' iteration 0 (the evaluation at the start):
+// it said max_iterations + 1 for a solve cut off by the bound.
+TEST(SlidingWindow, TheReportCountsTheIterationsMadeWithinTheBound) {
+  for (const int max_iterations : {1, 2}) {
+    SlidingWindow::Options opts;
+    opts.max_iterations = max_iterations;
+    opts.function_tolerance = 1e-15;
+    SlidingWindow w(opts);
+    NavState s;
+    s.t_ns = 100'000'000LL;
+    WindowState& st = w.push(s);
+    // A pose far from its prior's mean: the rotation makes it nonlinear, not solved in one step.
+    w.add_factor({make_pose_prior_factor(SE3(so3_exp(Eigen::Vector3d(2.5, -1.0, 0.5)),
+                                             Eigen::Vector3d(3.0, 1.0, -2.0)),
+                                         Matrix6d::Identity()),
+                  nullptr,
+                  {st.pose.data()}});
+    const SolveReport r = w.optimize();
+    ASSERT_TRUE(r.usable) << r.message;
+    EXPECT_GE(r.iterations, 1);
+    EXPECT_LE(r.iterations, max_iterations);
+  }
 }
 
 // shift_velocity moves every state by a velocity error common to the history, the prior's

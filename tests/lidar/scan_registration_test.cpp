@@ -123,6 +123,10 @@ TEST(ScanRegistration, ConfigLoadsWithItsDegeneracySection) {
     EXPECT_NE(std::string(e.what()).find("lidar.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("knn"), std::string::npos) << e.what();
   }
+  // A negative convergence bound would never stop the iterations early (it was accepted).
+  EXPECT_THROW(RegistrationConfig::load(
+                   ConfigReader::from_string("converged_translation_m: -1\n", "lidar.yaml")),
+               ConfigError);
 }
 
 // The same front end for 16-, 32-, 64- and 128-ring sensors.

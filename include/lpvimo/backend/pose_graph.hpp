@@ -44,6 +44,8 @@ struct PoseGraphConfig {
   int max_iterations = 30;  ///< Ceres iterations of the one solve (effort bound)
   /// Reads the keys above (optional); ConfigError for values out of range.
   static PoseGraphConfig load(const ConfigReader& section);
+  /// The same range checks for a config built in code (solve_pose_graph calls it).
+  void validate() const;
 };
 
 struct PoseGraphNode {

@@ -20,7 +20,8 @@ namespace lpvimo {
 std::shared_ptr<ceres::CostFunction> make_pose_prior_factor(const SE3& T_prior,
                                                             const Matrix6d& sqrt_information);
 
-/// Upper-triangular W with WᵀW = information (Cholesky; eigen-clamped if not positive definite).
+/// W with WᵀW = information: upper-triangular (Cholesky) when it is positive definite, else
+/// √Λ·Vᵀ of its spectrum with negative eigenvalues clamped to 0.
 Matrix6d sqrt_information_from(const Matrix6d& information);
 
 }  // namespace lpvimo
