@@ -5,12 +5,12 @@
 #include <ceres/solver.h>
 
 #include <algorithm>
-#include <functional>
-#include <string>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <memory>
+#include <string>
 
 #include "lpvimo/backend/pose_prior_factor.hpp"
 #include "lpvimo/backend/relative_pose_factor.hpp"
@@ -112,8 +112,8 @@ SmoothedTrajectory solve_pose_graph(const std::vector<PoseGraphNode>& nodes,
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const SE3& T = nodes[k].T_w_b;
     if (!T.translation().allFinite() || !T.quaternion().coeffs().allFinite()) {
-      throw InputError("solve_pose_graph: node " + std::to_string(k) + " (t = " +
-                       std::to_string(nodes[k].t_ns) + " ns) has a non-finite pose");
+      throw InputError("solve_pose_graph: node " + std::to_string(k) +
+                       " (t = " + std::to_string(nodes[k].t_ns) + " ns) has a non-finite pose");
     }
   }
   for (const PoseGraphHeight& h : heights) {

@@ -37,8 +37,9 @@ class VisualFusion {
   VisualFusion(const VisualConfig& config, const CameraCalib& calib);
 
   /// Tracks `frames` (stamps on the IMU clock, in (prev.t, state.t]; called for every new
-  /// state, `frames` possibly empty) and adds the observations, landmarks and factors they make. `prev_estimate` is prev's current value, `predicted` the
-  /// new state's initial value; `imu` covers [prev.t, state.t].
+  /// state, `frames` possibly empty) and adds the observations, landmarks and factors they make.
+  /// `prev_estimate` is prev's current value, `predicted` the new state's initial value; `imu`
+  /// covers [prev.t, state.t].
   void add_frames(SlidingWindow& window, const WindowState& prev, const NavState& prev_estimate,
                   const WindowState& state, const NavState& predicted,
                   const std::vector<CameraFrame>& frames, const std::vector<ImuSample>& imu,

@@ -198,7 +198,7 @@ void ConfigReader::get(const std::string& key, int& out) const {
   // yaml-cpp reads "010" as octal 8 and "0x14" as 20; a config means decimal.
   const YAML::Node& n = impl_->node[key];
   const std::string& text = n.IsScalar() ? n.Scalar() : std::string();
-  std::size_t i = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
+  const std::size_t i = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
   const bool decimal = i < text.size() && (text[i] != '0' || i + 1 == text.size()) &&
                        text.find_first_not_of("0123456789", i) == std::string::npos;
   const int v = convert<int>(n, where(key), "an integer");

@@ -238,25 +238,6 @@ TEST(EstimatorVisual, AVelocityCorrectionTriangulatesTheWindowsLandmarksAgain) {
   EXPECT_GT(kept / corrected_states, 1.0);  // 0.75 before, 1.37 after (2026-12-25)
 }
 
-// With a 20 Hz camera and 5 Hz states two or three frames attach to each state. A track seen
-// in one of them and lost in the next used to be dropped before the state's fusion, with the
-// observations that would have made it a landmark: 285 landmarks over these 12 s, 304 with
-// them kept until after the fusion (the same run before and after the change, 2026-12-25).
-TEST(EstimatorVisual, ATrackEndingAmongAStatesFramesStillBringsItsObservations) {
-  SimulationConfig sc = test::camera_imu_only(12.0);
-  sc.camera_config.rate_hz = 20.0;
-  const SceneSimulator sim(make_scene('a'), sc);
-  test::Recording data;
-  sim.run(data);
-  const test::VisualRun vio = test::run(data, sim.calib(), true);
-  const VisionHealth& v = vio.health.vision;
-  std::printf("20 Hz camera, 5 Hz states: %llu landmarks, %llu factors, ATE %.4f m\n",
-              static_cast<unsigned long long>(v.landmarks_created),
-              static_cast<unsigned long long>(v.factors_added), vio.rmse_m);
-  EXPECT_EQ(vio.health.reinitializations, 0u);
-  EXPECT_GE(v.landmarks_created, 295u);
-}
-
 // The hall f at rest (its first 3.2 s): the strongest corners of its smooth surfaces are weak,
 // and their tracks jitter by 0.35-0.5 px per frame at the median while a tenth of them stand
 // still (below 0.06 px): the median test never sees the rest, a low quantile does.

@@ -47,8 +47,9 @@ struct FlowAidingConfig {
 
 struct RangeAidingConfig {
   bool enabled = true;
-  double noise_m = 0.03;       ///< σ of the height residual [m]
-  double offset_m = 0.0;       ///< added to every reading (ToF bias; Crazyflie +0.037 m: it reads short) [m]
+  double noise_m = 0.03;  ///< σ of the height residual [m]
+  double offset_m =
+      0.0;  ///< added to every reading (ToF bias; Crazyflie +0.037 m: it reads short) [m]
   double min_range_m = 0.05;   ///< readings below are rejected [m]
   double max_range_m = 4.0;    ///< readings above are rejected [m]
   double max_tilt_deg = 35.0;  ///< beam further than this from down: rejected [deg]

@@ -48,7 +48,8 @@ struct WindowLandmark {
 /// Iteration and cost report of one optimize() call.
 struct SolveReport {
   bool usable = false;  ///< Ceres returned a usable solution
-  int iterations = 0;   ///< iterations made (≤ Options::max_iterations; the initial evaluation not counted)
+  int iterations =
+      0;  ///< iterations made (≤ Options::max_iterations; the initial evaluation not counted)
   double initial_cost = 0.0;
   double final_cost = 0.0;
   std::string message;
