@@ -28,6 +28,36 @@ if(TARGET lpvimo_sim AND TARGET lpvimo_run AND TARGET lpvimo_eval)
   set_tests_properties(runners_end_to_end PROPERTIES LABELS "integration" TIMEOUT 600)
 endif()
 
+# The small runners refuse bad input with a message and a non-zero exit (each printed a result
+# before: a NaN transform, NaN per-frame figures, a fit from unordered stamps or a negative
+# field taken for "unknown").
+set(LPVIMO_RUNNER_DATA ${CMAKE_CURRENT_SOURCE_DIR}/runners/data)
+set(LPVIMO_LIDAR_DATA ${PROJECT_SOURCE_DIR}/../shared/data/lidar)
+set(runner_cases)  # name|command,arg,...|expected message (no ';' inside: a CMake list)
+if(TARGET lpvimo_magcal)
+  list(APPEND runner_cases
+    "magcal_stamps|$<TARGET_FILE:lpvimo_magcal>,--csv,${LPVIMO_RUNNER_DATA}/mag_repeated_stamps.csv|does not increase"
+    "magcal_field|$<TARGET_FILE:lpvimo_magcal>,--csv,${LPVIMO_RUNNER_DATA}/mag_two_readings.csv,--field-uT,-50|field_uT must be finite")
+endif()
+if(TARGET lpvimo_track)
+  list(APPEND runner_cases
+    "track_no_frames|$<TARGET_FILE:lpvimo_track>,--dataset,${LPVIMO_RUNNER_DATA}/no_frames|cam0 lists no frames")
+endif()
+if(TARGET lpvimo_register AND EXISTS ${LPVIMO_LIDAR_DATA}/source.ply)
+  list(APPEND runner_cases
+    "register_nan_init|$<TARGET_FILE:lpvimo_register>,${LPVIMO_LIDAR_DATA}/source.ply,${LPVIMO_LIDAR_DATA}/target.ply,--init,0,0,0,0,0,nan|lpvimo_register: --init: every value must be finite")
+endif()
+foreach(case IN LISTS runner_cases)
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 command)
+  list(GET parts 2 message)
+  string(REPLACE "," ";" command "${command}")
+  add_test(NAME runner_bad_input_${name} COMMAND ${command})
+  set_tests_properties(runner_bad_input_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
+                       LABELS unit)
+endforeach()
+
 # Installs lpvimo into a temporary prefix and builds + runs tests/downstream against it with
 # find_package(lpvimo CONFIG REQUIRED): the minimal example users copy.
 if(NOT LPVIMO_SANITIZE)

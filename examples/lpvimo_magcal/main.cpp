@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   try {
     const lpvimo::CsvTable t = lpvimo::CsvTable::read(csv);
     t.require_cols({4});
+    t.require_increasing_stamps();  // a stamp column that is not one is not this file
     std::vector<Eigen::Vector3d> raw;
     raw.reserve(t.rows());
     for (std::size_t r = 0; r < t.rows(); ++r) {

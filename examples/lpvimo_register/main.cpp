@@ -4,6 +4,7 @@
 // inliers, metres) and the degeneracy. The guess: metres and radians, R =
 // Rz(yaw)·Ry(pitch)·Rx(roll).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
               << " points kept (" << health.dropped_origin << " at the origin, "
               << health.dropped_nonfinite << " non-finite, " << health.dropped_range
               << " out of range, " << health.dropped_bad_ring << " outside the beams)\n";
+    for (const double v : init) {
+      if (!std::isfinite(v)) throw lpvimo::InputError("--init: every value must be finite");
+    }
     const lpvimo::SE3 guess(lpvimo::rotation_from_rpy(init[3], init[4], init[5]),
                             Eigen::Vector3d(init[0], init[1], init[2]));
     const lpvimo::RegistrationResult r = lpvimo::align_clouds(source, target, guess, config);
@@ -64,7 +68,7 @@ int main(int argc, char** argv) {
                 r.converged ? "" : " (not converged)");
     return 0;
   } catch (const std::exception& e) {  // lpvimo::Error, and std::filesystem errors etc.
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "lpvimo_register: " << e.what() << "\n";
     return 1;
   }
 }

@@ -266,6 +266,7 @@ int main(int argc, char** argv) {
       }
     };
     const std::size_t n = reader.camera_stamps().size();
+    if (n == 0) throw lpvimo::InputError(dataset + ": cam0 lists no frames");
     lpvimo::PolarizedImages img;
     for (std::size_t i = 0; i < n; ++i) {
       const lpvimo::CameraFrame frame = reader.camera(i);

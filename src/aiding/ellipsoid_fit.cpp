@@ -28,6 +28,10 @@ std::string sci(double x) {
 
 EllipsoidFit fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_uT, double field_uT) {
   const std::size_t n = raw_uT.size();
+  if (!(field_uT >= 0.0) || !std::isfinite(field_uT)) {  // a negative or NaN F meant "unknown"
+    throw InputError("fit_ellipsoid: field_uT must be finite and ≥ 0 (0 = unknown), got " +
+                     std::to_string(field_uT));
+  }
   if (n < 9) {
     throw InputError("fit_ellipsoid: " + std::to_string(n) + " readings, at least 9 needed");
   }

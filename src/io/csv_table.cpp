@@ -56,7 +56,11 @@ CsvTable CsvTable::parse(const std::string& text, const std::string& source_name
       have_header = true;
       continue;
     }
-    if (trimmed[0] == '#') continue;  // further comment lines
+    if (trimmed[0] == '#') {
+      // A second '#' line is most likely a commented-out row: not skipped without a word.
+      throw InputError(source_name + ":" + std::to_string(line_no) +
+                       ": a '#' line after the header (only the first line may start with '#')");
+    }
     std::vector<std::string> row = split(trimmed);
     if (row.size() != t.header_.size()) {
       throw InputError(source_name + ":" + std::to_string(line_no) + ": " +

@@ -1,5 +1,6 @@
 #include "lpvimo/io/dataset_calib.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -26,6 +27,18 @@ SE3 read_transform(const ConfigReader& s, const std::string& key) {
     }
     for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = data[static_cast<std::size_t>(i)];
   }
+  // SE3::from_matrix orthonormalizes and ignores the bottom row: a transposed (column-major)
+  // or garbage matrix would pass as a plausible rotation. The tolerance leaves room for values
+  // written with 6-7 significant digits.
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  const double orthogonality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!m.allFinite() || (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6 ||
+      !(orthogonality <= 1e-3) || !(R.determinant() > 0.0)) {
+    throw ConfigError(s.where(key) +
+                      ": not a rigid transform (bottom row [0 0 0 1], an orthonormal rotation "
+                      "with det +1, row-major)");
+  }
   return SE3::from_matrix(m);
 }
 
@@ -36,6 +49,13 @@ SensorCalib read_base(const ConfigReader& s) {
   }
   s.get("time_offset_s", c.time_offset_s);
   s.get("rate_hz", c.rate_hz);
+  // Beyond these the stamp arithmetic (ns, int64) overflows; no sensor is that far off or slow.
+  if (!(std::abs(c.time_offset_s) <= 1e4)) {
+    throw ConfigError(s.where("time_offset_s") + ": must be within ±10⁴ s");
+  }
+  if (!(c.rate_hz == 0.0 || (c.rate_hz >= 1e-3 && c.rate_hz <= 1e6))) {
+    throw ConfigError(s.where("rate_hz") + ": must be in [10⁻³, 10⁶] Hz (or absent)");
+  }
   return c;
 }
 
@@ -90,8 +110,11 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     k.base = read_base(s);
     std::vector<double> v;
     s.get("resolution", v);
-    if (!v.empty() && (v.size() != 2 || !(v[0] >= 1.0 && v[1] >= 1.0))) {
-      throw ConfigError(s.where("resolution") + ": [width, height] in pixels expected");
+    if (!v.empty() &&
+        (v.size() != 2 || !(v[0] >= 1.0 && v[1] >= 1.0) || !(v[0] <= 65535.0 && v[1] <= 65535.0) ||
+         v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))) {
+      throw ConfigError(s.where("resolution") +
+                        ": [width, height] in whole pixels (1..65535) expected");
     }
     if (v.size() == 2) {
       k.width = static_cast<int>(v[0]);

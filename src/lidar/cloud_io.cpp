@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +16,11 @@
 
 namespace lpvimo {
 namespace {
+
+// Header bounds: far beyond any LiDAR scan or map, small enough that count × stride cannot
+// overflow.
+constexpr std::size_t kMaxPoints = std::size_t{1} << 32;
+constexpr std::size_t kMaxFieldCount = 1024;
 
 struct Field {
   std::string name;
@@ -67,10 +74,20 @@ struct RawCloud {
     fields.push_back({name, kind, size, stride});
     stride += size;
   }
-  // Stores one ASCII token as the field's binary value.
-  void store_ascii(std::size_t row, const Field& f, const std::string& token) {
+  // Stores one ASCII token as the field's binary value; false for a token that is not a whole
+  // number of the field's type (trailing characters, out of its range: a cast would be UB).
+  bool store_ascii(std::size_t row, const Field& f, const std::string& token) {
     unsigned char* dst = data.data() + row * stride + f.offset;
-    const double v = std::stod(token);
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (token.empty() || end != token.c_str() + token.size()) return false;
+    if (f.kind != 'F') {
+      const double bits = 8.0 * static_cast<double>(f.size);
+      const double lo = f.kind == 'I' ? -std::ldexp(1.0, static_cast<int>(bits) - 1) : 0.0;
+      const double hi = f.kind == 'I' ? std::ldexp(1.0, static_cast<int>(bits) - 1)
+                                      : std::ldexp(1.0, static_cast<int>(bits));
+      if (!(v >= lo && v < hi) || v != std::floor(v)) return false;
+    }
     if (f.kind == 'F') {
       f.size == 8 ? write<double>(dst, v) : write<float>(dst, static_cast<float>(v));
     } else if (f.kind == 'I') {
@@ -80,6 +97,7 @@ struct RawCloud {
       const auto u = static_cast<std::uint64_t>(v);
       std::memcpy(dst, &u, f.size);
     }
+    return true;
   }
 
  private:
@@ -99,12 +117,50 @@ struct RawCloud {
   throw InputError(path + ": " + what);
 }
 
-void read_binary(std::istream& in, RawCloud& cloud, bool swap_bytes, const std::string& path) {
+// Bytes from the stream's position to the end of the file.
+std::size_t bytes_left(std::istream& in) {
+  const std::istream::pos_type here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::istream::pos_type end = in.tellg();
+  in.seekg(here);
+  return here < 0 || end < here ? 0 : static_cast<std::size_t>(end - here);
+}
+
+// A count in a header: a whole decimal number, at most `max`.
+std::size_t header_count(const std::string& path, const std::string& key, const std::string& token,
+                         std::size_t max) {
+  const bool digits = !token.empty() && token.size() <= 19 &&
+                      token.find_first_not_of("0123456789") == std::string::npos;
+  const unsigned long long v = digits ? std::stoull(token) : 0;
+  if (!digits || v > max) {
+    fail(path,
+         "header " + key + " '" + token + "' is not a count (0.." + std::to_string(max) + ")");
+  }
+  return static_cast<std::size_t>(v);
+}
+
+// Points the header promises must fit in what is left of the file: no allocation for a count
+// the file cannot hold (`min_bytes_per_point`: the stride, or 2 per ASCII value).
+void check_count_fits(std::istream& in, const RawCloud& cloud, std::size_t min_bytes_per_point,
+                      const std::string& path) {
+  const std::size_t left = bytes_left(in);
+  if (min_bytes_per_point > 0 && cloud.count > left / min_bytes_per_point) {
+    fail(path, "the header promises " + std::to_string(cloud.count) + " points, the file holds " +
+                   std::to_string(left) + " bytes after it");
+  }
+}
+
+void read_binary(std::istream& in, RawCloud& cloud, bool swap_bytes, const std::string& path,
+                 bool must_end) {
+  check_count_fits(in, cloud, cloud.stride, path);
   cloud.data.resize(cloud.count * cloud.stride);
   in.read(reinterpret_cast<char*>(cloud.data.data()),
           static_cast<std::streamsize>(cloud.data.size()));
   if (static_cast<std::size_t>(in.gcount()) != cloud.data.size()) {
     fail(path, "file ends before its " + std::to_string(cloud.count) + " points");
+  }
+  if (must_end && in.peek() != std::char_traits<char>::eof()) {
+    fail(path, "data after the " + std::to_string(cloud.count) + " points the header promises");
   }
   if (!swap_bytes) return;
   for (std::size_t row = 0; row < cloud.count; ++row) {
@@ -115,19 +171,22 @@ void read_binary(std::istream& in, RawCloud& cloud, bool swap_bytes, const std::
   }
 }
 
-void read_ascii(std::istream& in, RawCloud& cloud, const std::string& path) {
+void read_ascii(std::istream& in, RawCloud& cloud, const std::string& path, bool must_end) {
+  check_count_fits(in, cloud, 2 * cloud.fields.size(), path);
   cloud.data.assign(cloud.count * cloud.stride, 0);
   std::string token;
   for (std::size_t row = 0; row < cloud.count; ++row) {
     for (const Field& f : cloud.fields) {
       if (!(in >> token))
         fail(path, "file ends before its " + std::to_string(cloud.count) + " points");
-      try {
-        cloud.store_ascii(row, f, token);
-      } catch (const std::exception&) {
-        fail(path, "bad number '" + token + "' in point " + std::to_string(row));
+      if (!cloud.store_ascii(row, f, token)) {
+        fail(path, "bad value '" + token + "' for field '" + f.name + "' in point " +
+                       std::to_string(row));
       }
     }
+  }
+  if (must_end && in >> token) {
+    fail(path, "data after the " + std::to_string(cloud.count) + " points the header promises");
   }
 }
 
@@ -157,7 +216,7 @@ RawCloud read_ply(std::istream& in, const std::string& path) {
   std::getline(in, line);
   if (line.rfind("ply", 0) != 0) fail(path, "not a PLY file (no 'ply' magic)");
   RawCloud cloud;
-  bool in_vertex = false, seen_element = false;
+  bool in_vertex = false, seen_element = false, only_vertex = true;
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
@@ -171,8 +230,13 @@ RawCloud read_ply(std::istream& in, const std::string& path) {
       ls >> name;
       if (!seen_element && name != "vertex") fail(path, "the first PLY element must be 'vertex'");
       in_vertex = !seen_element;
+      only_vertex = !seen_element;
       seen_element = true;
-      if (in_vertex) ls >> cloud.count;
+      if (in_vertex) {
+        std::string count;
+        ls >> count;
+        cloud.count = header_count(path, "'element vertex'", count, kMaxPoints);
+      }
     } else if (key == "property" && in_vertex) {
       std::string type, name;
       ls >> type >> name;
@@ -183,10 +247,12 @@ RawCloud read_ply(std::istream& in, const std::string& path) {
       cloud.add_field(name, kind, size);
     }
   }
+  if (!seen_element) fail(path, "no 'element vertex' in the PLY header");
+  // Other elements (faces) may follow the vertices; only a vertex-only file must end there.
   if (format == "ascii") {
-    read_ascii(in, cloud, path);
+    read_ascii(in, cloud, path, only_vertex);
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
-    read_binary(in, cloud, format == "binary_big_endian", path);
+    read_binary(in, cloud, format == "binary_big_endian", path, only_vertex);
   } else {
     fail(path, "unknown PLY format '" + format + "'");
   }
@@ -198,6 +264,9 @@ RawCloud read_pcd(std::istream& in, const std::string& path) {
   std::vector<std::size_t> sizes, counts;
   std::string line, data;
   RawCloud cloud;
+  bool has_points = false;
+  std::size_t width = 0, height = 0;
+  bool has_width = false, has_height = false;
   while (data.empty() && std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream ls(line);
@@ -206,16 +275,28 @@ RawCloud read_pcd(std::istream& in, const std::string& path) {
     if (key == "FIELDS") {
       while (ls >> tok) names.push_back(tok);
     } else if (key == "SIZE") {
-      while (ls >> tok) sizes.push_back(std::stoul(tok));
+      while (ls >> tok) sizes.push_back(header_count(path, "SIZE", tok, 8));
     } else if (key == "TYPE") {
       while (ls >> tok) types.push_back(tok);
     } else if (key == "COUNT") {
-      while (ls >> tok) counts.push_back(std::stoul(tok));
+      while (ls >> tok) counts.push_back(header_count(path, "COUNT", tok, kMaxFieldCount));
     } else if (key == "POINTS") {
-      ls >> cloud.count;
+      ls >> tok;
+      cloud.count = header_count(path, "POINTS", tok, kMaxPoints);
+      has_points = true;
+    } else if (key == "WIDTH" || key == "HEIGHT") {
+      ls >> tok;
+      (key == "WIDTH" ? width : height) = header_count(path, key, tok, kMaxPoints);
+      (key == "WIDTH" ? has_width : has_height) = true;
     } else if (key == "DATA") {
       ls >> data;
     }
+  }
+  if (!has_points) fail(path, "no POINTS in the PCD header");
+  if (has_width && has_height && width * height != cloud.count) {
+    fail(path, "PCD header WIDTH × HEIGHT (" + std::to_string(width) + " × " +
+                   std::to_string(height) + ") is not POINTS (" + std::to_string(cloud.count) +
+                   ")");
   }
   if (counts.empty()) counts.assign(names.size(), 1);
   if (names.empty() || sizes.size() != names.size() || types.size() != names.size() ||
@@ -236,9 +317,9 @@ RawCloud read_pcd(std::istream& in, const std::string& path) {
     }
   }
   if (data == "ascii") {
-    read_ascii(in, cloud, path);
+    read_ascii(in, cloud, path, true);
   } else if (data == "binary") {
-    read_binary(in, cloud, false, path);
+    read_binary(in, cloud, false, path, true);
   } else {
     fail(path, "PCD DATA '" + data + "' is not supported (use ascii or binary)");
   }

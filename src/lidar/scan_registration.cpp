@@ -350,6 +350,9 @@ Vector6d quadratic_minimum(const Matrix6d& H, const Vector6d& g) {
 RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& map,
                                  const SE3& T_m_l_guess, const RegistrationConfig& config,
                                  const RegistrationPrior* prior) {
+  if (!T_m_l_guess.translation().allFinite() || !T_m_l_guess.quaternion().coeffs().allFinite()) {
+    throw InputError("register_scan: the initial guess T_m_l is not finite");
+  }
   RegistrationResult result;
   result.T_m_l = T_m_l_guess;
   result.measurement_T_m_l = T_m_l_guess;

@@ -84,6 +84,9 @@ TEST(EllipsoidFit, UnknownFieldKeepsUnitDeterminant) {
   const double det_true = sim.soft_iron.determinant();
   EXPECT_NEAR(fit.field_uT, sim.field_uT * std::cbrt(det_true), 1e-6);
   EXPECT_LT(fit.norm_rms_uT, 1e-8);
+  // A negative or NaN field used to be taken for "unknown" without a word.
+  EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), -50.0), InputError);
+  EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), std::nan("")), InputError);
 }
 
 TEST(EllipsoidFit, RejectsDegenerateSequences) {

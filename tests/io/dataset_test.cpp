@@ -42,6 +42,40 @@ TEST(CsvTable, ErrorsNameFileAndLine) {
   }
   EXPECT_THROW(CsvTable::parse("#t\n5\n5\n", "d.csv").require_increasing_stamps(), InputError);
   EXPECT_THROW(CsvTable::parse("#t\n1.5\n", "e.csv").stamp(0), InputError);
+  // A commented-out row used to be skipped without a word.
+  try {
+    CsvTable::parse("#t,x\n1,2\n#2,3\n3,4\n", "f.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("f.csv:3"), std::string::npos) << e.what();
+  }
+}
+
+// An extrinsic that is not a rigid transform (a column-major matrix, garbage) used to be
+// orthonormalized into a plausible rotation; a resolution out of int range and a rate of 1e-300
+// Hz (whose sweep length overflows the stamps) were cast without a check.
+TEST(Dataset, CalibRejectsNonRigidExtrinsicsAndOutOfRangeValues) {
+  const auto imu0 = [](const std::string& lines) {
+    return DatasetCalib::load(ConfigReader::from_string(
+        "format: lpvimo-dataset-1\nsensors:\n  imu0:\n" + lines, "calib.yaml"));
+  };
+  try {
+    imu0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0.1, 0.2, 0.3, 1]\n");
+    FAIL() << "a column-major matrix was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensors.imu0.T_B_S"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(imu0("    T_B_S: [2, 0, 0, 0,  0, -3, 0, 0,  0, 0, 0.001, 0,  0, 0, 0, 1]\n"),
+               ConfigError);
+  EXPECT_THROW(imu0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]\n"),
+               ConfigError);  // a reflection
+  EXPECT_NO_THROW(imu0("    T_B_S: [0, -1, 0, 0.1,  1, 0, 0, 0.2,  0, 0, 1, 0.3,  0, 0, 0, 1]\n"));
+  EXPECT_THROW(imu0("    rate_hz: 1e-300\n"), ConfigError);
+  EXPECT_THROW(imu0("    time_offset_s: 1e12\n"), ConfigError);
+  EXPECT_THROW(DatasetCalib::load(ConfigReader::from_string(
+                   "format: lpvimo-dataset-1\nsensors:\n  cam0:\n    resolution: [752.9, 1e12]\n",
+                   "calib.yaml")),
+               ConfigError);
 }
 
 TEST(Pcd, RoundTripKeepsEveryField) {

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
@@ -132,6 +134,55 @@ TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
                                           "FIELDS a\nSIZE 4\nTYPE F\nPOINTS 0\nDATA ascii\n")),
                InputError);
   EXPECT_THROW(load_point_cloud(temp_file("lpvimo_io.xyz", "1 2 3\n")), InputError);
+}
+
+// A header that lies used to end in std::invalid_argument (SIZE x), std::length_error
+// (POINTS -1) or a 512 MB allocation (COUNT 4000000000), which no caller expects, or to cut the
+// cloud short without a word (POINTS below the records, no POINTS at all, a PLY vertex count
+// below the data); an ASCII value with trailing characters was read in part, an integer field
+// out of its type's range cast with undefined behaviour.
+TEST(CloudIo, AHeaderThatLiesIsAnInputErrorNotATruncatedCloud) {
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  std::string five;
+  for (int k = 0; k < 15; ++k) append(five, static_cast<float>(k));
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"size_x",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 x\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"},
+      {"points_negative", head + "POINTS -1\nDATA binary\n" + five},
+      {"count_huge", head + "COUNT 1 1 4000000000\nPOINTS 1\nDATA binary\n" + five},
+      {"points_huge", head + "POINTS 4611686018427387904\nDATA binary\n" + five},
+      {"points_short", head + "POINTS 3\nDATA binary\n" + five},
+      {"no_points", head + "DATA binary\n" + five},
+      {"width_height", head + "WIDTH 7\nHEIGHT 1\nPOINTS 5\nDATA binary\n" + five},
+      {"ascii_extra", head + "POINTS 1\nDATA ascii\n1 2 3\n4 5 6\n"},
+      {"ascii_partial", head + "POINTS 1\nDATA ascii\n1.5abc 2 3\n"},
+      {"ring_range",
+       "VERSION 0.7\nFIELDS x y z ring\nSIZE 4 4 4 2\nTYPE F F F U\nPOINTS 1\nDATA "
+       "ascii\n1 2 3 1e30\n"},
+  };
+  for (const auto& [name, contents] : bad) {
+    const std::string path = temp_file("lpvimo_io_" + name + ".pcd", contents);
+    try {
+      load_point_cloud(path);
+      ADD_FAILURE() << name << ": no InputError";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << name << ": " << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << ": " << e.what() << " is not an InputError";
+    }
+  }
+  const std::string ply_short =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
+      "y\nproperty float z\nend_header\n" +
+      five;
+  EXPECT_THROW(load_point_cloud(temp_file("lpvimo_io_short.ply", ply_short)), InputError);
+  // The same records with the right counts load.
+  EXPECT_EQ(load_point_cloud(temp_file("lpvimo_io_ok.pcd", head +
+                                                               "WIDTH 5\nHEIGHT 1\nPOINTS "
+                                                               "5\nDATA binary\n" +
+                                                               five))
+                .points.size(),
+            5u);
 }
 
 TEST(VoxelFilter, AveragesPointsPerVoxel) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <iostream>
 
 #include <Eigen/Eigenvalues>
@@ -87,6 +89,11 @@ TEST(ScanRegistration, FailsClearlyWithoutMapOrCorrespondences) {
   few.planes.assign(f.planes.begin(), f.planes.begin() + 20);
   EXPECT_EQ(register_scan(few, far, kScanPose, RegistrationConfig()).status,
             RegistrationStatus::kTooFewCorrespondences);
+  // A non-finite guess (lpvimo_register --init ... nan) used to run 50 iterations and print a
+  // NaN transform as a result.
+  const SE3 nan_guess(Eigen::Quaterniond::Identity(),
+                      Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  EXPECT_THROW(register_scan(f, far, nan_guess, RegistrationConfig()), InputError);
 }
 
 // A failed registration returns the guess and no information, whichever check failed last.
