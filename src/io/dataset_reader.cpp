@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <tuple>
 
 #include "lpvimo/core/error.hpp"
@@ -193,6 +195,10 @@ void read_then(DatasetConsumer& consumer, const char* sensor, TimeNs t_ns, Read 
     message = read();
   } catch (const InputError& e) {
     consumer.on_unreadable(sensor, t_ns, e.what());
+    return;
+  } catch (const std::exception& e) {  // a decoder's own (OpenCV, std::filesystem, bad_alloc)
+    consumer.on_unreadable(sensor, t_ns, std::string(sensor) + " file at " +
+                                             std::to_string(t_ns) + " ns: " + e.what());
     return;
   }
   deliver(message);
