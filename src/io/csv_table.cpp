@@ -1,5 +1,6 @@
 #include "lpvimo/io/csv_table.hpp"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -119,6 +120,28 @@ void CsvTable::require_increasing_stamps() const {
       throw InputError(where(r) + ": timestamp " + std::to_string(stamp(r)) +
                        " does not increase (previous " + std::to_string(stamp(r - 1)) + ")");
     }
+  }
+}
+
+void require_wxyz_quaternion_columns(const std::vector<std::string>& names, std::size_t first,
+                                     const std::string& source) {
+  if (names.size() < first + 4) return;
+  std::string order;
+  for (std::size_t k = first; k < first + 4; ++k) {
+    const std::string name = trim(names[k].substr(0, names[k].find('[')));
+    if (name.empty()) return;
+    const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(name.back())));
+    const char before = name.size() > 1 ? name[name.size() - 2] : '_';
+    if (std::string("wxyz").find(c) == std::string::npos ||
+        (before != '_' && before != 'q' && before != 'Q')) {
+      return;  // the names do not say which component they hold
+    }
+    order += c;
+  }
+  if (order != "wxyz") {
+    throw InputError(source + ": the header names the quaternion columns " +
+                     std::to_string(first + 1) + "-" + std::to_string(first + 4) +
+                     " in the order " + order + "; they are read as w, x, y, z");
   }
 }
 

@@ -66,6 +66,7 @@ std::vector<GroundTruthSample> read_ground_truth(const fs::path& file) {
   const CsvTable t = CsvTable::read(file.string());
   t.require_cols({8, 17});
   t.require_increasing_stamps();
+  require_wxyz_quaternion_columns(t.header(), 4, t.source());
   std::vector<GroundTruthSample> out(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     NavState& s = out[r].state;
@@ -197,8 +198,9 @@ void read_then(DatasetConsumer& consumer, const char* sensor, TimeNs t_ns, Read 
     consumer.on_unreadable(sensor, t_ns, e.what());
     return;
   } catch (const std::exception& e) {  // a decoder's own (OpenCV, std::filesystem, bad_alloc)
-    consumer.on_unreadable(sensor, t_ns, std::string(sensor) + " file at " +
-                                             std::to_string(t_ns) + " ns: " + e.what());
+    consumer.on_unreadable(
+        sensor, t_ns,
+        std::string(sensor) + " file at " + std::to_string(t_ns) + " ns: " + e.what());
     return;
   }
   deliver(message);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/io/csv_table.hpp"
 #include "lpvimo/io/trajectory_io.hpp"
 
 namespace lpvimo {
@@ -148,6 +149,22 @@ std::vector<DataLine> read_data_lines(const std::string& path, bool commas,
   return lines;
 }
 
+// An ASL file's header, where its names say so, must give the quaternion as w, x, y, z.
+void check_asl_header(const std::string& path) {
+  std::ifstream in = open_or_throw(path);
+  std::string line;
+  if (!std::getline(in, line)) return;
+  strip_bom(line);
+  if (line.empty() || line[0] != '#') return;
+  std::vector<std::string> names;
+  std::size_t begin = 1;
+  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1) {
+    names.push_back(line.substr(begin, comma - begin));
+  }
+  names.push_back(line.substr(begin));
+  require_wxyz_quaternion_columns(names, 4, path);
+}
+
 void require_fields(const DataLine& l, std::size_t expected, bool at_least, const char* format,
                     const std::string& path) {
   const bool ok = at_least ? l.fields.size() >= expected : l.fields.size() == expected;
@@ -220,6 +237,7 @@ PoseTrajectory read_trajectory(const std::string& path, TrajectoryFormat format,
   }
   PoseTrajectory traj;
   traj.name = path;
+  if (format == TrajectoryFormat::kAsl) check_asl_header(path);
   std::vector<std::string> storage;
   const std::vector<DataLine> lines =
       read_data_lines(path, format == TrajectoryFormat::kAsl, storage);

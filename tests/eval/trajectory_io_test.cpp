@@ -9,6 +9,7 @@
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
+#include "lpvimo/io/csv_table.hpp"
 #include "lpvimo/io/trajectory_io.hpp"
 #include "test_data.hpp"
 
@@ -93,6 +94,25 @@ TEST(ReadTrajectory, TumStampsExactAndQuaternionXyzw) {
   EXPECT_TRUE(t.position(0).isApprox(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE(t.rotation(0).isApprox(rotation_from_rpy(0, 0, M_PI / 2), 1e-10));
   EXPECT_EQ(t.name, path);
+}
+
+// A ground truth whose header gives the quaternion as x, y, z, w used to be read as w, x, y, z
+// without a word (90° about z became a different rotation); the dataset reader checks the same.
+TEST(ReadTrajectory, AnAslHeaderWithTheQuaternionInAnotherOrderIsRefused) {
+  const std::string xyzw =
+      write_temp("asl_xyzw.csv",
+                 "#timestamp [ns],p_x [m],p_y [m],p_z [m],q_x [],q_y [],q_z [],q_w []\n"
+                 "1,0,0,0,0,0,0.7071,0.7071\n");
+  EXPECT_THROW(read_trajectory(xyzw), InputError);
+  EXPECT_THROW(require_wxyz_quaternion_columns({"t", "p_x", "p_y", "p_z", "qx", "qy", "qz", "qw"},
+                                               4, "names"),
+               InputError);
+  // Names that say w, x, y, z, or nothing, are read as before.
+  EXPECT_NO_THROW(require_wxyz_quaternion_columns(
+      {"timestamp [ns]", "p [m]", "p", "p", "q_RS_w []", "q_RS_x []", "q_RS_y []", "q_RS_z []"}, 4,
+      "euroc"));
+  EXPECT_NO_THROW(
+      require_wxyz_quaternion_columns({"t", "a", "b", "c", "d", "e", "f", "g"}, 4, "plain"));
 }
 
 TEST(ReadTrajectory, AslNanosecondsQuaternionWFirstExtraColumnsIgnored) {

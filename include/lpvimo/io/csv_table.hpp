@@ -44,4 +44,11 @@ class CsvTable {
   std::vector<int> line_;
 };
 
+/// Column names, as in a header: `names[first] … names[first + 3]` hold a quaternion, read in the
+/// order w, x, y, z. Where all four name their component (`q_RS_w []`, `qx`: the last letter
+/// before the unit, after '_' or 'q') in another order, e.g. x, y, z, w, throws InputError
+/// naming `source`: the rotation would be misread. Names that say nothing are accepted.
+void require_wxyz_quaternion_columns(const std::vector<std::string>& names, std::size_t first,
+                                     const std::string& source);
+
 }  // namespace lpvimo
