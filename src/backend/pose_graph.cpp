@@ -110,8 +110,7 @@ SmoothedTrajectory solve_pose_graph(const std::vector<PoseGraphNode>& nodes,
   PoseGraphReport& rep = out.report;
   rep.nodes = nodes.size();
   for (std::size_t k = 0; k < nodes.size(); ++k) {
-    const SE3& T = nodes[k].T_w_b;
-    if (!T.translation().allFinite() || !T.quaternion().coeffs().allFinite()) {
+    if (!nodes[k].T_w_b.all_finite()) {
       throw InputError("solve_pose_graph: node " + std::to_string(k) +
                        " (t = " + std::to_string(nodes[k].t_ns) + " ns) has a non-finite pose");
     }

@@ -124,13 +124,7 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
   std::set<std::uint64_t> touched;
   const std::uint64_t zupts_before = health.vision.zero_velocity_updates;
   if (!gyro_bias_ref_) gyro_bias_ref_ = prev_estimate.b_g;
-  if (!gyro_cursor_ns_ || *gyro_cursor_ns_ < prev.t_ns) {
-    // `imu` starts at prev: an older cursor (the first call, or after a reinitialization) has
-    // no gyro rotation to the next frame, which then gets no rotation prior.
-    if (gyro_cursor_ns_) last_T_w_bf_.reset();
-    R_b_since_frame_.setIdentity();
-    gyro_cursor_ns_ = prev.t_ns;
-  }
+  if (!gyro_cursor_ns_) gyro_cursor_ns_ = prev.t_ns;
   bool image_still = false;  // the last frame passed the still-image test
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no

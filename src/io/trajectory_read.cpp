@@ -157,11 +157,9 @@ void check_asl_header(const std::string& path) {
   strip_bom(line);
   if (line.empty() || line[0] != '#') return;
   std::vector<std::string> names;
-  std::size_t begin = 1;
-  for (std::size_t comma; (comma = line.find(',', begin)) != std::string::npos; begin = comma + 1) {
-    names.push_back(line.substr(begin, comma - begin));
+  for (const std::string_view f : split_fields(std::string_view(line).substr(1), true)) {
+    names.emplace_back(f);
   }
-  names.push_back(line.substr(begin));
   require_wxyz_quaternion_columns(names, 4, path);
 }
 

@@ -350,7 +350,7 @@ Vector6d quadratic_minimum(const Matrix6d& H, const Vector6d& g) {
 RegistrationResult register_scan(const ScanFeatures& features, const LocalMap& map,
                                  const SE3& T_m_l_guess, const RegistrationConfig& config,
                                  const RegistrationPrior* prior) {
-  if (!T_m_l_guess.translation().allFinite() || !T_m_l_guess.quaternion().coeffs().allFinite()) {
+  if (!T_m_l_guess.all_finite()) {
     throw InputError("register_scan: the initial guess T_m_l is not finite");
   }
   RegistrationResult result;

@@ -93,10 +93,6 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 7, 7, 1> {
   Eigen::Matrix2d W_;
 };
 
-bool finite(const SE3& T) {
-  return T.translation().allFinite() && T.quaternion().coeffs().allFinite();
-}
-
 }  // namespace
 
 Eigen::Matrix2d reprojection_sqrt_information(double fx_px, double fy_px, double sigma_px) {
@@ -119,7 +115,7 @@ std::shared_ptr<ceres::CostFunction> make_reprojection_factor(const Reprojection
   if (!obs.xy_anchor.allFinite() || !obs.xy_observed.allFinite()) {
     throw InputError("make_reprojection_factor: non-finite observation");
   }
-  if (!finite(T_bi_ci) || !finite(T_bj_cj)) {
+  if (!T_bi_ci.all_finite() || !T_bj_cj.all_finite()) {
     throw InputError("make_reprojection_factor: non-finite camera extrinsic");
   }
   if (!sqrt_info.allFinite()) {

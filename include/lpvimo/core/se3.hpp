@@ -30,6 +30,8 @@ class SE3 {
   Eigen::Matrix3d rotation() const { return q_.toRotationMatrix(); }
   const Eigen::Vector3d& translation() const { return t_; }
   Eigen::Matrix4d matrix() const;
+  /// True when the translation and the quaternion's coefficients are finite.
+  bool all_finite() const { return t_.allFinite() && q_.coeffs().allFinite(); }
 
   SE3 inverse() const;
   SE3 operator*(const SE3& other) const;
