@@ -47,6 +47,11 @@ if(TARGET lpvimo_register AND EXISTS ${LPVIMO_LIDAR_DATA}/source.ply)
   list(APPEND runner_cases
     "register_nan_init|$<TARGET_FILE:lpvimo_register>,${LPVIMO_LIDAR_DATA}/source.ply,${LPVIMO_LIDAR_DATA}/target.ply,--init,0,0,0,0,0,nan|lpvimo_register: --init: every value must be finite")
 endif()
+set(LPVIMO_MOSAIC ${PROJECT_SOURCE_DIR}/../shared/data/polarization/polarizer_IMX250MZR.png)
+if(TARGET lpvimo_polarize AND EXISTS ${LPVIMO_MOSAIC})
+  list(APPEND runner_cases
+    "polarize_bit_depth_on_8_bit|$<TARGET_FILE:lpvimo_polarize>,${LPVIMO_MOSAIC},--out,${CMAKE_CURRENT_BINARY_DIR}/polarize_bit_depth,--bit-depth,12|an 8-bit mosaic. --bit-depth and --msb-aligned describe a 16-bit one")
+endif()
 foreach(case IN LISTS runner_cases)
   string(REPLACE "|" ";" parts "${case}")
   list(GET parts 0 name)

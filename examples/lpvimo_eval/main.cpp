@@ -123,6 +123,7 @@ int run(const Args& args) {
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_eval: trajectory APE/RPE as evo computes them, with plots"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   Args args;
   app.add_option("--ref", args.ref_path, "reference trajectory (TUM, KITTI or ASL)")
       ->required()

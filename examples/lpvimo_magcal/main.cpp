@@ -14,6 +14,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Magnetometer hard/soft-iron calibration from a rotation sequence"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string csv;
   double field_uT = 0.0;
   app.add_option("--csv", csv, "mag0/data.csv: stamp [ns], m_x, m_y, m_z [uT]")->required();

@@ -51,6 +51,7 @@ std::size_t nearest(const lpvimo::PoseTrajectory& gt, lpvimo::TimeNs t) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Magnetometer gate verdicts inside and outside the simulator's disturbance zones"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string dataset, decisions;
   double inside_uT = 1.0, strong_uT = 8.0;
   app.add_option("--dataset", dataset, "simulated dataset folder (lpvimo_sim --out)")->required();

@@ -21,14 +21,16 @@ void write_png(const std::filesystem::path& path, const cv::Mat& m) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Raw polarization mosaic -> gray / DoP / AoP / polarized RGB (LPVIMO-SAM eq. 1-5)"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string raw_path, out_dir, pattern = "90,45,135,0";
   lpvimo::PolarizationConfig cfg;
   app.add_option("raw", raw_path, "raw mosaic PNG (8-bit or 16-bit, one channel)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--pattern", pattern, "row-major polarizer angles of the top-left 2x2");
-  app.add_option("--bit-depth", cfg.bit_depth, "significant bits of a 16-bit mosaic (8..16)");
-  app.add_flag("--msb-aligned", cfg.msb_aligned,
-               "16-bit mosaic: significant bits are the top ones");
+  const CLI::Option* bit_depth =
+      app.add_option("--bit-depth", cfg.bit_depth, "significant bits of a 16-bit mosaic (8..16)");
+  const CLI::Option* msb_aligned = app.add_flag("--msb-aligned", cfg.msb_aligned,
+                                                "16-bit mosaic: significant bits are the top ones");
   app.add_option("--dark-s0", cfg.dark_s0, "S0 below this (full scale pixel = 1) is dark");
   app.add_option("--saturation", cfg.saturation_level, "raw sample >= this (0..1] is saturated");
   CLI11_PARSE(app, argc, argv);
@@ -44,6 +46,11 @@ int main(int argc, char** argv) {
     lpvimo::PolarizedImages out;
     lpvimo::PolarizationStats stats;
     const auto t0 = std::chrono::steady_clock::now();
+    if (raw.depth() == CV_8U && (bit_depth->count() > 0 || msb_aligned->count() > 0)) {
+      throw lpvimo::InputError(raw_path +
+                               ": an 8-bit mosaic; --bit-depth and --msb-aligned "
+                               "describe a 16-bit one");
+    }
     if (raw.depth() == CV_8U) {
       stats = lpvimo::convert_mosaic(lpvimo::from_cv_mat<std::uint8_t>(raw), cfg, out);
     } else if (raw.depth() == CV_16U) {

@@ -17,6 +17,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Align SOURCE to TARGET (PCD or PLY); prints T_target_source"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string source_path, target_path;
   std::vector<double> init{0, 0, 0, 0, 0, 0};
   int num_rings = 32;
@@ -51,8 +52,8 @@ int main(int argc, char** argv) {
                             Eigen::Vector3d(init[0], init[1], init[2]));
     const lpvimo::RegistrationResult r = lpvimo::align_clouds(source, target, guess, config);
     if (!r.ok()) {
-      std::cerr << "registration failed: " << lpvimo::to_string(r.status) << ": " << r.message
-                << "\n";
+      std::cerr << "lpvimo_register: registration failed: " << lpvimo::to_string(r.status) << ": "
+                << r.message << "\n";
       return 2;
     }
     const Eigen::Matrix4d T = r.T_m_l.matrix();

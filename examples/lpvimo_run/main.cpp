@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_run: run the estimator over a dataset folder"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string dataset, config_path, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
@@ -121,6 +123,17 @@ int main(int argc, char** argv) {
     const lpvimo::DatasetReader reader(dataset);
     std::filesystem::create_directories(out_dir);
     lpvimo::Estimator est(config, reader.calib());
+    // The calibration's gravity is the recorder's (e.g. its g → m/s² factor); the estimator
+    // uses the config's. A difference beyond the Earth's own spread (9.78-9.83) is worth a
+    // word, since every state would carry it as an accelerometer bias.
+    std::string gravity_note;
+    if (std::abs(reader.calib().gravity_mps2 - config.imu.gravity_mps2) > 0.05) {
+      gravity_note = "note: the dataset's calibration states gravity " +
+                     std::to_string(reader.calib().gravity_mps2) +
+                     " m/s^2, the config's imu.gravity_mps2 (used) is " +
+                     std::to_string(config.imu.gravity_mps2) + "\n";
+      std::cerr << "lpvimo_run: " << gravity_note;
+    }
 
     lpvimo::PoseTrajectory trajectory;
     trajectory.name = "lpvimo";
@@ -189,7 +202,7 @@ int main(int argc, char** argv) {
             << " s, real-time factor: " << (wall_s > 0 ? feeder.data_duration_s() / wall_s : 0.0)
             << '\n'
             << "per-scan pipeline: median " << median(scan_ms) << " ms\n"
-            << graph_summary << feeder.unreadable_summary()
+            << graph_summary << gravity_note << feeder.unreadable_summary()
             << lpvimo::run::health_summary(est.health());
     std::cout << summary.str();
     std::ofstream(out_dir + "/summary.txt") << summary.str();

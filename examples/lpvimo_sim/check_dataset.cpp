@@ -24,6 +24,7 @@ struct Counter : lpvimo::DatasetConsumer {
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_dataset_check: load dataset folders back through lpvimo::DatasetReader"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::vector<std::string> dirs;
   app.add_option("dirs", dirs, "dataset folders")->required();
   CLI11_PARSE(app, argc, argv);

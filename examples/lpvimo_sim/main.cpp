@@ -1,7 +1,7 @@
 // lpvimo_sim: simulates one of the paper's scenes and writes a dataset folder
 // (docs/dataset-format.md), the scene pictures and its statistics (docs/scenes.md).
 //
-//   lpvimo_sim --scene a|b|c|d|e --out DIR [--seed N] [--duration S]
+//   lpvimo_sim --scene a|b|c|d|e|f|g --out DIR [--seed N] [--duration S]
 //              [--cam-width W --cam-height H --cam-rate HZ] [--paper-camera] [--no-write]
 //              [--lidar-calib-error-deg X,Y,Z] [--lidar-ring-error ELEV_DEG,RANGE_M] ...
 #include <CLI/CLI.hpp>
@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "lpvimo_sim: simulated LiDAR / polarization camera / IMU / magnetometer / optical-flow "
       "dataset"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string scene_id = "a", out_dir;
   std::uint64_t seed = 1;
   double duration_s = 0.0;

@@ -11,6 +11,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_sim_plot: LiDAR degeneracy along the path"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string dir;
   double threshold = 0.01;
   app.add_option("dir", dir, "output folder of lpvimo_sim")->required();

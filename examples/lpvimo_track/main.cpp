@@ -22,9 +22,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "lpvimo/core/error.hpp"
@@ -132,6 +135,7 @@ lpvimo::ImageU8 overlay(const lpvimo::ImageU8& rgb, const lpvimo::FeatureFrame& 
 
 int main(int argc, char** argv) {
   CLI::App app{"lpvimo_track: gray-only vs polarized feature tracking over a dataset"};
+  app.option_defaults()->always_capture_default();  // --help shows each default
   std::string dataset;
   lpvimo::FeatureTrackerConfig base;
   base.quality_level = 0.9;  // the paper's "Harsh" corner quality
@@ -191,6 +195,7 @@ int main(int argc, char** argv) {
       pol.pattern.angles_deg[i] = static_cast<int>(cam->polarizer_pattern_deg[i]);
     }
 
+    if (!overlay_dir.empty()) std::filesystem::create_directories(overlay_dir);
     lpvimo::FeatureTrackerConfig gray_cfg = base;
     gray_cfg.use_dop = gray_cfg.use_aop = false;
     lpvimo::FeatureTrackerConfig pol_cfg = base;
@@ -368,9 +373,14 @@ int main(int argc, char** argv) {
           const Eigen::Array3d k =
               (r.theta_sq >= 1e-4).select(r.delta_theta / r.theta_sq.max(1e-300), NAN);
           const Eigen::Array3d rate = r.delta_sum / r.dt_s;
-          std::printf("  %-10s %-4s %6d frames  %+.4f %+.4f %+.4f   %+.5f %+.5f %+.5f\n", name,
-                      group_names[group], r.frames, k.x(), k.y(), k.z(), rate.x(), rate.y(),
-                      rate.z());
+          std::string slopes;
+          for (int a = 0; a < 3; ++a) {
+            char cell[16] = "     n/a";  // an axis without a slope
+            if (!std::isnan(k[a])) std::snprintf(cell, sizeof cell, " %+7.4f", k[a]);
+            slopes += cell;
+          }
+          std::printf("  %-10s %-4s %6d frames %s   %+.5f %+.5f %+.5f\n", name, group_names[group],
+                      r.frames, slopes.c_str(), rate.x(), rate.y(), rate.z());
         }
       }
     }

@@ -2,12 +2,20 @@
 // covariance) at IMU rate, keyframe trajectory, map and per-subsystem health out.
 //
 //   lpvimo::Estimator est(lpvimo::EstimatorConfig::load_file("configs/lio.yaml"), calib);
+//                                   // (installed: ${lpvimo_PRESETS_DIR}/lio.yaml)
 //   est.add_imu(sample);          // every IMU sample, in order
 //   est.add_lidar_scan(scan);     // every sweep (stamp = sweep start, sensor clock)
 //   est.flush();                  // at the end of the data
 //
 // Synchronous: no threads of its own; every call processes what has become processable. Results
-// never depend on the wall clock (it is read for the timing report only).
+// never depend on the wall clock (it is read for the timing report only). Not thread-safe: call
+// it from one thread (or under one lock). The callbacks run inside add_* / flush() on the
+// calling thread; they may read the estimator (latest_state(), health(), ...) but must not
+// call add_* or flush().
+//
+// Errors: the constructor throws ConfigError for a config or calibration that cannot work; the
+// add_* calls never throw on bad data, they return a MessageStatus and count the reason in
+// health() (docs/conventions.md §"Errors").
 #pragma once
 
 #include <Eigen/Core>
@@ -34,7 +42,7 @@ enum class MessageStatus {
   kRejectedInvalid,  ///< non-finite values or empty content
   kRejectedOrder,    ///< stamp not after the previous one of the same sensor
   kRejectedLate,     ///< older than what the estimator has already processed
-  kIgnored,          ///< valid, but this configuration does not fuse the sensor (counted)
+  kIgnored,          ///< this configuration does not fuse the sensor: counted, not inspected
 };
 
 /// A state with its 15×15 covariance in [δp, δθ, δv, δb_a, δb_g].
@@ -49,14 +57,14 @@ struct ScanTiming {
   double optimization_ms = 0, marginalization_ms = 0, map_update_ms = 0, total_ms = 0;
 };
 
-/// The outcome of one new window state: at a LiDAR scan's stamp, or at the state clock
-/// (`state_rate_hz`) when no LiDAR is configured.
 /// The magnetometer gates' verdict on the reading that stood for a state (docs/factors.md §3).
 struct MagnetometerDecision {
   TimeNs t_ns = 0;                ///< the reading's stamp on the IMU clock
   MagnetometerGateResult result;  ///< deviations and per-gate verdicts; fused iff accepted()
 };
 
+/// The outcome of one new window state: at a LiDAR scan's stamp, or at the state clock
+/// (`state_rate_hz`) when no LiDAR is configured.
 struct StateUpdate {
   TimeNs t_ns = 0;          ///< the state's stamp on the IMU clock
   NavState state;           ///< optimized state at the stamp
@@ -102,11 +110,12 @@ class Estimator {
   /// as invalid.
   MessageStatus add_polarization_image(const CameraFrame& frame);
   /// Processes everything still buffered (end of data); what no IMU data covers is counted as
-  /// unprocessed in health().
+  /// unprocessed in health(). Not terminal: messages after it are taken as before.
   void flush();
 
   bool initialized() const;
-  /// The newest state propagated to the newest IMU sample, with covariance.
+  /// The newest state propagated to the newest IMU sample, with covariance; nullopt before
+  /// initialization.
   std::optional<StateEstimate> latest_state() const;
   /// Every keyframe so far.
   std::vector<KeyframePose> keyframes() const;

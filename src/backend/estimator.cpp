@@ -204,7 +204,15 @@ class Estimator::Impl {
     const bool finite = std::isfinite(f.v_x_mps) && std::isfinite(f.v_y_mps) &&
                         std::isfinite(f.height_m) && std::isfinite(f.flow_x_radps) &&
                         std::isfinite(f.flow_y_radps);
-    return buffer_aiding(f, finite ? "" : "non-finite flow", aiding_.uses_flow(),
+    std::string invalid = finite ? "" : "non-finite flow";
+    // The calibration's kind picks the noise it states (FlowCalib): a reading of the other
+    // kind would be weighted with the wrong one.
+    if (finite && calib_.flow && f.angular != calib_.flow->angular) {
+      invalid = std::string(f.angular ? "angular flow" : "velocity-and-height flow") +
+                " reading, but the flow0 calibration is " +
+                (calib_.flow->angular ? "angular" : "velocity_height");
+    }
+    return buffer_aiding(f, invalid, aiding_.uses_flow(),
                          calib_.flow ? std::optional<SensorCalib>(calib_.flow->base) : std::nullopt,
                          flow_, health_.flow, "flow");
   }

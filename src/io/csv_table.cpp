@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -96,13 +97,12 @@ TimeNs CsvTable::stamp(std::size_t row) const {
 
 double CsvTable::number(std::size_t row, std::size_t col) const {
   const std::string& s = text(row, col);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v)) {
+  const std::optional<double> v = parse_finite_decimal(s);
+  if (!v) {
     throw InputError(where(row) + ": column " + std::to_string(col + 1) + " ('" + header_.at(col) +
-                     "') value '" + s + "' is not a finite number");
+                     "') value '" + s + "' is not a finite decimal number");
   }
-  return v;
+  return *v;
 }
 
 void CsvTable::require_cols(const std::vector<std::size_t>& accepted) const {
@@ -121,6 +121,17 @@ void CsvTable::require_increasing_stamps() const {
                        " does not increase (previous " + std::to_string(stamp(r - 1)) + ")");
     }
   }
+}
+
+std::optional<double> parse_finite_decimal(std::string_view text) {
+  // std::from_chars takes no '+' and, unlike strtod, no hex, leading blanks or locale.
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
 }
 
 void require_wxyz_quaternion_columns(const std::vector<std::string>& names, std::size_t first,

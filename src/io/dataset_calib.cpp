@@ -1,6 +1,7 @@
 #include "lpvimo/io/dataset_calib.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -59,6 +60,26 @@ SensorCalib read_base(const ConfigReader& s) {
   return c;
 }
 
+// A strict file's `type` must name the sensor kind its key stands for (a block copied under
+// the wrong name would otherwise be read as that sensor).
+void check_type(const ConfigReader& s, bool strict, const char* expected) {
+  std::string type;
+  s.get("type", type);
+  if (strict && !type.empty() && type != expected) {
+    throw ConfigError(s.where("type") + ": '" + type + "', this sensor is a " + expected);
+  }
+}
+
+// The reference of the body frame and of the clock (docs/conventions.md) cannot be moved:
+// an offset or extrinsic here would be read and silently ignored.
+void require_reference_clock(const ConfigReader& s, const SensorCalib& c, const char* what) {
+  if (c.time_offset_s != 0.0) {
+    throw ConfigError(s.where("time_offset_s") + ": " + what +
+                      " is on the IMU clock, the reference (t_imu = t_sensor + offset); give "
+                      "the other sensors' offsets relative to it");
+  }
+}
+
 void write_base(std::ostream& o, const std::string& name, const std::string& type,
                 const SensorCalib& c) {
   const Eigen::Matrix4d m = c.T_b_s.matrix();
@@ -67,6 +88,26 @@ void write_base(std::ostream& o, const std::string& name, const std::string& typ
     o << "      - [" << m(r, 0) << ", " << m(r, 1) << ", " << m(r, 2) << ", " << m(r, 3) << "]\n";
   }
   o << "    time_offset_s: " << c.time_offset_s << "\n    rate_hz: " << c.rate_hz << "\n";
+}
+
+// A YAML double-quoted scalar: backslash, quote and control characters escaped, so any text
+// reads back unchanged.
+std::string yaml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20 || c == 0x7f) {
+      char hex[5];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
 }
 
 void write_vec(std::ostream& o, const std::string& key, const double* v, int n) {
@@ -91,12 +132,17 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     return c;
   }
   const ConfigReader sensors = root.section("sensors");
-  std::string type;
   if (sensors.has("imu0")) {
     const ConfigReader s = sensors.section("imu0");
-    s.get("type", type);
+    check_type(s, strict, "imu");
     ImuCalib i;
     i.base = read_base(s);
+    require_reference_clock(s, i.base, "imu0");
+    if (!i.base.T_b_s.matrix().isIdentity(1e-9)) {
+      throw ConfigError(s.where("T_B_S") +
+                        ": the body frame is the IMU's (docs/conventions.md), so imu0's T_B_S "
+                        "must be the identity; give the other sensors' extrinsics relative to it");
+    }
     s.get("gyroscope_noise_density", i.gyroscope_noise_density);
     s.get("gyroscope_random_walk", i.gyroscope_random_walk);
     s.get("accelerometer_noise_density", i.accelerometer_noise_density);
@@ -105,7 +151,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("cam0")) {
     const ConfigReader s = sensors.section("cam0");
-    s.get("type", type);
+    check_type(s, strict, "camera");
     CameraCalib k;
     k.base = read_base(s);
     std::vector<double> v;
@@ -147,7 +193,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("lidar0")) {
     const ConfigReader s = sensors.section("lidar0");
-    s.get("type", type);
+    check_type(s, strict, "lidar");
     LidarCalib l;
     l.base = read_base(s);
     s.get("rings", l.rings);
@@ -160,7 +206,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("mag0")) {
     const ConfigReader s = sensors.section("mag0");
-    s.get("type", type);
+    check_type(s, strict, "magnetometer");
     MagCalib m;
     m.base = read_base(s);
     s.get("hard_iron_uT", m.hard_iron_uT);
@@ -178,7 +224,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("flow0")) {
     const ConfigReader s = sensors.section("flow0");
-    s.get("type", type);
+    check_type(s, strict, "optical_flow");
     FlowCalib f;
     f.base = read_base(s);
     std::string meas;
@@ -187,6 +233,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
       throw ConfigError(s.where("measurement") + ": 'angular' or 'velocity_height' expected");
     }
     f.angular = meas == "angular";
+    f.measurement_stated = !meas.empty();
     s.get("velocity_noise_mps", f.velocity_noise_mps);
     s.get("height_noise_m", f.height_noise_m);
     s.get("angular_noise_radps", f.angular_noise_radps);
@@ -195,7 +242,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("range0")) {
     const ConfigReader s = sensors.section("range0");
-    s.get("type", type);
+    check_type(s, strict, "range");
     RangeCalib r;
     r.base = read_base(s);
     for (const char* key : {"direction_S", "direction_s"}) s.get(key, r.direction_s);
@@ -204,8 +251,9 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   }
   if (sensors.has("state_groundtruth_estimate0")) {
     const ConfigReader s = sensors.section("state_groundtruth_estimate0");
-    s.get("type", type);
+    check_type(s, strict, "ground_truth");
     c.ground_truth = read_base(s);
+    require_reference_clock(s, *c.ground_truth, "the ground truth");
   }
   if (strict) root.check_no_unknown_keys();
   return c;
@@ -217,8 +265,9 @@ std::string DatasetCalib::to_yaml() const {
   o << "# lpvimo dataset calibration (docs/dataset-format.md). T_B_S maps sensor points into the\n"
        "# body (IMU) frame, row-major 4x4; t_imu = t_sensor + time_offset_s.\n";
   o << "format: lpvimo-dataset-1\ngravity: " << gravity_mps2 << "\n";
-  if (!notes.empty()) o << "notes: \"" << notes << "\"\n";
-  o << "sensors:\n";
+  if (!notes.empty()) o << "notes: " << yaml_quoted(notes) << "\n";
+  const bool any = imu || cam || lidar || mag || flow || range || ground_truth;
+  o << (any ? "sensors:\n" : "sensors: {}\n");  // a bare "sensors:" would read back as null
   if (imu) {
     write_base(o, "imu0", "imu", imu->base);
     o << "    gyroscope_noise_density: " << imu->gyroscope_noise_density

@@ -28,9 +28,11 @@ bool starts_with(const std::string& s, const std::string& prefix) {
 void load_euroc_calib(const fs::path& root, DatasetCalib& calib) {
   std::ostringstream yaml;
   yaml << "sensors:\n";
+  bool any = false;
   for (const char* sensor : {"imu0", "cam0", "state_groundtruth_estimate0"}) {
     const fs::path p = root / sensor / "sensor.yaml";
     if (!fs::exists(p)) continue;
+    any = true;
     std::ifstream in(p);
     std::ostringstream text;
     text << in.rdbuf();
@@ -43,8 +45,32 @@ void load_euroc_calib(const fs::path& root, DatasetCalib& calib) {
     std::string line;
     while (std::getline(lines, line)) yaml << "    " << line << "\n";
   }
+  if (!any) {
+    throw InputError(root.string() +
+                     ": no calib.yaml and no EuRoC imu0/sensor.yaml or cam0/sensor.yaml: not a "
+                     "dataset folder (docs/dataset-format.md)");
+  }
   calib =
       DatasetCalib::load(ConfigReader::from_string(yaml.str(), (root / "*/sensor.yaml").string()));
+}
+
+// Ground truth given for a frame s other than the body: T_w_b = T_w_s · T_b_s⁻¹. A velocity
+// and biases (the 17-column form) would need the rotation rate for the lever arm, so there
+// the frame must be the body's.
+void move_ground_truth_to_body(const SE3& T_b_s, const fs::path& file,
+                               std::vector<GroundTruthSample>& samples) {
+  if (T_b_s.matrix().isIdentity(1e-12)) return;
+  const SE3 T_s_b = T_b_s.inverse();
+  for (GroundTruthSample& g : samples) {
+    if (g.has_velocity_biases) {
+      throw InputError(file.string() +
+                       ": a ground truth with velocity and biases must be of the body frame, "
+                       "but its T_B_S is not the identity");
+    }
+    const SE3 T_w_b = SE3(g.state.q_w_b, g.state.p_w_b) * T_s_b;
+    g.state.q_w_b = T_w_b.quaternion();
+    g.state.p_w_b = T_w_b.translation();
+  }
 }
 
 std::vector<ImuSample> read_imu(const fs::path& file) {
@@ -118,7 +144,11 @@ DatasetReader::DatasetReader(const std::string& root) {
 
   if (fs::exists(sensors / "imu0/data.csv")) imu_ = read_imu(sensors / "imu0/data.csv");
   const fs::path gt = sensors / "state_groundtruth_estimate0/data.csv";
-  if (fs::exists(gt)) ground_truth_ = read_ground_truth(gt);
+  if (fs::exists(gt)) {
+    ground_truth_ = read_ground_truth(gt);
+    if (calib_.ground_truth)
+      move_ground_truth_to_body(calib_.ground_truth->T_b_s, gt, ground_truth_);
+  }
 
   if (fs::exists(sensors / "mag0/data.csv")) {
     const CsvTable t = CsvTable::read((sensors / "mag0/data.csv").string());
@@ -137,6 +167,14 @@ DatasetReader::DatasetReader(const std::string& root) {
       throw InputError(t.source() + ": header '" + t.header()[1] +
                        "' does not match the column count (flow_x… has 4, v_x… has 5)");
     }
+    // The kind is the data's; a calibration that names it must agree (its noise keys are the
+    // ones of that kind).
+    if (calib_.flow && calib_.flow->measurement_stated && calib_.flow->angular != angular) {
+      throw InputError(t.source() + ": " + (angular ? "angular flow" : "velocity and height") +
+                       ", but the calibration's flow0 measurement is " +
+                       (calib_.flow->angular ? "angular" : "velocity_height"));
+    }
+    if (calib_.flow) calib_.flow->angular = angular;
     for (std::size_t r = 0; r < t.rows(); ++r) {
       FlowSample f;
       f.t_ns = t.stamp(r);

@@ -1,7 +1,6 @@
 // Readers of TUM, KITTI and EuRoC/ASL trajectory files (see trajectory_io.hpp).
 #include <Eigen/Geometry>
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -61,16 +60,14 @@ std::string where(const std::string& path, std::size_t line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
-/// Finite double from a field; std::from_chars is locale-free and correctly rounded, like numpy.
+/// Finite double from a field (parse_finite_decimal: locale-free and correctly rounded, like
+/// numpy).
 double to_double(std::string_view field, const std::string& path, std::size_t line) {
-  std::string_view s = field;
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value)) {
+  const std::optional<double> value = parse_finite_decimal(field);
+  if (!value) {
     throw InputError(where(path, line) + "'" + std::string(field) + "' is not a finite number");
   }
-  return value;
+  return *value;
 }
 
 TimeNs to_stamp_ns(std::string_view field, int scale_pow10, const std::string& path,
@@ -173,7 +170,8 @@ void require_fields(const DataLine& l, std::size_t expected, bool at_least, cons
   }
 }
 
-/// Pose from a position and a quaternion (w, x, y, z); the quaternion is normalized first.
+/// Pose from a position and a quaternion (w, x, y, z); the quaternion is normalized first, of
+/// any norm, as evo does (its transformations.quaternion_matrix), so both read a file alike.
 Eigen::Matrix4d pose_from_quaternion(const Eigen::Vector3d& p, double qw, double qx, double qy,
                                      double qz, const std::string& path, std::size_t line) {
   Eigen::Quaterniond q(qw, qx, qy, qz);

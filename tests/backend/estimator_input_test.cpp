@@ -114,6 +114,28 @@ TEST(EstimatorInput, LateAndFarAheadAidingMessagesAreRejected) {
   EXPECT_EQ(est.health().mag.rejected_invalid, 1u);
 }
 
+// The flow calibration's kind picks which of its noises replaces the preset's: a reading of
+// the other kind used to be fused with that noise. It is rejected with the reason.
+TEST(EstimatorInput, AFlowReadingOfTheOtherKindIsRejected) {
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
+  cfg.use_lidar = false;
+  const DatasetCalib calib = simulated_calib();
+  ASSERT_TRUE(calib.flow.has_value());
+  Estimator est(cfg, calib);
+  const TimeNs t0 = 1'000'000'000;
+  feed_rest(est, t0, t0 + s_to_ns(3.0));
+  FlowSample f;
+  f.t_ns = t0 + s_to_ns(2.99) - s_to_ns(calib.flow->base.time_offset_s);
+  f.angular = !calib.flow->angular;
+  f.height_m = 1.0;
+  f.quality = 200;
+  EXPECT_EQ(est.add_optical_flow(f), MessageStatus::kRejectedInvalid);
+  EXPECT_NE(est.health().flow.last_error.find("but the flow0 calibration is"), std::string::npos)
+      << est.health().flow.last_error;
+  f.angular = calib.flow->angular;
+  EXPECT_EQ(est.add_optical_flow(f), MessageStatus::kAccepted);
+}
+
 // A magnetometer whose first reading comes after the static window gives no initial heading:
 // the world's yaw is then the first pose's, and heading factors would pull it by an arbitrary
 // offset. Its readings are counted as ignored, with the reason, instead of being fused.

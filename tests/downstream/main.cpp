@@ -1,11 +1,23 @@
 // The smallest program that links lpvimo through find_package(lpvimo CONFIG REQUIRED): it runs
-// the Estimator (IMU only, no LiDAR) over two seconds of a resting IMU and prints the state.
+// the Estimator (IMU only, no LiDAR) over two seconds of a resting IMU and prints the state,
+// after loading every installed config preset (lpvimo_PRESETS_DIR).
 #include <lpvimo/lpvimo.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <string>
 
 int main() {
+  for (const char* preset : {"lio", "liomo", "imu_flow", "vio", "lpvimo", "lvi"}) {
+    const std::string path = std::string(LPVIMO_PRESETS_DIR) + "/" + preset + ".yaml";
+    try {
+      lpvimo::EstimatorConfig::load_file(path);
+    } catch (const std::exception& e) {
+      std::printf("preset %s: %s\n", path.c_str(), e.what());
+      return 1;
+    }
+  }
   lpvimo::EstimatorConfig config;
   config.use_lidar = false;  // states at config.state_rate_hz from the IMU alone
   lpvimo::Estimator estimator(config, lpvimo::DatasetCalib{});

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -55,23 +56,23 @@ TEST(CsvTable, ErrorsNameFileAndLine) {
 // orthonormalized into a plausible rotation; a resolution out of int range and a rate of 1e-300
 // Hz (whose sweep length overflows the stamps) were cast without a check.
 TEST(Dataset, CalibRejectsNonRigidExtrinsicsAndOutOfRangeValues) {
-  const auto imu0 = [](const std::string& lines) {
+  const auto mag0 = [](const std::string& lines) {
     return DatasetCalib::load(ConfigReader::from_string(
-        "format: lpvimo-dataset-1\nsensors:\n  imu0:\n" + lines, "calib.yaml"));
+        "format: lpvimo-dataset-1\nsensors:\n  mag0:\n" + lines, "calib.yaml"));
   };
   try {
-    imu0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0.1, 0.2, 0.3, 1]\n");
+    mag0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0.1, 0.2, 0.3, 1]\n");
     FAIL() << "a column-major matrix was accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("sensors.imu0.T_B_S"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sensors.mag0.T_B_S"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(imu0("    T_B_S: [2, 0, 0, 0,  0, -3, 0, 0,  0, 0, 0.001, 0,  0, 0, 0, 1]\n"),
+  EXPECT_THROW(mag0("    T_B_S: [2, 0, 0, 0,  0, -3, 0, 0,  0, 0, 0.001, 0,  0, 0, 0, 1]\n"),
                ConfigError);
-  EXPECT_THROW(imu0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]\n"),
+  EXPECT_THROW(mag0("    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, -1, 0,  0, 0, 0, 1]\n"),
                ConfigError);  // a reflection
-  EXPECT_NO_THROW(imu0("    T_B_S: [0, -1, 0, 0.1,  1, 0, 0, 0.2,  0, 0, 1, 0.3,  0, 0, 0, 1]\n"));
-  EXPECT_THROW(imu0("    rate_hz: 1e-300\n"), ConfigError);
-  EXPECT_THROW(imu0("    time_offset_s: 1e12\n"), ConfigError);
+  EXPECT_NO_THROW(mag0("    T_B_S: [0, -1, 0, 0.1,  1, 0, 0, 0.2,  0, 0, 1, 0.3,  0, 0, 0, 1]\n"));
+  EXPECT_THROW(mag0("    rate_hz: 1e-300\n"), ConfigError);
+  EXPECT_THROW(mag0("    time_offset_s: 1e12\n"), ConfigError);
   EXPECT_THROW(DatasetCalib::load(ConfigReader::from_string(
                    "format: lpvimo-dataset-1\nsensors:\n  cam0:\n    resolution: [752.9, 1e12]\n",
                    "calib.yaml")),
@@ -324,6 +325,131 @@ TEST(Dataset, AFlowQualityOutsideItsRangeIsAnError) {
       EXPECT_NE(std::string(e.what()).find(quality), std::string::npos) << e.what();
     }
   }
+}
+
+// The body frame is the IMU's and its clock the reference: an imu0 extrinsic or offset, or a
+// ground-truth offset, used to be read and then ignored. A strict file's block under the wrong
+// sensor name (its `type` says so) used to be read as that sensor.
+TEST(Dataset, CalibRefusesWhatWouldBeIgnored) {
+  const auto load = [](const std::string& sensors) {
+    return DatasetCalib::load(
+        ConfigReader::from_string("format: lpvimo-dataset-1\nsensors:\n" + sensors, "calib.yaml"));
+  };
+  const auto error = [&](const std::string& sensors) {
+    try {
+      load(sensors);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("  imu0:\n    time_offset_s: 0.01\n").find("sensors.imu0.time_offset_s"),
+            std::string::npos);
+  EXPECT_NE(error("  imu0:\n    T_B_S: [0, -1, 0, 0,  1, 0, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n")
+                .find("sensors.imu0.T_B_S"),
+            std::string::npos);
+  EXPECT_NE(error("  state_groundtruth_estimate0:\n    time_offset_s: -0.2\n")
+                .find("state_groundtruth_estimate0.time_offset_s"),
+            std::string::npos);
+  EXPECT_NE(error("  mag0:\n    type: optical_flow\n").find("sensors.mag0.type"),
+            std::string::npos);
+  EXPECT_NO_THROW(
+      load("  imu0:\n    type: imu\n    time_offset_s: 0\n"
+           "    T_B_S: [1, 0, 0, 0,  0, 1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n"
+           "  mag0:\n    type: magnetometer\n    time_offset_s: 0.01\n"));
+  // A lenient (Crazyflie-style) file names its types freely.
+  EXPECT_NO_THROW(DatasetCalib::load(ConfigReader::from_string(
+      "sensors:\n  state_groundtruth_estimate0:\n    type: pose_groundtruth\n", "calib.yaml")));
+}
+
+// Notes with quotes, a backslash or a line break used to be written unescaped: the file did
+// not read back (or read back as something else). So did a calibration without sensors.
+TEST(Dataset, CalibNotesReadBackUnchanged) {
+  DatasetCalib calib;
+  calib.notes = "scene \"d\", C:\\runs\nline two\ttab";
+  const DatasetCalib back =
+      DatasetCalib::load(ConfigReader::from_string(calib.to_yaml(), "calib.yaml"));
+  EXPECT_EQ(back.notes, calib.notes);
+}
+
+// A CSV number is a decimal: strtod also took hex (0x14 = 20) and leading blanks.
+TEST(CsvTable, NumbersAreDecimal) {
+  const CsvTable t = CsvTable::parse("#t,x\n1,0x14\n2,+2.5e-1\n3,1e400\n4,-0\n", "n.csv");
+  EXPECT_THROW(t.number(0, 1), InputError);
+  EXPECT_DOUBLE_EQ(t.number(1, 1), 0.25);
+  EXPECT_THROW(t.number(2, 1), InputError);
+  EXPECT_EQ(t.number(3, 1), 0.0);
+  EXPECT_FALSE(parse_finite_decimal(" 1"));
+  EXPECT_FALSE(parse_finite_decimal("inf"));
+  EXPECT_FALSE(parse_finite_decimal("1.5abc"));
+  EXPECT_EQ(parse_finite_decimal("-1.5"), -1.5);
+}
+
+// A folder without any calibration used to fail with "*/sensor.yaml: key 'sensors' must be a
+// mapping", naming a file that does not exist.
+TEST(Dataset, AFolderWithoutCalibrationSaysSo) {
+  const fs::path dir = temp_dir("nocalib");
+  fs::create_directories(dir / "imu0");
+  std::ofstream(dir / "imu0" / "data.csv") << "#timestamp [ns],a,b,c,d,e,f\n1,0,0,0,0,0,9.8\n";
+  try {
+    const DatasetReader r(dir.string());
+    FAIL() << "read without a calibration";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no calib.yaml"), std::string::npos) << e.what();
+  }
+}
+
+// The ground truth of a frame other than the body (a mocap marker body, T_B_S) is moved to the
+// body: T_w_b = T_w_s · T_b_s⁻¹. It used to be read as the body's pose.
+TEST(Dataset, GroundTruthOfAnotherFrameIsMovedToTheBody) {
+  const fs::path dir = temp_dir("gt_frame");
+  fs::create_directories(dir / "state_groundtruth_estimate0");
+  // Marker frame s: 0.1 m along body x, turned 90° about z.
+  std::ofstream(dir / "calib.yaml")
+      << "format: lpvimo-dataset-1\nsensors:\n  imu0:\n    rate_hz: 200\n"
+         "  state_groundtruth_estimate0:\n"
+         "    T_B_S: [0, -1, 0, 0.1,  1, 0, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]\n";
+  // The marker at (1, 2, 3), its axes turned 90° about z in the world.
+  const double c = std::sqrt(0.5);
+  std::ofstream(dir / "state_groundtruth_estimate0" / "data.csv")
+      << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z\n5,1,2,3," << c << ",0,0," << c << "\n";
+  const DatasetReader r(dir.string());
+  ASSERT_EQ(r.ground_truth().size(), 1u);
+  const NavState& s = r.ground_truth()[0].state;
+  // R_w_b = R_w_s R_s_b = Rz(90°) Rz(-90°) = I; p_w_b = p_w_s − R_w_b t_b_s = (0.9, 2, 3).
+  EXPECT_LT((s.p_w_b - Eigen::Vector3d(0.9, 2, 3)).norm(), 1e-9) << s.p_w_b.transpose();
+  EXPECT_LT(s.q_w_b.angularDistance(Eigen::Quaterniond::Identity()), 1e-9);
+
+  // With a velocity and biases (17 columns) the frame must be the body's.
+  std::ofstream(dir / "state_groundtruth_estimate0" / "data.csv")
+      << "#timestamp [ns],p_x,p_y,p_z,q_w,q_x,q_y,q_z,v_x,v_y,v_z,a,b,c,d,e,f\n"
+         "5,1,2,3,1,0,0,0,0,0,0,0,0,0,0,0,0\n";
+  EXPECT_THROW(DatasetReader{dir.string()}, InputError);
+}
+
+// The flow kind is the data's: a calibration that names the other one is an error (its noise
+// keys would be the wrong ones); one that names none takes the CSV's.
+TEST(Dataset, FlowKindOfCalibrationAndDataAgree) {
+  const fs::path dir = temp_dir("flow_kind");
+  fs::create_directories(dir / "flow0");
+  std::ofstream(dir / "flow0" / "data.csv")
+      << "#timestamp [ns],flow_x [rad/s],flow_y [rad/s],quality\n5,0.1,0.2,200\n";
+  const auto write_calib = [&](const std::string& flow0) {
+    std::ofstream(dir / "calib.yaml") << "format: lpvimo-dataset-1\nsensors:\n  imu0:\n"
+                                         "    rate_hz: 200\n  flow0:\n"
+                                      << flow0;
+  };
+  write_calib("    measurement: velocity_height\n");
+  try {
+    const DatasetReader r(dir.string());
+    FAIL() << "angular flow read under a velocity_height calibration";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flow0/data.csv"), std::string::npos) << e.what();
+  }
+  write_calib("    rate_hz: 100\n");
+  const DatasetReader r(dir.string());
+  ASSERT_TRUE(r.calib().flow);
+  EXPECT_TRUE(r.calib().flow->angular);
 }
 
 TEST(Dataset, StrictCalibRejectsUnknownKeys) {

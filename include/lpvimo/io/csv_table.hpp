@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "lpvimo/core/time.hpp"
@@ -43,6 +45,10 @@ class CsvTable {
   std::vector<std::vector<std::string>> cells_;
   std::vector<int> line_;
 };
+
+/// A finite decimal number (`-1.5`, `+2`, `3e-4`), read locale-free and correctly rounded;
+/// nullopt for anything else: empty, hex (`0x14`), `inf`, `nan`, blanks or trailing characters.
+std::optional<double> parse_finite_decimal(std::string_view text);
 
 /// Column names, as in a header: `names[first] … names[first + 3]` hold a quaternion, read in the
 /// order w, x, y, z. Where all four name their component (`q_RS_w []`, `qx`: the last letter

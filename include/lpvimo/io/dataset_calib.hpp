@@ -65,6 +65,7 @@ struct MagCalib {
 struct FlowCalib {
   SensorCalib base;
   bool angular = false;              ///< raw angular flow (with range0) instead of v + height
+  bool measurement_stated = false;   ///< calib.yaml named the kind; else flow0/data.csv decides
   double velocity_noise_mps = 0.0;   ///< velocity noise std at 1 m height [m/s]; grows ∝ height
   double height_noise_m = 0.0;       ///< height noise std [m] at 1 m; grows ∝ height
   double angular_noise_radps = 0.0;  ///< angular mode: flow noise std per axis [rad/s]
@@ -91,7 +92,10 @@ struct DatasetCalib {
   std::string notes;  ///< free text (e.g. the simulator's scene and seed)
 
   /// Reads an lpvimo or Crazyflie-style calib.yaml (top-level `sensors:` map). Files declaring
-  /// `format: lpvimo-dataset-1` are strict (unknown keys are a ConfigError); others are lenient.
+  /// `format: lpvimo-dataset-1` are strict (unknown keys and a `type` other than the sensor's
+  /// are a ConfigError); others are lenient. The body frame is the IMU's and its clock the
+  /// reference: imu0's T_B_S must be the identity and imu0's and the ground truth's
+  /// time_offset_s zero.
   static DatasetCalib load(const ConfigReader& root);
   /// The YAML text of this calibration in the lpvimo schema (load() reads it back).
   std::string to_yaml() const;
