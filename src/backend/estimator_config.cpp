@@ -1,6 +1,7 @@
 #include "lpvimo/backend/estimator_config.hpp"
 
 #include <functional>
+#include <sstream>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
@@ -16,7 +17,9 @@ void require_positive(const ConfigReader& r, const std::string& key, double v) {
 void check_structure(const EstimatorConfig& c,
                      const std::function<std::string(const std::string&)>& where) {
   const auto fail = [&where](const std::string& key, const std::string& rule, double value) {
-    throw ConfigError(where(key) + " must be " + rule + " (got " + std::to_string(value) + ")");
+    std::ostringstream got;  // shortest form: 0 for an integer 0, not 0.000000
+    got << value;
+    throw ConfigError(where(key) + " must be " + rule + " (got " + got.str() + ")");
   };
   if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
   if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
