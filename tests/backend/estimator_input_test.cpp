@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "estimator_harness.hpp"
@@ -44,6 +45,15 @@ EstimatorConfig imu_only_config() {
   EstimatorConfig cfg = EstimatorConfig::load_file("configs/vio.yaml");
   cfg.use_camera = false;
   return cfg;
+}
+
+// configs/liomo.yaml without the LiDAR, fed 3 s of rest from t0.
+std::unique_ptr<Estimator> liomo_without_lidar_at_rest(const DatasetCalib& calib, TimeNs t0) {
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
+  cfg.use_lidar = false;
+  auto est = std::make_unique<Estimator>(cfg, calib);
+  feed_rest(*est, t0, t0 + s_to_ns(3.0));
+  return est;
 }
 
 // One sample stamped far ahead (a corrupt clock value) is held until the next sample shows the
@@ -91,13 +101,11 @@ TEST(EstimatorInput, AnImuOutageRestartsOnceAtItsEnd) {
 // where it was measured; a message stamped far ahead of the IMU (the estimator's clock) would
 // block its stream. Both are rejected with their reasons, and the next good one is taken.
 TEST(EstimatorInput, LateAndFarAheadAidingMessagesAreRejected) {
-  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
-  cfg.use_lidar = false;
   const DatasetCalib calib = simulated_calib();
   ASSERT_TRUE(calib.mag.has_value());
-  Estimator est(cfg, calib);
   const TimeNs t0 = 1'000'000'000;
-  feed_rest(est, t0, t0 + s_to_ns(3.0));
+  const std::unique_ptr<Estimator> estimator = liomo_without_lidar_at_rest(calib, t0);
+  Estimator& est = *estimator;
   const TimeNs newest_imu = t0 + s_to_ns(3.0) - kImuPeriodNs;
   const TimeNs offset = s_to_ns(calib.mag->base.time_offset_s);
   const MagSample late{t0 + s_to_ns(1.5) - offset, {20.0, 0.0, -40.0}};
@@ -117,13 +125,11 @@ TEST(EstimatorInput, LateAndFarAheadAidingMessagesAreRejected) {
 // The flow calibration's kind picks which of its noises replaces the preset's: a reading of
 // the other kind used to be fused with that noise. It is rejected with the reason.
 TEST(EstimatorInput, AFlowReadingOfTheOtherKindIsRejected) {
-  EstimatorConfig cfg = EstimatorConfig::load_file("configs/liomo.yaml");
-  cfg.use_lidar = false;
   const DatasetCalib calib = simulated_calib();
   ASSERT_TRUE(calib.flow.has_value());
-  Estimator est(cfg, calib);
   const TimeNs t0 = 1'000'000'000;
-  feed_rest(est, t0, t0 + s_to_ns(3.0));
+  const std::unique_ptr<Estimator> estimator = liomo_without_lidar_at_rest(calib, t0);
+  Estimator& est = *estimator;
   FlowSample f;
   f.t_ns = t0 + s_to_ns(2.99) - s_to_ns(calib.flow->base.time_offset_s);
   f.angular = !calib.flow->angular;
