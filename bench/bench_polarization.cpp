@@ -75,7 +75,7 @@ struct OpenCvConverter {
 };
 
 void convert_u8(benchmark::State& state, const lpvimo::PolarizationConfig& cfg) {
-  const lpvimo::ImageU8 raw = lpvimo::from_cv_mat<std::uint8_t>(bench_mosaic());
+  const lpvimo::ImageU8 raw = lpvimo::adapters::from_cv_mat<std::uint8_t>(bench_mosaic());
   lpvimo::PolarizedImages out;
   lpvimo::convert_mosaic(raw, cfg, out);  // allocate once, as a frame loop would
   for (auto _ : state) {
@@ -112,7 +112,7 @@ void BM_PolarizationOpenCvReference(benchmark::State& state) {
 BENCHMARK(BM_PolarizationOpenCvReference)->Unit(benchmark::kMillisecond);
 
 void BM_PolarizationStokesFloat(benchmark::State& state) {
-  const lpvimo::ImageU8 raw = lpvimo::from_cv_mat<std::uint8_t>(bench_mosaic());
+  const lpvimo::ImageU8 raw = lpvimo::adapters::from_cv_mat<std::uint8_t>(bench_mosaic());
   const lpvimo::PolarizationConfig cfg;
   lpvimo::StokesImages out;
   lpvimo::compute_stokes(raw, cfg, out);

@@ -52,9 +52,9 @@ int main(int argc, char** argv) {
                                "describe a 16-bit one");
     }
     if (raw.depth() == CV_8U) {
-      stats = lpvimo::convert_mosaic(lpvimo::from_cv_mat<std::uint8_t>(raw), cfg, out);
+      stats = lpvimo::convert_mosaic(lpvimo::adapters::from_cv_mat<std::uint8_t>(raw), cfg, out);
     } else if (raw.depth() == CV_16U) {
-      stats = lpvimo::convert_mosaic(lpvimo::from_cv_mat<std::uint16_t>(raw), cfg, out);
+      stats = lpvimo::convert_mosaic(lpvimo::adapters::from_cv_mat<std::uint16_t>(raw), cfg, out);
     } else {
       throw lpvimo::InputError(raw_path + ": expected an 8-bit or 16-bit mosaic");
     }
@@ -63,11 +63,11 @@ int main(int argc, char** argv) {
 
     const std::filesystem::path dir(out_dir);
     std::filesystem::create_directories(dir);
-    write_png(dir / "gray.png", lpvimo::as_cv_mat(out.gray));
-    write_png(dir / "dop.png", lpvimo::as_cv_mat(out.dop));
-    write_png(dir / "aop.png", lpvimo::as_cv_mat(out.aop));
+    write_png(dir / "gray.png", lpvimo::adapters::as_cv_mat(out.gray));
+    write_png(dir / "dop.png", lpvimo::adapters::as_cv_mat(out.dop));
+    write_png(dir / "aop.png", lpvimo::adapters::as_cv_mat(out.aop));
     cv::Mat bgr;  // lpvimo's rgb is R,G,B; PNG writing through OpenCV expects B,G,R
-    cv::cvtColor(lpvimo::as_cv_mat(out.rgb), bgr, cv::COLOR_RGB2BGR);
+    cv::cvtColor(lpvimo::adapters::as_cv_mat(out.rgb), bgr, cv::COLOR_RGB2BGR);
     write_png(dir / "rgb.png", bgr);
     // The first conversion also builds the AoP table once; lpvimo_bench times steady state.
     std::printf("%s: %dx%d mosaic, pattern %s -> %dx%d outputs in %s (%.2f ms, first call)\n",

@@ -44,7 +44,7 @@ std::size_t count_circular_corners(const ImageF& response, const cv::Mat& select
   o.max_corners = 1000;
   o.quality_level = kQuality;
   o.min_distance_px = kMinDistance;
-  const ImageU8 m = select.empty() ? ImageU8() : from_cv_mat<std::uint8_t>(select);
+  const ImageU8 m = select.empty() ? ImageU8() : adapters::from_cv_mat<std::uint8_t>(select);
   return count_in_mask(select_shi_tomasi_corners(response, select.empty() ? nullptr : &m, o), mask);
 }
 }  // namespace

@@ -49,7 +49,7 @@ void weight_by_dop(const cv::Mat& dop_u8, double gain, cv::Mat& cos_image, cv::M
 ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerConfig& config,
                             cv::CLAHE* clahe) {
   ChannelImages ch;
-  const cv::Mat gray = as_cv_mat(*images.gray);
+  const cv::Mat gray = adapters::as_cv_mat(*images.gray);
   const auto gi = static_cast<int>(FeatureChannel::kGray);
   if (clahe) {
     clahe->apply(gray, ch.image[gi]);
@@ -59,21 +59,21 @@ ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerCon
   ch.enabled[gi] = true;
   if (config.use_dop) {
     const auto di = static_cast<int>(FeatureChannel::kDop);
-    ch.image[di] = as_cv_mat(*images.dop).clone();
+    ch.image[di] = adapters::as_cv_mat(*images.dop).clone();
     ch.enabled[di] = true;
   }
   if (config.use_aop) {
     static const AopTrigTables tables;
-    const cv::Mat aop = as_cv_mat(*images.aop);
+    const cv::Mat aop = adapters::as_cv_mat(*images.aop);
     const auto ci = static_cast<int>(FeatureChannel::kAopCos);
     const auto si = static_cast<int>(FeatureChannel::kAopSin);
     cv::LUT(aop, tables.cos_lut, ch.image[ci]);
     cv::LUT(aop, tables.sin_lut, ch.image[si]);
     if (config.aop_dop_gain > 0.0) {
-      weight_by_dop(as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[ci], ch.image[si]);
+      weight_by_dop(adapters::as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[ci], ch.image[si]);
     }
     cv::Mat mask;
-    cv::compare(as_cv_mat(*images.dop), cv::Scalar(dop_to_u8(config.aop_min_dop)), mask,
+    cv::compare(adapters::as_cv_mat(*images.dop), cv::Scalar(dop_to_u8(config.aop_min_dop)), mask,
                 cv::CMP_GE);
     ch.detect_mask[ci] = mask;
     ch.detect_mask[si] = mask;

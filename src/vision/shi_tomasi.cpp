@@ -66,7 +66,7 @@ void check_image(const ImageF& image, int block_size, const char* what) {
 
 ImageF shi_tomasi_response(const ImageF& image, int block_size) {
   check_image(image, block_size, "shi_tomasi_response");
-  const cv::Mat img = as_cv_mat(image);
+  const cv::Mat img = adapters::as_cv_mat(image);
   cv::Mat xx = cv::Mat::zeros(img.size(), CV_32F), xy = xx.clone(), yy = xx.clone();
   accumulate_gradient_products(img, xx, xy, yy);
   return min_eigenvalue(xx, xy, yy, block_size);
@@ -109,9 +109,9 @@ std::vector<PixelCorner> select_shi_tomasi_corners(const ImageF& response, const
         "select_shi_tomasi_corners: need quality_level > 0, min_distance_px >= 0, "
         "max_corners >= 1");
   }
-  const cv::Mat r = as_cv_mat(response);
+  const cv::Mat r = adapters::as_cv_mat(response);
   cv::Mat m;
-  if (mask) m = as_cv_mat(*mask);
+  if (mask) m = adapters::as_cv_mat(*mask);
   double max_response = 0.0;
   cv::minMaxLoc(r, nullptr, &max_response, nullptr, nullptr, m);
   const float threshold = static_cast<float>(max_response * options.quality_level);

@@ -15,7 +15,7 @@ namespace {
 ImageU8 load_mosaic(const std::string& path) {
   const cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   EXPECT_EQ(m.type(), CV_8UC1) << path;
-  return from_cv_mat<std::uint8_t>(m);
+  return adapters::from_cv_mat<std::uint8_t>(m);
 }
 
 TEST(RealMosaic, CameraImageMatchesIndependentComputation) {

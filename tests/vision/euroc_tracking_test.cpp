@@ -46,7 +46,7 @@ TEST(EurocTracking, GrayOnlyWithLviSamDefaults) {
     file.erase(file.find_last_not_of(" \r") + 1);
     const cv::Mat img = cv::imread(dir + "/data/" + file, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(img.empty()) << file;
-    const ImageU8 gray = from_cv_mat<std::uint8_t>(img);
+    const ImageU8 gray = adapters::from_cv_mat<std::uint8_t>(img);
     const FeatureFrame f = tracker.track(std::stoll(stamp), FeatureImages{&gray});
     if (frames++ > 0) {
       tracked.push_back(f.tracked_from_previous);

@@ -22,7 +22,7 @@ ImageF blob_image(int w, int h, unsigned seed) {
     for (int x = 0; x < w; ++x) m.at<float>(y, x) = u(rng);
   }
   cv::GaussianBlur(m, m, cv::Size(0, 0), 2.5);
-  return from_cv_mat<float>(m);
+  return adapters::from_cv_mat<float>(m);
 }
 
 TEST(ShiTomasi, SelectionMatchesGoodFeaturesToTrack) {
@@ -35,7 +35,7 @@ TEST(ShiTomasi, SelectionMatchesGoodFeaturesToTrack) {
       o.max_corners = 200;
       const auto ours = select_shi_tomasi_corners(shi_tomasi_response(img, 3), nullptr, o);
       std::vector<cv::Point2f> cv_corners;
-      cv::goodFeaturesToTrack(as_cv_mat(img), cv_corners, o.max_corners, quality, 5.0,
+      cv::goodFeaturesToTrack(adapters::as_cv_mat(img), cv_corners, o.max_corners, quality, 5.0,
                               cv::noArray(), 3);
       ASSERT_GT(cv_corners.size(), 0U);
       // Same set up to ties between equal responses: at most one corner of difference.

@@ -10,7 +10,7 @@
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/image.hpp"
 
-namespace lpvimo {
+namespace lpvimo::adapters {
 
 /// OpenCV depth code of an element type (CV_8U, CV_16U, CV_32F).
 template <typename T>
@@ -44,4 +44,4 @@ Image<T> from_cv_mat(const cv::Mat& m) {
   return img;
 }
 
-}  // namespace lpvimo
+}  // namespace lpvimo::adapters
