@@ -37,7 +37,7 @@ set(runner_cases)  # name|command,arg,...|expected message (no ';' inside: a CMa
 if(TARGET lpvimo_magcal)
   list(APPEND runner_cases
     "magcal_stamps|$<TARGET_FILE:lpvimo_magcal>,--csv,${LPVIMO_RUNNER_DATA}/mag_repeated_stamps.csv|does not increase"
-    "magcal_field|$<TARGET_FILE:lpvimo_magcal>,--csv,${LPVIMO_RUNNER_DATA}/mag_two_readings.csv,--field-uT,-50|field_uT must be finite")
+    "magcal_field|$<TARGET_FILE:lpvimo_magcal>,--csv,${LPVIMO_RUNNER_DATA}/mag_two_readings.csv,--field-uT,-50|field_uT must be 0 .unknown. or in")
 endif()
 if(TARGET lpvimo_track)
   list(APPEND runner_cases

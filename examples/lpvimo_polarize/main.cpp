@@ -9,6 +9,7 @@
 
 #include "lpvimo/adapters/opencv_image.hpp"
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/io/image_io.hpp"
 #include "lpvimo/polarization/polarization_converter.hpp"
 
 namespace {
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
 
   try {
     cfg.pattern = lpvimo::MosaicPattern::parse(pattern);
+    lpvimo::refuse_oversized_png(raw_path);
     const cv::Mat raw = cv::imread(raw_path, cv::IMREAD_UNCHANGED);
     if (raw.empty()) throw lpvimo::InputError("cannot read image " + raw_path);
     if (raw.channels() != 1) {

@@ -35,6 +35,18 @@ namespace {
 
 bool finite(const ImuSample& s) { return s.acc_mps2.allFinite() && s.gyro_radps.allFinite(); }
 
+// Beyond any IMU's or magnetometer's range (MEMS full scales reach ±70 rad/s, ±2000 m/s²,
+// ±5000 µT): a corrupt value, which would overflow the preintegration or the gates.
+constexpr double kMaxGyroRadps = 1e3, kMaxAccMps2 = 1e4, kMaxFieldUt = 1e5;
+bool plausible(const ImuSample& s) {
+  return s.gyro_radps.cwiseAbs().maxCoeff() <= kMaxGyroRadps &&
+         s.acc_mps2.cwiseAbs().maxCoeff() <= kMaxAccMps2;
+}
+
+// A stamp near the int64 limits (a corrupt clock value) would overflow the state clock's and
+// the gap tests' arithmetic: the clock once ticked 50 ms at a time across 9·10¹⁸ ns.
+constexpr const char* kStampRangeError = "stamp outside ±2^62 ns (±146 years)";
+
 // A 3-D Gaussian prior r = W·(x − x̄) on a Euclidean block.
 Factor normal_prior(double* block, const Eigen::Vector3d& mean, const Eigen::Vector3d& sigma) {
   Factor f;
@@ -97,6 +109,12 @@ class Estimator::Impl {
     ++h.received;
     if (!finite(sample))
       return reject(h, MessageStatus::kRejectedInvalid, "non-finite IMU sample", sample.t_ns);
+    if (!plausible(sample)) {
+      return reject(h, MessageStatus::kRejectedInvalid,
+                    "IMU sample beyond any IMU's range (1000 rad/s, 10^4 m/s^2)", sample.t_ns);
+    }
+    if (!stamp_in_range(sample.t_ns))
+      return reject(h, MessageStatus::kRejectedInvalid, kStampRangeError, sample.t_ns);
     if (imu_held_) {
       if (sample.t_ns == imu_held_->t_ns) {
         return reject(h, MessageStatus::kRejectedOrder, "duplicate IMU stamp", sample.t_ns);
@@ -154,6 +172,8 @@ class Estimator::Impl {
       ++h.ignored;
       return MessageStatus::kIgnored;
     }
+    if (!stamp_in_range(scan_in.t_ns))
+      return reject(h, MessageStatus::kRejectedInvalid, kStampRangeError, scan_in.t_ns);
     LidarScan scan = scan_in;
     scan.t_ns += lidar_offset_ns_;
     if (scan.points.empty())
@@ -195,8 +215,11 @@ class Estimator::Impl {
   }
 
   MessageStatus add_magnetometer(const MagSample& m) {
-    return buffer_aiding(m, m.field_uT.allFinite() ? "" : "non-finite magnetometer",
-                         aiding_.uses_magnetometer(),
+    const char* invalid = !m.field_uT.allFinite() ? "non-finite magnetometer"
+                          : m.field_uT.cwiseAbs().maxCoeff() > kMaxFieldUt
+                              ? "magnetometer reading beyond any magnetometer's range (10^5 uT)"
+                              : "";
+    return buffer_aiding(m, invalid, aiding_.uses_magnetometer(),
                          calib_.mag ? std::optional<SensorCalib>(calib_.mag->base) : std::nullopt,
                          mag_, health_.mag, "magnetometer");
   }
@@ -375,6 +398,8 @@ class Estimator::Impl {
       return MessageStatus::kIgnored;
     }
     if (!invalid.empty()) return reject(h, MessageStatus::kRejectedInvalid, invalid, sample.t_ns);
+    if (!stamp_in_range(sample.t_ns))
+      return reject(h, MessageStatus::kRejectedInvalid, kStampRangeError, sample.t_ns);
     if (calib) sample.t_ns += s_to_ns(calib->time_offset_s);
     if (!imu_ahead_ok(sample.t_ns)) {
       return reject(h, MessageStatus::kRejectedInvalid,

@@ -12,6 +12,10 @@ namespace {
 void require_positive(const ConfigReader& r, const std::string& key, double v) {
   if (!(v > 0.0)) throw ConfigError(r.where(key) + " must be > 0");
 }
+// A noise scale beyond 10³ leaves the IMU factors no weight (and at 1e308 overflows them).
+void require_scale(const ConfigReader& r, const std::string& key, double v) {
+  if (!(v > 0.0 && v <= 1e3)) throw ConfigError(r.where(key) + " must be in (0, 10^3]");
+}
 
 // The values the estimator's structure depends on; `where` names a key in the message.
 void check_structure(const EstimatorConfig& c,
@@ -23,19 +27,29 @@ void check_structure(const EstimatorConfig& c,
   };
   if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
   if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
-  if (!(c.state_rate_hz > 0.0)) fail("state_rate_hz", "> 0", c.state_rate_hz);
-  if (!(c.static_window_s > 0.0)) fail("static_window_s", "> 0", c.static_window_s);
+  // The upper bounds keep the state clock's ns arithmetic in range and its work finite (a 1 MHz
+  // state clock, or a window of 1e308 s, ran for hours).
+  if (!(c.state_rate_hz > 0.0 && c.state_rate_hz <= 1000.0)) {
+    fail("state_rate_hz", "in (0, 1000] Hz", c.state_rate_hz);
+  }
+  if (!(c.static_window_s > 0.0 && c.static_window_s <= 600.0)) {
+    fail("static_window_s", "in (0, 600] s", c.static_window_s);
+  }
   if (!c.allow_moving_start && c.static_window_s < c.static_init.min_duration_s) {
     // The window would fail its own duration check at every attempt: never initialized.
-    fail("static_window_s",
-         "≥ static_init.min_duration_s (" + std::to_string(c.static_init.min_duration_s) +
-             " s) unless allow_moving_start is set",
-         c.static_window_s);
+    std::ostringstream rule;
+    rule << "≥ static_init.min_duration_s (" << c.static_init.min_duration_s
+         << " s) unless allow_moving_start is set";
+    fail("static_window_s", rule.str(), c.static_window_s);
   }
-  if (!(c.imu_buffer_s > 0.0)) fail("imu_buffer_s", "> 0", c.imu_buffer_s);
-  if (!(c.reorder_tolerance_s >= 0.0)) fail("reorder_tolerance_s", "≥ 0", c.reorder_tolerance_s);
-  if (!(c.max_stamp_lead_s >= c.reorder_tolerance_s)) {
-    fail("max_stamp_lead_s", "≥ reorder_tolerance_s", c.max_stamp_lead_s);
+  if (!(c.imu_buffer_s > 0.0 && c.imu_buffer_s <= 3600.0)) {
+    fail("imu_buffer_s", "in (0, 3600] s", c.imu_buffer_s);
+  }
+  if (!(c.reorder_tolerance_s >= 0.0 && c.reorder_tolerance_s <= 3600.0)) {
+    fail("reorder_tolerance_s", "in [0, 3600] s", c.reorder_tolerance_s);
+  }
+  if (!(c.max_stamp_lead_s >= c.reorder_tolerance_s && c.max_stamp_lead_s <= 3600.0)) {
+    fail("max_stamp_lead_s", "≥ reorder_tolerance_s and ≤ 3600 s", c.max_stamp_lead_s);
   }
 }
 }  // namespace
@@ -115,9 +129,9 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
   }
   c.static_init.gravity_mps2 = c.imu.gravity_mps2;
   root.get("imu_noise_scale", c.imu_noise_scale);
-  require_positive(root, "imu_noise_scale", c.imu_noise_scale);
+  require_scale(root, "imu_noise_scale", c.imu_noise_scale);
   root.get("acc_noise_scale", c.acc_noise_scale);
-  require_positive(root, "acc_noise_scale", c.acc_noise_scale);
+  require_scale(root, "acc_noise_scale", c.acc_noise_scale);
   root.get("static_window_s", c.static_window_s);
   root.get("allow_moving_start", c.allow_moving_start);
   if (root.has("initial_prior")) {

@@ -60,6 +60,16 @@ SensorCalib read_base(const ConfigReader& s) {
   return c;
 }
 
+// A noise or size that is stated must be finite, ≥ 0 and at most `max`: a negative noise was
+// used as given, a 1e308 one overflowed the covariances.
+void check_nonnegative(const ConfigReader& s, const char* key, double value, double max) {
+  if (!(value >= 0.0 && value <= max)) {
+    std::ostringstream rule;
+    rule << ": must be in [0, " << max << "]";
+    throw ConfigError(s.where(key) + rule.str());
+  }
+}
+
 // A strict file's `type` must name the sensor kind its key stands for (a block copied under
 // the wrong name would otherwise be read as that sensor).
 void check_type(const ConfigReader& s, bool strict, const char* expected) {
@@ -122,6 +132,9 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
   c.format.clear();
   root.get("format", c.format);
   root.get("gravity", c.gravity_mps2);
+  if (!(c.gravity_mps2 > 0.0 && c.gravity_mps2 <= 100.0)) {
+    throw ConfigError(root.where("gravity") + ": must be in (0, 100] m/s^2");
+  }
   root.get("notes", c.notes);
   const bool strict = c.format == "lpvimo-dataset-1";
   if (!c.format.empty() && !strict) {
@@ -147,6 +160,10 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     s.get("gyroscope_random_walk", i.gyroscope_random_walk);
     s.get("accelerometer_noise_density", i.accelerometer_noise_density);
     s.get("accelerometer_random_walk", i.accelerometer_random_walk);
+    check_nonnegative(s, "gyroscope_noise_density", i.gyroscope_noise_density, 10.0);
+    check_nonnegative(s, "gyroscope_random_walk", i.gyroscope_random_walk, 10.0);
+    check_nonnegative(s, "accelerometer_noise_density", i.accelerometer_noise_density, 100.0);
+    check_nonnegative(s, "accelerometer_random_walk", i.accelerometer_random_walk, 100.0);
     c.imu = i;
   }
   if (sensors.has("cam0")) {
@@ -187,8 +204,15 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     s.get("polarizer_pattern_deg", v);
     if (!v.empty() && v.size() != 4)
       throw ConfigError(s.where("polarizer_pattern_deg") + ": 4 angles expected");
+    for (const double angle : v) {  // whole degrees: they are cast to int for the pattern
+      if (!(angle == 0.0 || angle == 45.0 || angle == 90.0 || angle == 135.0)) {
+        throw ConfigError(s.where("polarizer_pattern_deg") +
+                          ": each angle must be 0, 45, 90 or 135 deg");
+      }
+    }
     if (v.size() == 4) std::copy(v.begin(), v.end(), k.polarizer_pattern_deg.begin());
     s.get("exposure_s", k.exposure_s);
+    check_nonnegative(s, "exposure_s", k.exposure_s, 10.0);
     c.cam = k;
   }
   if (sensors.has("lidar0")) {
@@ -202,6 +226,16 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     s.get("azimuth_step_deg", l.azimuth_step_deg);
     s.get("range_noise_m", l.range_noise_m);
     s.get("max_range_m", l.max_range_m);
+    if (l.rings < 1 || l.rings > 1024)
+      throw ConfigError(s.where("rings") + ": must be in [1, 1024]");
+    if (!(std::abs(l.min_elevation_deg) <= 90.0 && std::abs(l.max_elevation_deg) <= 90.0 &&
+          l.min_elevation_deg <= l.max_elevation_deg)) {
+      throw ConfigError(s.where("min_elevation_deg") +
+                        ": the elevations must lie in [-90, 90] deg, min ≤ max");
+    }
+    check_nonnegative(s, "azimuth_step_deg", l.azimuth_step_deg, 360.0);
+    check_nonnegative(s, "range_noise_m", l.range_noise_m, 100.0);
+    check_nonnegative(s, "max_range_m", l.max_range_m, 1e5);
     c.lidar = l;
   }
   if (sensors.has("mag0")) {
@@ -220,6 +254,19 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     s.get("field_uT", m.field_uT);
     s.get("declination_deg", m.declination_deg);
     s.get("inclination_deg", m.inclination_deg);
+    check_nonnegative(s, "noise_uT", m.noise_uT, 1e4);
+    check_nonnegative(s, "field_uT", m.field_uT, 1e4);  // 0 = not stated; the Earth's: 25-65
+    if (!(std::abs(m.declination_deg) <= 180.0)) {
+      throw ConfigError(s.where("declination_deg") + ": must be in [-180, 180] deg");
+    }
+    if (!(std::abs(m.inclination_deg) <= 90.0)) {
+      throw ConfigError(s.where("inclination_deg") + ": must be in [-90, 90] deg");
+    }
+    if (!m.hard_iron_uT.allFinite() || m.hard_iron_uT.cwiseAbs().maxCoeff() > 1e5 ||
+        !m.soft_iron.allFinite() || !(std::abs(m.soft_iron.determinant()) > 1e-12)) {
+      throw ConfigError(s.where("soft_iron") +
+                        ": hard_iron_uT and soft_iron must be finite, soft_iron invertible");
+    }
     c.mag = m;
   }
   if (sensors.has("flow0")) {
@@ -238,6 +285,9 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     s.get("height_noise_m", f.height_noise_m);
     s.get("angular_noise_radps", f.angular_noise_radps);
     s.get("min_quality", f.min_quality);
+    check_nonnegative(s, "velocity_noise_mps", f.velocity_noise_mps, 100.0);
+    check_nonnegative(s, "height_noise_m", f.height_noise_m, 100.0);
+    check_nonnegative(s, "angular_noise_radps", f.angular_noise_radps, 100.0);
     c.flow = f;
   }
   if (sensors.has("range0")) {
@@ -247,6 +297,7 @@ DatasetCalib DatasetCalib::load(const ConfigReader& root) {
     r.base = read_base(s);
     for (const char* key : {"direction_S", "direction_s"}) s.get(key, r.direction_s);
     s.get("noise_m", r.noise_m);
+    check_nonnegative(s, "noise_m", r.noise_m, 100.0);
     c.range = r;
   }
   if (sensors.has("state_groundtruth_estimate0")) {

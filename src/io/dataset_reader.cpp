@@ -216,6 +216,17 @@ LidarScan DatasetReader::lidar(std::size_t i) const {
 CameraFrame DatasetReader::camera(std::size_t i) const {
   CameraFrame f;
   f.t_ns = camera_stamps_.at(i);
+  // A frame of another size than the calibration's is refused before it is decoded (a small
+  // file can claim a huge image).
+  if (calib_.cam && calib_.cam->width > 0) {
+    const auto size = png_size(camera_files_.at(i));
+    if (size && (size->first != calib_.cam->width || size->second != calib_.cam->height)) {
+      throw InputError(camera_files_[i] + ": " + std::to_string(size->first) + "x" +
+                       std::to_string(size->second) + " pixels, the calibration's cam0 is " +
+                       std::to_string(calib_.cam->width) + "x" +
+                       std::to_string(calib_.cam->height));
+    }
+  }
   f.image = read_png(camera_files_.at(i));
   if (f.image.channels != 1)
     throw InputError(camera_files_[i] + ": camera frames must be 1-channel");

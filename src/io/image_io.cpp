@@ -1,6 +1,8 @@
 #include "lpvimo/io/image_io.hpp"
 
+#include <cstdint>
 #include <cstring>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -22,7 +24,37 @@ void write_png(const std::string& path, const ImageU8& image) {
   }
 }
 
+std::optional<std::pair<int, int>> png_size(const std::string& path) {
+  // Signature (8 bytes), IHDR length and type (8), then width and height, big-endian.
+  std::ifstream in(path, std::ios::binary);
+  unsigned char h[24] = {};
+  if (!in.read(reinterpret_cast<char*>(h), sizeof h)) return std::nullopt;
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(h, kSignature, 8) != 0 || std::memcmp(h + 12, "IHDR", 4) != 0) {
+    return std::nullopt;
+  }
+  const auto be32 = [&h](int at) {
+    return (std::uint32_t{h[at]} << 24) | (std::uint32_t{h[at + 1]} << 16) |
+           (std::uint32_t{h[at + 2]} << 8) | std::uint32_t{h[at + 3]};
+  };
+  const std::uint32_t w = be32(16), ht = be32(20);
+  if (w > 0x7fffffffu || ht > 0x7fffffffu) return std::pair<int, int>{-1, -1};  // invalid PNG
+  return std::pair<int, int>{static_cast<int>(w), static_cast<int>(ht)};
+}
+
+void refuse_oversized_png(const std::string& path, long long max_pixels) {
+  const auto size = png_size(path);
+  if (!size) return;
+  const auto [w, h] = *size;
+  if (w < 0 || static_cast<long long>(w) * h > max_pixels) {
+    throw InputError(path + ": the PNG header states " + std::to_string(w) + "x" +
+                     std::to_string(h) + " pixels, more than " + std::to_string(max_pixels) +
+                     " (refused before decoding)");
+  }
+}
+
 ImageU8 read_png(const std::string& path) {
+  refuse_oversized_png(path);
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw InputError(path + ": cannot read image");
   if (m.depth() != CV_8U) throw InputError(path + ": not an 8-bit image");

@@ -172,8 +172,17 @@ void require_fields(const DataLine& l, std::size_t expected, bool at_least, cons
 
 /// Pose from a position and a quaternion (w, x, y, z); the quaternion is normalized first, of
 /// any norm, as evo does (its transformations.quaternion_matrix), so both read a file alike.
+/// A position beyond 10⁹ m (past the Moon) is a corrupt value: its squares overflow the
+/// alignment and the statistics, which then printed inf and nan.
+void check_position(const Eigen::Vector3d& p, const std::string& path, std::size_t line) {
+  if (!(p.cwiseAbs().maxCoeff() <= 1e9)) {
+    throw InputError(where(path, line) + "position beyond 1e9 m");
+  }
+}
+
 Eigen::Matrix4d pose_from_quaternion(const Eigen::Vector3d& p, double qw, double qx, double qy,
                                      double qz, const std::string& path, std::size_t line) {
+  check_position(p, path, line);
   Eigen::Quaterniond q(qw, qx, qy, qz);
   if (!(q.norm() > 1e-12)) throw InputError(where(path, line) + "zero-norm quaternion");
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
@@ -249,6 +258,7 @@ PoseTrajectory read_trajectory(const std::string& path, TrajectoryFormat format,
         for (int r = 0; r < 3; ++r) {
           for (int c = 0; c < 4; ++c) T(r, c) = num(static_cast<std::size_t>(4 * r + c));
         }
+        check_position(T.block<3, 1>(0, 3), path, l.number);
         traj.T_w_b.push_back(T);
         break;
       }

@@ -293,7 +293,10 @@ RawCloud read_pcd(std::istream& in, const std::string& path) {
     }
   }
   if (!has_points) fail(path, "no POINTS in the PCD header");
-  if (has_width && has_height && width * height != cloud.count) {
+  // Compared by division: each may be up to 2³², so their product can wrap to POINTS.
+  const bool product_is_count =
+      height == 0 ? cloud.count == 0 : cloud.count % height == 0 && cloud.count / height == width;
+  if (has_width && has_height && !product_is_count) {
     fail(path, "PCD header WIDTH × HEIGHT (" + std::to_string(width) + " × " +
                    std::to_string(height) + ") is not POINTS (" + std::to_string(cloud.count) +
                    ")");

@@ -23,17 +23,21 @@ FeatureConfig FeatureConfig::load(const ConfigReader& reader) {
 }
 
 void FeatureConfig::validate() const {
-  if (half_window < 1) throw ConfigError("half_window must be >= 1");
-  if (sectors < 1) throw ConfigError("sectors must be >= 1");
-  if (max_edges_per_sector < 0) throw ConfigError("max_edges_per_sector must be >= 0");
+  // The upper bounds are far beyond a ring's points (a few thousand); above them the window and
+  // sector arithmetic overflows int.
+  if (half_window < 1 || half_window > 10000) throw ConfigError("half_window must be in [1, 10^4]");
+  if (sectors < 1 || sectors > 10000) throw ConfigError("sectors must be in [1, 10^4]");
+  if (max_edges_per_sector < 0 || max_edges_per_sector > 1000000) {
+    throw ConfigError("max_edges_per_sector must be in [0, 10^6]");
+  }
   if (!(plane_threshold >= 0.0) || !(edge_threshold > plane_threshold)) {
     throw ConfigError("plane_threshold must be >= 0 and < edge_threshold");
   }
   if (!(occlusion_gap_m > 0.0) || !(parallel_ratio > 0.0) || !(plane_voxel_m > 0.0)) {
     throw ConfigError("occlusion_gap_m, parallel_ratio and plane_voxel_m must be > 0");
   }
-  if (min_ring_points < 2 * half_window + 1) {
-    throw ConfigError("min_ring_points must be >= 2*half_window+1");
+  if (min_ring_points < 2 * half_window + 1 || min_ring_points > 10000000) {
+    throw ConfigError("min_ring_points must be in [2*half_window+1, 10^7]");
   }
 }
 

@@ -86,6 +86,9 @@ TEST(EllipsoidFit, UnknownFieldKeepsUnitDeterminant) {
   EXPECT_LT(fit.norm_rms_uT, 1e-8);
   // A negative or NaN field used to be taken for "unknown" without a word.
   EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), -50.0), InputError);
+  // Far from any planet's field: reported as degenerate data (direction coverage -nan) before.
+  EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), 1e-300), InputError);
+  EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), 1e308), InputError);
   EXPECT_THROW(fit_ellipsoid(rotation_sequence(sim, 12), std::nan("")), InputError);
 }
 

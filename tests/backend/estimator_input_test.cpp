@@ -78,6 +78,31 @@ TEST(EstimatorInput, AStrayFutureImuStampIsRejectedAndTheStreamGoesOn) {
   EXPECT_GT(s->state.t_ns, t0 + s_to_ns(4.9));
 }
 
+// A stamp near the int64 limits used to overflow the state clock: a stray first stamp of
+// −9.2·10¹⁸ ns made it tick 50 ms at a time towards the real stream (hours of work), a stray
+// last one made it wrap around. Such stamps, and values beyond any IMU's range, are invalid.
+TEST(EstimatorInput, StampsNearTheInt64LimitsAndImpossibleValuesAreRejected) {
+  Estimator est(imu_only_config(), simulated_calib());
+  EXPECT_EQ(est.add_imu(rest_sample(-9'223'372'036'854'775'000)), MessageStatus::kRejectedInvalid);
+  EXPECT_NE(est.health().imu.last_error.find("2^62"), std::string::npos)
+      << est.health().imu.last_error;
+  const TimeNs t0 = 12'000'000'000;
+  int genuine = feed_rest(est, t0, t0 + s_to_ns(2.0));
+  ImuSample wild = rest_sample(t0 + s_to_ns(2.0));
+  wild.gyro_radps.x() = 1e308;
+  EXPECT_EQ(est.add_imu(wild), MessageStatus::kRejectedInvalid);
+  genuine += feed_rest(est, t0 + s_to_ns(2.0), t0 + s_to_ns(3.0));
+  EXPECT_EQ(est.add_imu(rest_sample(9'223'372'036'854'775'000)), MessageStatus::kRejectedInvalid);
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.imu.rejected_invalid, 3u);
+  EXPECT_EQ(h.imu.used, static_cast<std::uint64_t>(genuine));
+  EXPECT_EQ(h.reinitializations, 0u) << h.last_event;
+  const std::optional<StateEstimate> s = est.latest_state();
+  ASSERT_TRUE(s.has_value());
+  EXPECT_GT(s->state.t_ns, t0 + s_to_ns(2.9));
+}
+
 // A real outage (the stream goes on after the gap): reported once, one restart at its end,
 // not one per tick of the state clock inside it.
 TEST(EstimatorInput, AnImuOutageRestartsOnceAtItsEnd) {

@@ -563,6 +563,32 @@ TEST(EstimatorConfig, GravityIsSetOnceAndTheStaticWindowMustBeUsable) {
       "static_window_s: 0.3\nallow_moving_start: true\n", "moving.yaml")));
 }
 
+// Values far beyond any use crashed or hung the runs they were given to (found by mutating the
+// presets' keys): a min_distance_px of 1e10 segfaulted the detection, klt_window_px 2^31-1
+// threw std::bad_array_new_length, half_window 2^31-1 overflowed its own range check, a
+// state_rate_hz of 1e6 or a static_window_s of 1e308 ran for hours, a noise scale of 1e308
+// overflowed every IMU factor. Each is a ConfigError naming the key.
+TEST(EstimatorConfig, ValuesFarBeyondAnyUseAreConfigErrors) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"camera.tracker.min_distance_px=1e10", "'camera.tracker.min_distance_px'"},
+      {"camera.tracker.klt_window_px=2147483647", "'camera.tracker.klt_window_px'"},
+      {"camera.tracker.klt_pyramid_levels=2147483647", "'camera.tracker.klt_pyramid_levels'"},
+      {"lidar.features.half_window=2147483647", "'lidar.features.half_window'"},
+      {"lidar.features.sectors=100000000", "'lidar.features.sectors'"},
+      {"state_rate_hz=1e6", "'state_rate_hz'"},
+      {"static_window_s=1e308", "'static_window_s'"},
+      {"imu_noise_scale=1e308", "'imu_noise_scale'"},
+  };
+  for (const auto& [assignment, named] : cases) {
+    try {
+      EstimatorConfig::load_file("configs/lpvimo.yaml", {assignment});
+      ADD_FAILURE() << assignment << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(named)) << assignment;
+    }
+  }
+}
+
 TEST(EstimatorConfig, AConfigBuiltInCodeIsCheckedByTheConstructor) {
   // window.size = 0 used to throw "newest_covariance: empty window" from inside add_lidar_scan.
   EstimatorConfig c = lio_config();

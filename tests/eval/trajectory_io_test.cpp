@@ -201,6 +201,9 @@ TEST(ReadTrajectory, MalformedInputNamesFileAndLine) {
   EXPECT_THAT(read_error("m3.txt", "1 0 0 0 0 0 0 1\n2 0 nan 0 0 0 0 1\n"),
               HasSubstr("m3.txt:2: 'nan' is not a finite number"));
   EXPECT_THAT(read_error("m4.txt", "1 0 0 0 0 0 0 0\n"), HasSubstr("m4.txt:1: zero-norm"));
+  // Finite but absurd: lpvimo_eval printed inf / nan statistics (rc 0).
+  EXPECT_THAT(read_error("m4b.txt", "1 0 0 0 0 0 0 1\n2 1e308 0 0 0 0 0 1\n"),
+              HasSubstr("m4b.txt:2: position beyond 1e9 m"));
   EXPECT_THAT(read_error("m5.txt", "2 0 0 0 0 0 0 1\n# c\n1 0 0 0 0 0 0 1\n"),
               HasSubstr("m5.txt:3: stamp 1.000000000 s is not after the previous one"));
   EXPECT_THAT(read_error("m6.txt", "1s 0 0 0 0 0 0 1\n"),

@@ -4,12 +4,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <utility>
+#include <vector>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/config_reader.hpp"
 #include "lpvimo/io/csv_table.hpp"
 #include "lpvimo/io/dataset_reader.hpp"
 #include "lpvimo/io/dataset_writer.hpp"
+#include "lpvimo/io/image_io.hpp"
 #include "lpvimo/io/pcd_io.hpp"
 #include "test_data.hpp"
 
@@ -360,6 +364,66 @@ TEST(Dataset, CalibRefusesWhatWouldBeIgnored) {
   // A lenient (Crazyflie-style) file names its types freely.
   EXPECT_NO_THROW(DatasetCalib::load(ConfigReader::from_string(
       "sensors:\n  state_groundtruth_estimate0:\n    type: pose_groundtruth\n", "calib.yaml")));
+}
+
+// Stated noises, geometry and angles must be usable: a negative noise was used as given, a
+// 1e308 one overflowed the covariances, a declination of 1e20 deg flipped the heading, a
+// polarizer angle of 1e308 was cast to int (undefined behaviour).
+TEST(Dataset, CalibValuesOutsideTheirRangeAreConfigErrors) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  imu0:\n    gyroscope_noise_density: 1e308\n", "imu0.gyroscope_noise_density"},
+      {"  imu0:\n    accelerometer_random_walk: -1\n", "imu0.accelerometer_random_walk"},
+      {"  flow0:\n    velocity_noise_mps: -1\n", "flow0.velocity_noise_mps"},
+      {"  mag0:\n    declination_deg: 1e20\n", "mag0.declination_deg"},
+      {"  mag0:\n    inclination_deg: 1000\n", "mag0.inclination_deg"},
+      {"  mag0:\n    field_uT: 1e308\n", "mag0.field_uT"},
+      {"  mag0:\n    noise_uT: -2\n", "mag0.noise_uT"},
+      {"  lidar0:\n    rings: -3\n", "lidar0.rings"},
+      {"  range0:\n    noise_m: -1\n", "range0.noise_m"},
+      {"  cam0:\n    polarizer_pattern_deg: [1e308, 45, 135, 0]\n", "polarizer_pattern_deg"},
+      {"  cam0:\n    polarizer_pattern_deg: [90.7, 45, 135, 0]\n", "polarizer_pattern_deg"},
+  };
+  for (const auto& [sensors, named] : cases) {
+    try {
+      DatasetCalib::load(ConfigReader::from_string("format: lpvimo-dataset-1\nsensors:\n" + sensors,
+                                                   "calib.yaml"));
+      ADD_FAILURE() << sensors << ": accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A 1 MB PNG can claim 32767×32767 pixels (1 GB decoded): refused from its header. A frame of
+// another size than the calibration's is refused by the reader before decoding.
+TEST(Dataset, AnOversizedPngIsRefusedBeforeDecoding) {
+  const fs::path dir = temp_dir("png_bomb");
+  fs::create_directories(dir);
+  const fs::path png = dir / "small.png";
+  ImageU8 img(6, 4, 1);
+  write_png(png.string(), img);
+  ASSERT_EQ(png_size(png.string()), (std::pair<int, int>{6, 4}));
+  EXPECT_NO_THROW(refuse_oversized_png(png.string(), 24));
+  EXPECT_THROW(refuse_oversized_png(png.string(), 23), InputError);
+  // The same file with the header's width and height patched to 32767 (the decoder would
+  // first fail the header's CRC; the size check never lets it start).
+  std::string bytes;
+  {
+    std::ifstream in(png, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  for (const int at : {18, 22}) {
+    bytes[at] = 0x7f;
+    bytes[at + 1] = static_cast<char>(0xff);
+  }
+  std::ofstream(dir / "bomb.png", std::ios::binary) << bytes;
+  try {
+    read_png((dir / "bomb.png").string());
+    FAIL() << "decoded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("refused before decoding"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(png_size((dir / "calib.yaml").string()), std::nullopt);  // no such file
 }
 
 // Notes with quotes, a backslash or a line break used to be written unescaped: the file did

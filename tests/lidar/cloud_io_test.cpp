@@ -140,7 +140,7 @@ TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
 // (POINTS -1) or a 512 MB allocation (COUNT 4000000000), which no caller expects, or to cut the
 // cloud short without a word (POINTS below the records, no POINTS at all, a PLY vertex count
 // below the data); an ASCII value with trailing characters was read in part, an integer field
-// out of its type's range cast with undefined behaviour.
+// out of its type's range cast with undefined behaviour; a WIDTH × HEIGHT that wraps passed.
 TEST(CloudIo, AHeaderThatLiesIsAnInputErrorNotATruncatedCloud) {
   const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
   std::string five;
@@ -154,6 +154,8 @@ TEST(CloudIo, AHeaderThatLiesIsAnInputErrorNotATruncatedCloud) {
       {"points_short", head + "POINTS 3\nDATA binary\n" + five},
       {"no_points", head + "DATA binary\n" + five},
       {"width_height", head + "WIDTH 7\nHEIGHT 1\nPOINTS 5\nDATA binary\n" + five},
+      // 2³² × 2³² wrapped to 0 in size_t and passed as an empty cloud.
+      {"width_height_wrap", head + "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n"},
       {"ascii_extra", head + "POINTS 1\nDATA ascii\n1 2 3\n4 5 6\n"},
       {"ascii_partial", head + "POINTS 1\nDATA ascii\n1.5abc 2 3\n"},
       {"ring_range",

@@ -11,6 +11,13 @@ using TimeNs = std::int64_t;
 
 constexpr TimeNs kNsPerSecond = 1'000'000'000;
 
+/// The stamps the Estimator takes: |t| ≤ 2⁶² ns (±146 years around the clock's zero), so that
+/// every difference of two stamps and every stamp plus a period or offset fits in an int64.
+constexpr TimeNs kMaxAbsStampNs = TimeNs{1} << 62;
+constexpr bool stamp_in_range(TimeNs t_ns) {
+  return t_ns >= -kMaxAbsStampNs && t_ns <= kMaxAbsStampNs;
+}
+
 /// Nanoseconds → seconds.
 constexpr double ns_to_s(TimeNs t_ns) { return static_cast<double>(t_ns) * 1e-9; }
 
