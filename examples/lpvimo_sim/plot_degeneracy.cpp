@@ -18,8 +18,12 @@ int main(int argc, char** argv) {
   app.add_option("--threshold", threshold, "degeneracy threshold on lambda_min per point");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!(threshold > 0.0 && threshold <= 1.0)) {  // λ_min per point lies in [0, 1/3]
+      throw lpvimo::InputError("--threshold must be in (0, 1]");
+    }
     const lpvimo::CsvTable t = lpvimo::CsvTable::read(dir + "/lidar_degeneracy.csv");
     if (t.rows() < 2) throw lpvimo::InputError(t.source() + ": fewer than two scans");
+    t.require_increasing_stamps();
     const int W = 800, H = 260, L = 60, R = 20, T = 20, B = 40;
     cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
     const double t0 = lpvimo::ns_to_s(t.stamp(0)), t1 = lpvimo::ns_to_s(t.stamp(t.rows() - 1));

@@ -70,7 +70,8 @@ ChannelImages make_channels(const FeatureImages& images, const FeatureTrackerCon
     cv::LUT(aop, tables.cos_lut, ch.image[ci]);
     cv::LUT(aop, tables.sin_lut, ch.image[si]);
     if (config.aop_dop_gain > 0.0) {
-      weight_by_dop(adapters::as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[ci], ch.image[si]);
+      weight_by_dop(adapters::as_cv_mat(*images.dop), config.aop_dop_gain, ch.image[ci],
+                    ch.image[si]);
     }
     cv::Mat mask;
     cv::compare(adapters::as_cv_mat(*images.dop), cv::Scalar(dop_to_u8(config.aop_min_dop)), mask,
