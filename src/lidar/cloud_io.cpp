@@ -113,8 +113,15 @@ struct RawCloud {
   }
 };
 
+// Non-printable bytes (binary data read as a header or an ASCII token) are shown as '?', so a
+// message stays one readable line.
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw InputError(path + ": " + what);
+  std::string printable = what;
+  for (char& c : printable) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) c = '?';
+  }
+  throw InputError(path + ": " + printable);
 }
 
 // Bytes from the stream's position to the end of the file.

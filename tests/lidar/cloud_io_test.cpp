@@ -173,6 +173,16 @@ TEST(CloudIo, AHeaderThatLiesIsAnInputErrorNotATruncatedCloud) {
       ADD_FAILURE() << name << ": " << e.what() << " is not an InputError";
     }
   }
+  // Binary bytes read as text used to be printed raw into the message.
+  try {
+    load_point_cloud(
+        temp_file("lpvimo_io_binary_token.pcd", head + "POINTS 1\nDATA ascii\n1 2 \x01\x02\n"));
+    ADD_FAILURE() << "binary token accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\x01'), std::string::npos) << what;
+    EXPECT_NE(what.find("??"), std::string::npos) << what;
+  }
   const std::string ply_short =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
       "y\nproperty float z\nend_header\n" +
