@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
 
   try {
     cfg.pattern = lpvimo::MosaicPattern::parse(pattern);
+    if (!std::ifstream(raw_path, std::ios::binary)) {
+      throw lpvimo::InputError(raw_path + ": cannot open image file");
+    }
     lpvimo::refuse_oversized_png(raw_path);
     const cv::Mat raw = cv::imread(raw_path, cv::IMREAD_UNCHANGED);
     if (raw.empty()) throw lpvimo::InputError("cannot read image " + raw_path);

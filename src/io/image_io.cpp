@@ -54,6 +54,8 @@ void refuse_oversized_png(const std::string& path, long long max_pixels) {
 }
 
 ImageU8 read_png(const std::string& path) {
+  // Checked here, before OpenCV prints its own warning for a file it cannot open.
+  if (!std::ifstream(path, std::ios::binary)) throw InputError(path + ": cannot open image file");
   refuse_oversized_png(path);
   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
   if (m.empty()) throw InputError(path + ": cannot read image");
