@@ -477,6 +477,19 @@ class Estimator::Impl {
     return std::vector<ImuSample>(first, last);
   }
 
+  // "IMU gap of … s before t = … ns" for the first gap longer than imu.max_sample_gap_s
+  // between consecutive samples; empty when there is none.
+  std::string imu_gap_report(const std::vector<ImuSample>& samples) const {
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      const double gap_s = ns_to_s(samples[i].t_ns - samples[i - 1].t_ns);
+      if (gap_s > cfg_.imu.max_sample_gap_s) {
+        return "IMU gap of " + std::to_string(gap_s) +
+               " s before t = " + std::to_string(samples[i].t_ns) + " ns";
+      }
+    }
+    return {};
+  }
+
   double sweep_duration(const LidarScan& scan) const {
     if (!scan.has_time) return cfg_.lidar.sweep_duration_s;
     float t_max = 0.0f;
@@ -515,6 +528,16 @@ class Estimator::Impl {
         reject(health_.lidar, MessageStatus::kRejectedLate, "scan before the first IMU sample",
                current.t_ns);
         continue;
+      }
+      // A sweep inside an IMU outage has no motion to deskew or predict with; each such scan
+      // used to restart the window. Skipped: the first scan after the outage restarts it once.
+      if (initialized_) {
+        if (const std::string gap = imu_gap_report(imu_between(current.t_ns, t_end));
+            !gap.empty()) {
+          ++health_.lidar.skipped;
+          health_.lidar.last_error = "scan inside an IMU outage (" + gap + ")";
+          continue;
+        }
       }
       handle_update(current.t_ns, &current);
       trim_imu();
@@ -653,14 +676,17 @@ class Estimator::Impl {
   // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
   void add_state_priors(WindowState& w, const NavState& s, double inflation,
                         std::optional<double> yaw_sigma_rad = std::nullopt,
-                        std::optional<Eigen::Vector3d> gyro_bias_sigma_radps = std::nullopt) {
+                        std::optional<Eigen::Vector3d> gyro_bias_sigma_radps = std::nullopt,
+                        std::optional<double> velocity_sigma_mps = std::nullopt,
+                        std::optional<double> position_sigma_m = std::nullopt) {
     const InitialPriorConfig& p = cfg_.initial_prior;
     const double yaw_sigma = yaw_sigma_rad.value_or(p.yaw_sigma_rad);
     const Eigen::Vector3d gyro_bias_sigma =
         gyro_bias_sigma_radps.value_or(Eigen::Vector3d::Constant(p.gyro_bias_sigma_radps));
     Matrix6d info = Matrix6d::Zero();
     info.topLeftCorner<3, 3>() =
-        Eigen::Matrix3d::Identity() / std::pow(inflation * p.position_sigma_m, 2);
+        Eigen::Matrix3d::Identity() /
+        std::pow(position_sigma_m.value_or(inflation * p.position_sigma_m), 2);
     const Eigen::Vector3d rot_var(std::pow(inflation * p.tilt_sigma_rad, 2),
                                   std::pow(inflation * p.tilt_sigma_rad, 2),
                                   std::pow(inflation * yaw_sigma, 2));
@@ -668,7 +694,8 @@ class Estimator::Impl {
     info.bottomRightCorner<3, 3>() = R.transpose() * rot_var.cwiseInverse().asDiagonal() * R;
     window_.add_factor(
         {make_pose_prior_factor(s.T_w_b(), sqrt_information_from(info)), nullptr, {w.pose.data()}});
-    window_.add_factor(normal_prior(w.v_w.data(), s.v_w, inflation * p.velocity_sigma_mps));
+    window_.add_factor(normal_prior(w.v_w.data(), s.v_w,
+                                    velocity_sigma_mps.value_or(inflation * p.velocity_sigma_mps)));
     window_.add_factor(normal_prior(w.b_a.data(), s.b_a, inflation * p.acc_bias_sigma_mps2));
     window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * gyro_bias_sigma));
   }
@@ -688,13 +715,7 @@ class Estimator::Impl {
     if (!first) {
       const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
       // Interpolating across an IMU outage would invent the motion: restart instead.
-      for (std::size_t i = 1; i < samples.size(); ++i) {
-        if (ns_to_s(samples[i].t_ns - samples[i - 1].t_ns) > cfg_.imu.max_sample_gap_s) {
-          throw InputError("IMU gap of " +
-                           std::to_string(ns_to_s(samples[i].t_ns - samples[i - 1].t_ns)) +
-                           " s before t = " + std::to_string(samples[i].t_ns) + " ns");
-        }
-      }
+      if (const std::string gap = imu_gap_report(samples); !gap.empty()) throw InputError(gap);
       // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
       pim.emplace(aiding_.imu_params(cfg_.imu), prev.b_a, prev.b_g);
       pim->add_range(samples, prev.t_ns, t_ns);
@@ -801,6 +822,20 @@ class Estimator::Impl {
     batch.mag = take_until(mag_, t_end, health_.mag, "magnetometer");
     batch.flow = take_until(flow_, t_end, health_.flow, "flow");
     batch.range = take_until(range_, t_end, health_.range, "range");
+    // A flow reading needs the gyro at its stamp. One older than the IMU still held (only
+    // after a restart) is lost to the restart; one past the newest sample (at flush) is
+    // unprocessed. Both used to throw out of the batch, losing its readings uncounted.
+    std::vector<FlowSample> covered;
+    for (const FlowSample& f : batch.flow) {
+      if (imu_.empty() || f.t_ns < imu_.front().t_ns) {
+        ++health_.flow.skipped;
+      } else if (f.t_ns > imu_.back().t_ns) {
+        ++health_.flow.unprocessed;
+      } else {
+        covered.push_back(f);
+      }
+    }
+    batch.flow = std::move(covered);
     if (batch.mag.empty() && batch.flow.empty() && batch.range.empty() &&
         !aiding_.estimates_flow_scale()) {
       return;
@@ -867,9 +902,12 @@ class Estimator::Impl {
     }
     if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) good.b_a.setZero();
     if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) good.b_g.setZero();
+    std::optional<double> velocity_sigma_mps, position_sigma_m;
     if (t_ns > good.t_ns) {
       bool carried = false;
-      if (ns_to_s(t_ns - good.t_ns) <= 1.0) {
+      // Not across an IMU outage: the interpolated samples would invent the motion.
+      const bool across_outage = !imu_gap_report(imu_between(good.t_ns, t_ns)).empty();
+      if (ns_to_s(t_ns - good.t_ns) <= 1.0 && !across_outage) {
         try {
           ImuPreintegration pim(cfg_.imu, good.b_a, good.b_g);
           pim.add_range(imu_between(good.t_ns, t_ns), good.t_ns, t_ns);
@@ -880,12 +918,26 @@ class Estimator::Impl {
           carried = false;
         }
       }
-      if (!carried) good.v_w.setZero();
+      if (!carried && across_outage) {
+        // The motion through an outage is unknown: constant velocity, with σs as large as the
+        // velocity and the distance it covers. The old pose and a zero velocity at the usual
+        // inflated σs made a moving platform's window explain the LiDAR's displacement by an
+        // accelerometer bias, restart after restart.
+        const double dt_s = ns_to_s(t_ns - good.t_ns);
+        const InitialPriorConfig& p = cfg_.initial_prior;
+        velocity_sigma_mps = std::max(p.reinit_inflation * p.velocity_sigma_mps, good.v_w.norm());
+        position_sigma_m =
+            std::max(p.reinit_inflation * p.position_sigma_m, good.v_w.norm() * dt_s);
+        good.p_w_b += good.v_w * dt_s;
+      } else if (!carried) {
+        good.v_w.setZero();
+      }
       good.t_ns = t_ns;
     }
     WindowState& w = window_.push(good);
     restart_state_ns_ = w.t_ns;
-    add_state_priors(w, good, cfg_.initial_prior.reinit_inflation);
+    add_state_priors(w, good, cfg_.initial_prior.reinit_inflation, std::nullopt, std::nullopt,
+                     velocity_sigma_mps, position_sigma_m);
     aiding_.add_first_state_factors(window_, w);
     newest_covariance_ = window_.newest_covariance();
     last_good_ = good;

@@ -128,9 +128,9 @@ void VisualFusion::add_frames(SlidingWindow& window, const WindowState& prev,
   bool image_still = false;  // the last frame passed the still-image test
   for (const CameraFrame& frame : frames) {
     // Only after a reinitialization can a frame predate the previous state: there is no
-    // propagation to it.
+    // propagation to it. Lost to the restart (it was counted nowhere before).
     if (frame.t_ns <= prev.t_ns) {
-      ++health.vision.frames_unattached;
+      ++health.camera.skipped;
       continue;
     }
     const TimeNs since_ns = last_frame_ns_.value_or(prev.t_ns);

@@ -103,6 +103,72 @@ TEST(EstimatorInput, StampsNearTheInt64LimitsAndImpossibleValuesAreRejected) {
   EXPECT_GT(s->state.t_ns, t0 + s_to_ns(2.9));
 }
 
+// Messages waiting when an IMU outage restarts the window used to vanish from the health
+// report: a camera frame that predated the restart state was counted nowhere (received 1, every
+// counter 0). Found by fuzzing the API; now it is skipped ("lost to a restart").
+TEST(EstimatorInput, MessagesWaitingAtAnOutageRestartAreAccountedFor) {
+  const DatasetCalib calib = simulated_calib();
+  EstimatorConfig cfg = EstimatorConfig::load_file("configs/lpvimo.yaml");
+  cfg.use_lidar = false;
+  Estimator est(cfg, calib);
+  const TimeNs t0 = 1'000'000'000;
+  feed_rest(est, t0, t0 + s_to_ns(3.0));
+  const TimeNs newest = t0 + s_to_ns(3.0) - kImuPeriodNs;
+  CameraFrame frame;
+  frame.t_ns = newest - s_to_ns(calib.cam->base.time_offset_s);
+  frame.image = ImageU8(calib.cam->width, calib.cam->height, 1);
+  std::uint32_t noise = 1;
+  for (auto& px : frame.image.data) px = static_cast<std::uint8_t>((noise *= 1664525u) >> 24);
+  EXPECT_EQ(est.add_polarization_image(frame), MessageStatus::kAccepted);
+  for (TimeNs t = newest - s_to_ns(0.1); t <= newest; t += s_to_ns(0.02)) {
+    FlowSample f;
+    f.t_ns = t - s_to_ns(calib.flow->base.time_offset_s);
+    f.angular = calib.flow->angular;
+    f.height_m = 1.0;
+    f.quality = 200;
+    est.add_optical_flow(f);
+    est.add_magnetometer({t - s_to_ns(calib.mag->base.time_offset_s), {20.0, 0.0, -40.0}});
+  }
+  feed_rest(est, newest + s_to_ns(1.0), newest + s_to_ns(3.0));  // after a 1 s outage
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
+  for (const auto& [name, sensor] : {std::pair{"camera", &h.camera},
+                                     {"flow", &h.flow},
+                                     {"magnetometer", &h.mag},
+                                     {"imu", &h.imu}}) {
+    EXPECT_EQ(sensor->received, accounted(*sensor)) << name;
+  }
+  EXPECT_EQ(h.camera.received, 1u);
+}
+
+// An IMU outage under a moving LiDAR platform: each scan inside it used to restart the window
+// (31 restarts for 0.5 s on scene a, the run ending at 1.66 m/s against the true 1.0). The
+// scans inside are skipped and the first one after it restarts the window once, from the last
+// velocity (found by fuzzing the API; a 1 s outage still cascades, see the closing note).
+TEST(EstimatorInput, AnImuOutageUnderTheLidarRestartsOnce) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 8.0;
+  SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/lio.yaml"), simulator.calib());
+  class Outage : public test::Harness {
+   public:
+    using Harness::Harness;
+    void on_imu(const ImuSample& s) override {
+      if (s.t_ns < s_to_ns(3.0) || s.t_ns >= s_to_ns(3.5)) Harness::on_imu(s);
+    }
+  } feed(est, simulator.calib());
+  simulator.run(feed);
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.imu_gaps, 1u);
+  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
+  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
+  ASSERT_FALSE(feed.results.empty());
+  const StateUpdate& last = feed.results.back();
+  EXPECT_LT((last.state.v_w - feed.truth_at(last.t_ns).v_w).norm(), 0.1);
+}
+
 // A real outage (the stream goes on after the gap): reported once, one restart at its end,
 // not one per tick of the state clock inside it.
 TEST(EstimatorInput, AnImuOutageRestartsOnceAtItsEnd) {
