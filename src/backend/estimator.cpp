@@ -255,8 +255,9 @@ class Estimator::Impl {
       if (im.width != c.width || im.height != c.height || im.channels != 1 ||
           im.data.size() != static_cast<std::size_t>(c.width) * c.height) {
         invalid = "camera frame of " + std::to_string(im.width) + "x" + std::to_string(im.height) +
-                  "x" + std::to_string(im.channels) + ", the calibration says " +
-                  std::to_string(c.width) + "x" + std::to_string(c.height) + "x1";
+                  "x" + std::to_string(im.channels) + " with " + std::to_string(im.data.size()) +
+                  " bytes of pixels, the calibration says " + std::to_string(c.width) + "x" +
+                  std::to_string(c.height) + "x1";
       }
     }
     // A real sensor's noise never repeats a frame byte for byte: a repeat is a stuck driver (or
