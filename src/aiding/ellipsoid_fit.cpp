@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
@@ -32,10 +31,8 @@ EllipsoidFit fit_ellipsoid(const std::vector<Eigen::Vector3d>& raw_uT, double fi
   // A negative or NaN F meant "unknown"; one far from any planet's field (the Earth's is
   // 25-65 µT) scaled the fit into overflow or underflow, reported as degenerate data.
   if (!(field_uT == 0.0 || (field_uT >= 1e-3 && field_uT <= 1e4))) {
-    std::ostringstream got;
-    got << field_uT;
     throw InputError("fit_ellipsoid: field_uT must be 0 (unknown) or in [10^-3, 10^4] uT, got " +
-                     got.str());
+                     message_number(field_uT));
   }
   if (n < 9) {
     throw InputError("fit_ellipsoid: " + std::to_string(n) + " readings, at least 9 needed");

@@ -1,7 +1,6 @@
 #include "lpvimo/backend/estimator_config.hpp"
 
 #include <functional>
-#include <sstream>
 #include <string>
 
 #include "lpvimo/core/error.hpp"
@@ -21,9 +20,7 @@ void require_scale(const ConfigReader& r, const std::string& key, double v) {
 void check_structure(const EstimatorConfig& c,
                      const std::function<std::string(const std::string&)>& where) {
   const auto fail = [&where](const std::string& key, const std::string& rule, double value) {
-    std::ostringstream got;  // shortest form: 0 for an integer 0, not 0.000000
-    got << value;
-    throw ConfigError(where(key) + " must be " + rule + " (got " + got.str() + ")");
+    throw ConfigError(where(key) + " must be " + rule + " (got " + message_number(value) + ")");
   };
   if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
   if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
@@ -37,10 +34,10 @@ void check_structure(const EstimatorConfig& c,
   }
   if (!c.allow_moving_start && c.static_window_s < c.static_init.min_duration_s) {
     // The window would fail its own duration check at every attempt: never initialized.
-    std::ostringstream rule;
-    rule << "≥ static_init.min_duration_s (" << c.static_init.min_duration_s
-         << " s) unless allow_moving_start is set";
-    fail("static_window_s", rule.str(), c.static_window_s);
+    fail("static_window_s",
+         "≥ static_init.min_duration_s (" + message_number(c.static_init.min_duration_s) +
+             " s) unless allow_moving_start is set",
+         c.static_window_s);
   }
   if (!(c.imu_buffer_s > 0.0 && c.imu_buffer_s <= 3600.0)) {
     fail("imu_buffer_s", "in (0, 3600] s", c.imu_buffer_s);

@@ -64,9 +64,7 @@ SensorCalib read_base(const ConfigReader& s) {
 // used as given, a 1e308 one overflowed the covariances.
 void check_nonnegative(const ConfigReader& s, const char* key, double value, double max) {
   if (!(value >= 0.0 && value <= max)) {
-    std::ostringstream rule;
-    rule << ": must be in [0, " << max << "]";
-    throw ConfigError(s.where(key) + rule.str());
+    throw ConfigError(s.where(key) + ": must be in [0, " + message_number(max) + "]");
   }
 }
 

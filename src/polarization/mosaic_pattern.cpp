@@ -62,16 +62,11 @@ void PolarizationConfig::validate() const {
   if (bit_depth < 8 || bit_depth > 16) {
     throw ConfigError("polarization bit_depth " + std::to_string(bit_depth) + " not in [8, 16]");
   }
-  const auto shortest = [](double v) {  // 1e+308, not 300 digits
-    std::ostringstream o;
-    o << v;
-    return o.str();
-  };
   if (!(dark_s0 >= 0.0 && dark_s0 <= 2.0)) {
-    throw ConfigError("polarization dark_s0 " + shortest(dark_s0) + " not in [0, 2]");
+    throw ConfigError("polarization dark_s0 " + message_number(dark_s0) + " not in [0, 2]");
   }
   if (!(saturation_level > 0.0 && saturation_level <= 1.0)) {
-    throw ConfigError("polarization saturation_level " + shortest(saturation_level) +
+    throw ConfigError("polarization saturation_level " + message_number(saturation_level) +
                       " not in (0, 1]");
   }
 }

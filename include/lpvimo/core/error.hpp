@@ -24,4 +24,8 @@ class InputError : public Error {
   using Error::Error;
 };
 
+/// A number as an error message shows it: shortest form, 6 significant digits ("0", "1e+308";
+/// std::to_string prints "0.000000" and 300 digits).
+std::string message_number(double value);
+
 }  // namespace lpvimo
