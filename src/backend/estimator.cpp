@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <deque>
 #include <limits>
 #include <map>
@@ -27,6 +26,7 @@
 #include "lpvimo/imu/preintegration.hpp"
 #include "lpvimo/imu/static_init.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
+#include "outage_placement.hpp"
 #include "stage_clock.hpp"
 #include "visual_fusion.hpp"
 
@@ -58,6 +58,16 @@ Factor normal_prior(double* block, const Eigen::Vector3d& mean, const Eigen::Vec
 Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
   return normal_prior(block, mean, Eigen::Vector3d::Constant(sigma));
 }
+
+// What a window state's priors take from elsewhere than initial_prior × inflation.
+struct PriorOverrides {
+  std::optional<double> yaw_sigma_rad;
+  std::optional<Eigen::Vector3d> gyro_bias_sigma_radps;
+  std::optional<double> velocity_sigma_mps;
+  std::optional<double> position_sigma_m;
+  std::optional<double> bias_inflation;  // of the bias sigmas, instead of the state's
+  bool pose = true;                      // false: a LiDAR registration places the state instead
+};
 
 }  // namespace
 
@@ -591,8 +601,9 @@ class Estimator::Impl {
     } catch (const InputError& e) {
       // Typically an IMU gap inside the interval: restart from the last good state.
       driving_sensor().last_error = e.what();
-      if (scan) ++health_.lidar.skipped;
-      reinitialize(t_ns, std::string("input error while adding a state: ") + e.what());
+      const bool placed =
+          reinitialize(t_ns, std::string("input error while adding a state: ") + e.what(), scan);
+      if (scan) ++(placed ? health_.lidar.used : health_.lidar.skipped);
       return;
     }
     update.timing.total_ms = ms_since(t0);
@@ -662,7 +673,10 @@ class Estimator::Impl {
     health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
     const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
-    add_state_priors(w, s0, 1.0, yaw_sigma, gyro_bias_sigma);
+    PriorOverrides priors;
+    priors.yaw_sigma_rad = yaw_sigma;
+    priors.gyro_bias_sigma_radps = gyro_bias_sigma;
+    add_state_priors(w, s0, 1.0, priors);
     aiding_.add_first_state_factors(window_, w);
     last_good_ = s0;
     initialized_ = true;
@@ -676,29 +690,39 @@ class Estimator::Impl {
   // velocity and biases as configured. The rotation prior is expressed in the body tangent:
   // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
   void add_state_priors(WindowState& w, const NavState& s, double inflation,
-                        std::optional<double> yaw_sigma_rad = std::nullopt,
-                        std::optional<Eigen::Vector3d> gyro_bias_sigma_radps = std::nullopt,
-                        std::optional<double> velocity_sigma_mps = std::nullopt,
-                        std::optional<double> position_sigma_m = std::nullopt) {
+                        const PriorOverrides& o = {}) {
     const InitialPriorConfig& p = cfg_.initial_prior;
-    const double yaw_sigma = yaw_sigma_rad.value_or(p.yaw_sigma_rad);
     const Eigen::Vector3d gyro_bias_sigma =
-        gyro_bias_sigma_radps.value_or(Eigen::Vector3d::Constant(p.gyro_bias_sigma_radps));
-    Matrix6d info = Matrix6d::Zero();
-    info.topLeftCorner<3, 3>() =
-        Eigen::Matrix3d::Identity() /
-        std::pow(position_sigma_m.value_or(inflation * p.position_sigma_m), 2);
-    const Eigen::Vector3d rot_var(std::pow(inflation * p.tilt_sigma_rad, 2),
-                                  std::pow(inflation * p.tilt_sigma_rad, 2),
-                                  std::pow(inflation * yaw_sigma, 2));
-    const Eigen::Matrix3d R = s.R_w_b();
-    info.bottomRightCorner<3, 3>() = R.transpose() * rot_var.cwiseInverse().asDiagonal() * R;
-    window_.add_factor(
-        {make_pose_prior_factor(s.T_w_b(), sqrt_information_from(info)), nullptr, {w.pose.data()}});
-    window_.add_factor(normal_prior(w.v_w.data(), s.v_w,
-                                    velocity_sigma_mps.value_or(inflation * p.velocity_sigma_mps)));
-    window_.add_factor(normal_prior(w.b_a.data(), s.b_a, inflation * p.acc_bias_sigma_mps2));
-    window_.add_factor(normal_prior(w.b_g.data(), s.b_g, inflation * gyro_bias_sigma));
+        o.gyro_bias_sigma_radps.value_or(Eigen::Vector3d::Constant(p.gyro_bias_sigma_radps));
+    if (o.pose) {
+      const double yaw_sigma = o.yaw_sigma_rad.value_or(p.yaw_sigma_rad);
+      Matrix6d info = Matrix6d::Zero();
+      info.topLeftCorner<3, 3>() =
+          Eigen::Matrix3d::Identity() /
+          std::pow(o.position_sigma_m.value_or(inflation * p.position_sigma_m), 2);
+      const Eigen::Vector3d rot_var(std::pow(inflation * p.tilt_sigma_rad, 2),
+                                    std::pow(inflation * p.tilt_sigma_rad, 2),
+                                    std::pow(inflation * yaw_sigma, 2));
+      const Eigen::Matrix3d R = s.R_w_b();
+      info.bottomRightCorner<3, 3>() = R.transpose() * rot_var.cwiseInverse().asDiagonal() * R;
+      window_.add_factor({make_pose_prior_factor(s.T_w_b(), sqrt_information_from(info)),
+                          nullptr,
+                          {w.pose.data()}});
+    }
+    window_.add_factor(normal_prior(
+        w.v_w.data(), s.v_w, o.velocity_sigma_mps.value_or(inflation * p.velocity_sigma_mps)));
+    const double bias_inflation = o.bias_inflation.value_or(inflation);
+    window_.add_factor(normal_prior(w.b_a.data(), s.b_a, bias_inflation * p.acc_bias_sigma_mps2));
+    window_.add_factor(normal_prior(w.b_g.data(), s.b_g, bias_inflation * gyro_bias_sigma));
+  }
+
+  // The LiDAR factor of a registered scan on a window state's pose.
+  void add_lidar_factor(WindowState& state, const RegistrationResult& reg) {
+    const BodyPoseMeasurement m =
+        body_pose_from_lidar(reg.measurement_T_m_l, reg.information, T_b_l_);
+    window_.add_factor({make_pose_prior_factor(m.T_w_b, sqrt_information_from(m.information)),
+                        std::make_shared<ceres::HuberLoss>(cfg_.window.lidar_huber_scale),
+                        {state.pose.data()}});
   }
 
   // One new window state at t_ns: IMU factor from the previous state, the LiDAR factor when a
@@ -728,7 +752,8 @@ class Estimator::Impl {
     std::optional<LidarStep> lidar;
     if (scan) {
       const double sweep_s = sweep_duration(*scan);
-      lidar = lidar_->process(*scan, sweep_s, predicted, P_predicted.topLeftCorner<6, 6>(),
+      const Matrix6d P_pose = P_predicted.topLeftCorner<6, 6>();
+      lidar = lidar_->process(*scan, sweep_s, predicted, &P_pose,
                               imu_between(t_ns, t_ns + s_to_ns(sweep_s)), health_.lidar_frontend,
                               timing);
     }
@@ -759,13 +784,7 @@ class Estimator::Impl {
         visual_->add_frames(window_, prev_state, prev, *state, predicted, frames,
                             imu_between(prev.t_ns, t_ns), aiding_.imu_params(cfg_.imu), health_);
       }
-      if (registered) {
-        const BodyPoseMeasurement m =
-            body_pose_from_lidar(lidar->reg->measurement_T_m_l, lidar->reg->information, T_b_l_);
-        window_.add_factor({make_pose_prior_factor(m.T_w_b, sqrt_information_from(m.information)),
-                            std::make_shared<ceres::HuberLoss>(cfg_.window.lidar_huber_scale),
-                            {state->pose.data()}});
-      }
+      if (registered) add_lidar_factor(*state, *lidar->reg);
     }
 
     auto t = StageClock::now();
@@ -879,12 +898,15 @@ class Estimator::Impl {
     return {};
   }
 
-  // Restart the window from the last good state (the newest state that passed the checks),
-  // with inflated priors, keeping the local map.
-  // Restart the window at t_ns from the last good state (the newest one that passed the
-  // checks): carried to t_ns through the IMU when the gap is short (≤ 1 s), otherwise held in
-  // place and at rest; priors inflated by initial_prior.reinit_inflation; the map is kept.
-  void reinitialize(TimeNs t_ns, const std::string& why) {
+  // Restarts the window at t_ns from the last good state (the newest one that passed the
+  // checks), keeping the local map, with priors inflated by initial_prior.reinit_inflation:
+  // - after a gap of at most 1 s without an IMU outage, carried to t_ns through the IMU;
+  // - across an IMU outage, where the motion is unknown, placed by `scan` registered against
+  //   the map from a constant-velocity guess, or, when it does not register, at that guess with
+  //   σs as large as the velocity and the distance it covers;
+  // - otherwise held in place and at rest.
+  // True when `scan` placed the restart state (the scan is then used, not skipped).
+  bool reinitialize(TimeNs t_ns, const std::string& why, const LidarScan* scan = nullptr) {
     ++health_.reinitializations;
     health_.estimator = SubsystemStatus::kReinit;
     health_.last_event = "reinitialized: " + why;
@@ -899,11 +921,13 @@ class Estimator::Impl {
     if (!good.is_valid() || good.t_ns == 0) {
       initialized_ = false;
       health_.initialized = false;
-      return;
+      return false;
     }
     if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) good.b_a.setZero();
     if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) good.b_g.setZero();
-    std::optional<double> velocity_sigma_mps, position_sigma_m;
+    const InitialPriorConfig& p = cfg_.initial_prior;
+    PriorOverrides priors;
+    std::optional<OutagePlacement> placed;
     if (t_ns > good.t_ns) {
       bool carried = false;
       // Not across an IMU outage: the interpolated samples would invent the motion.
@@ -920,16 +944,37 @@ class Estimator::Impl {
         }
       }
       if (!carried && across_outage) {
-        // The motion through an outage is unknown: constant velocity, with σs as large as the
-        // velocity and the distance it covers. The old pose and a zero velocity at the usual
-        // inflated σs made a moving platform's window explain the LiDAR's displacement by an
-        // accelerometer bias, restart after restart.
+        // The old pose at the usual inflated σs made a moving platform's window explain the
+        // LiDAR's displacement by an accelerometer bias, restart after restart.
         const double dt_s = ns_to_s(t_ns - good.t_ns);
-        const InitialPriorConfig& p = cfg_.initial_prior;
-        velocity_sigma_mps = std::max(p.reinit_inflation * p.velocity_sigma_mps, good.v_w.norm());
-        position_sigma_m =
-            std::max(p.reinit_inflation * p.position_sigma_m, good.v_w.norm() * dt_s);
+        const NavState before = good;
+        // An outage does not change the biases the last good window estimated.
+        priors.bias_inflation = 1.0;
         good.p_w_b += good.v_w * dt_s;
+        good.t_ns = t_ns;
+        if (scan && lidar_) {
+          const double sweep_s = sweep_duration(*scan);
+          placed = place_after_outage(*lidar_, *scan, sweep_s,
+                                      imu_between(t_ns, t_ns + s_to_ns(sweep_s)), good, before,
+                                      cfg_.divergence.max_speed_mps, health_.lidar_frontend);
+          if (placed) {
+            StateUpdate unreported;  // counts the registration into the LiDAR's health
+            record_registration(placed->reg, &unreported);
+          }
+        }
+        if (placed) {
+          // The map places the body; the velocity's σ is as large as the change it implies.
+          good = placed->state;
+          priors.velocity_sigma_mps =
+              std::max(p.reinit_inflation * p.velocity_sigma_mps, (good.v_w - before.v_w).norm());
+          priors.pose = false;
+        } else {
+          // Constant velocity, with σs as large as the velocity and the distance it covers.
+          priors.velocity_sigma_mps =
+              std::max(p.reinit_inflation * p.velocity_sigma_mps, good.v_w.norm());
+          priors.position_sigma_m =
+              std::max(p.reinit_inflation * p.position_sigma_m, good.v_w.norm() * dt_s);
+        }
       } else if (!carried) {
         good.v_w.setZero();
       }
@@ -937,11 +982,12 @@ class Estimator::Impl {
     }
     WindowState& w = window_.push(good);
     restart_state_ns_ = w.t_ns;
-    add_state_priors(w, good, cfg_.initial_prior.reinit_inflation, std::nullopt, std::nullopt,
-                     velocity_sigma_mps, position_sigma_m);
+    add_state_priors(w, good, p.reinit_inflation, priors);
+    if (placed) add_lidar_factor(w, placed->reg);
     aiding_.add_first_state_factors(window_, w);
     newest_covariance_ = window_.newest_covariance();
     last_good_ = good;
+    return placed.has_value();
   }
 
   void update_keyframe_poses() {

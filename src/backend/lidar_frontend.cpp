@@ -13,7 +13,7 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
     : config_(config), T_b_l_(T_b_l), propagation_(propagation), map_(config.map) {}
 
 LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
-                                 const Matrix6d& P_pose_b, const std::vector<ImuSample>& sweep_imu,
+                                 const Matrix6d* P_pose_b, const std::vector<ImuSample>& sweep_imu,
                                  LidarHealth& health, ScanTiming& timing) const {
   auto t = StageClock::now();
   ScanHealth scan_health;
@@ -41,9 +41,9 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   if (!map_empty()) {
     const SE3 T_w_l = predicted.T_w_b() * T_b_l_;
     std::optional<RegistrationPrior> prior;
-    if (config_.use_prediction_prior) {
+    if (config_.use_prediction_prior && P_pose_b) {
       const Matrix6d A = lidar_from_body_tangent(T_w_l, T_b_l_);
-      Matrix6d P_l = A * P_pose_b * A.transpose();
+      Matrix6d P_l = A * *P_pose_b * A.transpose();
       P_l = 0.5 * (P_l + P_l.transpose());
       prior = RegistrationPrior{T_w_l, P_l.ldlt().solve(Matrix6d::Identity())};
     }

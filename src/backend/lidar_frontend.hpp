@@ -30,9 +30,10 @@ class LidarFrontend {
   /// Deskews `scan` with the IMU from the predicted state at its stamp and registers it against
   /// the local map (no registration while the map is empty), with the prediction and its body
   /// pose covariance `P_pose_b` ([δp, δθ], docs/conventions.md) as the registration prior when
-  /// `use_prediction_prior` is set. Counts into `health`.
+  /// `use_prediction_prior` is set and `P_pose_b` is given (null: the map alone places the scan,
+  /// as after an IMU outage, where the prediction is only a starting point). Counts into `health`.
   LidarStep process(const LidarScan& scan, double sweep_s, const NavState& predicted,
-                    const Matrix6d& P_pose_b, const std::vector<ImuSample>& sweep_imu,
+                    const Matrix6d* P_pose_b, const std::vector<ImuSample>& sweep_imu,
                     LidarHealth& health, ScanTiming& timing) const;
 
   /// Whether the optimized pose calls for a keyframe (distance / angle since the last one).

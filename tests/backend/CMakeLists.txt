@@ -8,3 +8,5 @@ lpvimo_add_test(lpvimo_estimator_visual_test SOURCES estimator_visual_test.cpp)
 lpvimo_add_test(lpvimo_estimator_vio_test SOURCES estimator_vio_test.cpp LABELS slow)
 # 100 s of scene c in LIO mode (about a minute in Release): covered by the release run only.
 lpvimo_add_test(lpvimo_estimator_degenerate_test SOURCES estimator_degenerate_test.cpp LABELS slow)
+# IMU outages of 1–4 s on scene a, up to 25 s of simulation (about 20 s in Release).
+lpvimo_add_test(lpvimo_estimator_outage_test SOURCES estimator_outage_test.cpp LABELS slow)

@@ -1,0 +1,71 @@
+// IMU outages under a moving LiDAR platform: the first scan after the outage places the restart
+// state (docs/backend.md §"Message flow"). Scene a's cart starts from rest at 3.3 s, drives at
+// 1 m/s and turns by 90° at about 20–22 s.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <utility>
+
+#include "estimator_harness.hpp"
+#include "lpvimo/core/so3.hpp"
+#include "lpvimo/estimator.hpp"
+#include "lpvimo/sim/scene_simulator.hpp"
+#include "lpvimo/sim/scenes.hpp"
+
+namespace lpvimo {
+namespace {
+
+using test::accounted;
+
+// The IMU stream with no sample in [start, end).
+class ImuOutage : public test::Harness {
+ public:
+  ImuOutage(Estimator& est, const DatasetCalib& calib, double start_s, double end_s)
+      : Harness(est, calib), start_ns_(s_to_ns(start_s)), end_ns_(s_to_ns(end_s)) {}
+  void on_imu(const ImuSample& s) override {
+    if (s.t_ns < start_ns_ || s.t_ns >= end_ns_) Harness::on_imu(s);
+  }
+
+ private:
+  TimeNs start_ns_, end_ns_;
+};
+
+// (outage start [s], outage length [s])
+class ImuOutageUnderTheLidar : public ::testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(ImuOutageUnderTheLidar, RestartsOnceFromTheFirstScanAfterIt) {
+  const auto [start_s, length_s] = GetParam();
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = start_s + length_s + 3.0;
+  SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/lio.yaml"), simulator.calib());
+  ImuOutage feed(est, simulator.calib(), start_s, start_s + length_s);
+  simulator.run(feed);
+  est.flush();
+  const Health& h = est.health();
+  EXPECT_EQ(h.imu_gaps, 1u);
+  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
+  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
+  ASSERT_FALSE(feed.results.empty());
+  // The first scan after the outage places the restart state (not reported); the next one is.
+  const TimeNs end_ns = s_to_ns(start_s + length_s);
+  const auto after = std::find_if(feed.results.begin(), feed.results.end(),
+                                  [&](const StateUpdate& r) { return r.t_ns >= end_ns; });
+  ASSERT_NE(after, feed.results.end());
+  const double scan_period_s = 0.1;
+  EXPECT_LE(ns_to_s(after->t_ns - end_ns), 2.0 * scan_period_s + 1e-6);
+  const StateUpdate& last = feed.results.back();
+  EXPECT_LT((last.state.v_w - feed.truth_at(last.t_ns).v_w).norm(), 0.1);
+  EXPECT_LT(feed.first_pose_aligned_rmse(), 0.05);
+  EXPECT_LT(feed.first_pose_aligned_rotation_rmse_rad(), 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Outages, ImuOutageUnderTheLidar,
+                         ::testing::Values(std::make_pair(3.0, 1.0),  // the cart starts inside it
+                                           std::make_pair(3.0, 4.0),  // from rest to 1 m/s
+                                           std::make_pair(8.0, 2.0),  // at 1 m/s
+                                           std::make_pair(20.0, 2.0)  // a 90° turn inside it
+                                           ));
+
+}  // namespace
+}  // namespace lpvimo
