@@ -37,8 +37,12 @@ void load_euroc_calib(const fs::path& root, DatasetCalib& calib) {
     std::ostringstream text;
     text << in.rdbuf();
     std::string body = text.str();
-    // EuRoC's sensor.yaml starts with OpenCV's "%YAML:1.0", which is not a YAML 1.2 directive.
-    if (starts_with(body, "%YAML:")) body = body.substr(std::min(body.find('\n'), body.size()));
+    // EuRoC's sensor.yaml starts with OpenCV's "%YAML:1.0", which is not a YAML 1.2 directive:
+    // commented out, so that the lines keep their numbers.
+    if (starts_with(body, "%YAML:")) body.insert(0, "#");
+    // Parsed alone first, so that a syntax error or a duplicate key names this file and its
+    // own line rather than a line of the text assembled below.
+    (void)ConfigReader::from_string(body, p.string());
     // Indent the sensor file under "sensors: <name>:".
     yaml << "  " << sensor << ":\n";
     std::istringstream lines(body);

@@ -463,6 +463,26 @@ TEST(Dataset, AFolderWithoutCalibrationSaysSo) {
   }
 }
 
+// A broken EuRoC sensor.yaml used to be reported as "*/sensor.yaml" with a line number in the
+// text assembled from all of them. The file and its own line are named.
+TEST(Dataset, ABrokenEuRoCSensorFileIsNamedWithItsLine) {
+  const fs::path dir = temp_dir("euroc_broken");
+  fs::create_directories(dir / "imu0");
+  fs::create_directories(dir / "cam0");
+  std::ofstream(dir / "imu0" / "sensor.yaml") << "%YAML:1.0\nsensor_type: imu\nrate_hz: 200\n";
+  std::ofstream(dir / "cam0" / "sensor.yaml")
+      << "%YAML:1.0\nsensor_type: camera\nrate_hz: 20\nrate_hz: 30\n";
+  std::ofstream(dir / "imu0" / "data.csv") << "#timestamp [ns],a,b,c,d,e,f\n1,0,0,0,0,0,9.8\n";
+  try {
+    const DatasetReader r(dir.string());
+    FAIL() << "read a broken cam0/sensor.yaml";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find((dir / "cam0" / "sensor.yaml").string()), std::string::npos) << what;
+    EXPECT_NE(what.find("'rate_hz' (line 4)"), std::string::npos) << what;
+  }
+}
+
 // The ground truth of a frame other than the body (a mocap marker body, T_B_S) is moved to the
 // body: T_w_b = T_w_s · T_b_s⁻¹. It used to be read as the body's pose.
 TEST(Dataset, GroundTruthOfAnotherFrameIsMovedToTheBody) {
