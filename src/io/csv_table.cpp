@@ -123,14 +123,18 @@ void CsvTable::require_increasing_stamps() const {
   }
 }
 
-std::optional<double> parse_finite_decimal(std::string_view text) {
+std::optional<double> parse_decimal(std::string_view text) {
   // std::from_chars takes no '+' and, unlike strtod, no hex, leading blanks or locale.
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-    return std::nullopt;
-  }
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+std::optional<double> parse_finite_decimal(std::string_view text) {
+  const std::optional<double> value = parse_decimal(text);
+  if (!value || !std::isfinite(*value)) return std::nullopt;
   return value;
 }
 

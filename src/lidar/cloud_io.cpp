@@ -10,9 +10,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "lpvimo/core/error.hpp"
+#include "lpvimo/io/csv_table.hpp"
 
 namespace lpvimo {
 namespace {
@@ -78,9 +80,10 @@ struct RawCloud {
   // number of the field's type (trailing characters, out of its range: a cast would be UB).
   bool store_ascii(std::size_t row, const Field& f, const std::string& token) {
     unsigned char* dst = data.data() + row * stride + f.offset;
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (token.empty() || end != token.c_str() + token.size()) return false;
+    // Decimal only (strtod took hex, blanks and the locale); nan and inf mark missed returns.
+    const std::optional<double> parsed = parse_decimal(token);
+    if (!parsed) return false;
+    const double v = *parsed;
     if (f.kind != 'F') {
       const double bits = 8.0 * static_cast<double>(f.size);
       const double lo = f.kind == 'I' ? -std::ldexp(1.0, static_cast<int>(bits) - 1) : 0.0;

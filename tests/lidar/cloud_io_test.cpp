@@ -2,13 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -118,6 +117,20 @@ TEST(CloudIo, AnIntegerTFieldIsNanoseconds) {
   }
 }
 
+// PCL writes nan for a point without a return; such a point is read (and dropped later as a
+// missed return, scan_preprocess), not refused with the whole file.
+TEST(CloudIo, AnAsciiNanIsReadAsAMissedReturn) {
+  const LidarScan scan =
+      load_point_cloud(temp_file("lpvimo_io_nan.pcd",
+                                 "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS "
+                                 "2\nDATA ascii\nnan NaN -nan\n1 +2 3e0\n"));
+  ASSERT_EQ(scan.points.size(), 2u);
+  EXPECT_TRUE(std::isnan(scan.points[0].x) && std::isnan(scan.points[0].y) &&
+              std::isnan(scan.points[0].z));
+  EXPECT_EQ(std::vector<float>({scan.points[1].x, scan.points[1].y, scan.points[1].z}),
+            std::vector<float>({1, 2, 3}));
+}
+
 TEST(CloudIo, BadFilesRaiseInputErrorNamingTheFile) {
   EXPECT_THROW(load_point_cloud("/nonexistent/cloud.ply"), InputError);
   const std::string truncated = temp_file(
@@ -158,6 +171,7 @@ TEST(CloudIo, AHeaderThatLiesIsAnInputErrorNotATruncatedCloud) {
       {"width_height_wrap", head + "WIDTH 4294967296\nHEIGHT 4294967296\nPOINTS 0\nDATA binary\n"},
       {"ascii_extra", head + "POINTS 1\nDATA ascii\n1 2 3\n4 5 6\n"},
       {"ascii_partial", head + "POINTS 1\nDATA ascii\n1.5abc 2 3\n"},
+      {"ascii_hex", head + "POINTS 1\nDATA ascii\n0x10 2 3\n"},  // strtod read 16
       {"ring_range",
        "VERSION 0.7\nFIELDS x y z ring\nSIZE 4 4 4 2\nTYPE F F F U\nPOINTS 1\nDATA "
        "ascii\n1 2 3 1e30\n"},

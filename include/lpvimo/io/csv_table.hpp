@@ -50,6 +50,10 @@ class CsvTable {
 /// nullopt for anything else: empty, hex (`0x14`), `inf`, `nan`, blanks or trailing characters.
 std::optional<double> parse_finite_decimal(std::string_view text);
 
+/// The same, and also `inf`, `-inf` and `nan` in any case (what PCL writes for a point without
+/// a return): for values that may be marked invalid.
+std::optional<double> parse_decimal(std::string_view text);
+
 /// Column names, as in a header: `names[first] … names[first + 3]` hold a quaternion, read in the
 /// order w, x, y, z. Where all four name their component (`q_RS_w []`, `qx`: the last letter
 /// before the unit, after '_' or 'q') in another order, e.g. x, y, z, w, throws InputError
