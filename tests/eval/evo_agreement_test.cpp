@@ -2,6 +2,8 @@
 // stats.json of orb_ape, sptam_ape, orb_rpe, sptam_rpe) to 1e-9 relative.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "lpvimo/eval/align.hpp"
 #include "lpvimo/eval/associate.hpp"
 #include "lpvimo/eval/metrics.hpp"
@@ -61,7 +63,16 @@ TEST_P(EvoAgreement, Rpe10mTranslationMatchesEvo) {
   expect_relative(rpe.translation.sse, GetParam().rpe_10m_sse, "sse");
 }
 
-INSTANTIATE_TEST_SUITE_P(Kitti00, EvoAgreement, ::testing::ValuesIn(kCases));
+// Named by the estimate (ORB, SPTAM), and printed by its file: gtest's default printed the
+// struct's bytes, which ctest's test names then carried.
+void PrintTo(const EvoCase& c, std::ostream* os) { *os << c.estimate; }
+std::string case_name(const ::testing::TestParamInfo<EvoCase>& info) {
+  const std::string path = info.param.estimate;
+  const std::size_t begin = path.rfind('_') + 1;
+  return path.substr(begin, path.rfind('.') - begin);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kitti00, EvoAgreement, ::testing::ValuesIn(kCases), case_name);
 
 }  // namespace
 }  // namespace lpvimo

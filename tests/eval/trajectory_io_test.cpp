@@ -14,6 +14,11 @@
 #include "test_data.hpp"
 
 namespace lpvimo {
+
+// How gtest prints a format (found by ADL in the enum's namespace): it printed the enum's
+// bytes, which ctest's test names then carried.
+static void PrintTo(TrajectoryFormat f, std::ostream* os) { *os << to_string(f); }
+
 namespace {
 
 using ::testing::HasSubstr;
@@ -249,7 +254,10 @@ TEST_P(WriteRead, RoundTripsPosesAndStamps) {
 
 INSTANTIATE_TEST_SUITE_P(Formats, WriteRead,
                          ::testing::Values(TrajectoryFormat::kTum, TrajectoryFormat::kKitti,
-                                           TrajectoryFormat::kAsl));
+                                           TrajectoryFormat::kAsl),
+                         [](const ::testing::TestParamInfo<TrajectoryFormat>& info) {
+                           return to_string(info.param);
+                         });
 
 TEST(WriteTrajectory, RejectsMissingStampsAndAutoFormat) {
   PoseTrajectory t = sample_trajectory();

@@ -3,10 +3,14 @@
 // bench/bench_lidar.cpp can use the same scenes. (The product simulator lives in sim/.)
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "lpvimo/core/se3.hpp"
@@ -90,6 +94,12 @@ inline BeamPattern vlp16() { return {16, -15.0, 15.0, 1800, 0.1, 100.0}; }
 inline BeamPattern hdl32() { return {32, -30.67, 10.67, 1084, 0.1, 100.0}; }
 inline BeamPattern ring64() { return {64, -24.9, 2.0, 1000, 0.1, 120.0}; }
 inline BeamPattern ring128() { return {128, -25.0, 15.0, 1024, 0.1, 200.0}; }
+/// Test-name suffix for a parameterized test over patterns ("Rings16"), and how gtest (and so
+/// ctest's test names) print one: its default printed the struct's bytes, padding included.
+inline std::string beam_pattern_name(const ::testing::TestParamInfo<BeamPattern>& info) {
+  return "Rings" + std::to_string(info.param.rings);
+}
+inline void PrintTo(const BeamPattern& p, std::ostream* os) { *os << p.rings << " rings"; }
 
 /// A simulated scan and, for each point, its true surface point in the world.
 struct SimScan {

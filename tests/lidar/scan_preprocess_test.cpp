@@ -71,7 +71,8 @@ TEST_P(RingFromElevation, RecoversTheBeamIndex) {
 
 INSTANTIATE_TEST_SUITE_P(Sensors, RingFromElevation,
                          ::testing::Values(test::vlp16(), test::hdl32(), test::ring64(),
-                                           test::ring128()));
+                                           test::ring128()),
+                         test::beam_pattern_name);
 
 TEST(ScanPreprocess, ConfigIsValidatedWithItsLocation) {
   const auto reader = ConfigReader::from_string("num_rings: 0\n", "lidar.yaml");

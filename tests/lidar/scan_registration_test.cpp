@@ -153,7 +153,8 @@ TEST_P(RegistrationAcrossSensors, RecoversThePose) {
 
 INSTANTIATE_TEST_SUITE_P(Sensors, RegistrationAcrossSensors,
                          ::testing::Values(test::vlp16(), test::hdl32(), test::ring64(),
-                                           test::ring128()));
+                                           test::ring128()),
+                         test::beam_pattern_name);
 
 }  // namespace
 }  // namespace lpvimo
