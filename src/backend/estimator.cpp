@@ -162,7 +162,7 @@ class Estimator::Impl {
       --h.pending;
       ++health_.imu_gaps;
       h.status = SubsystemStatus::kDegraded;
-      h.last_error = "IMU gap of " + std::to_string(ns_to_s(sample.t_ns - imu_.back().t_ns)) +
+      h.last_error = "IMU gap of " + message_number(ns_to_s(sample.t_ns - imu_.back().t_ns)) +
                      " s before t = " + std::to_string(sample.t_ns) + " ns";
     } else {
       h.status = SubsystemStatus::kOk;
@@ -494,7 +494,7 @@ class Estimator::Impl {
     for (std::size_t i = 1; i < samples.size(); ++i) {
       const double gap_s = ns_to_s(samples[i].t_ns - samples[i - 1].t_ns);
       if (gap_s > cfg_.imu.max_sample_gap_s) {
-        return "IMU gap of " + std::to_string(gap_s) +
+        return "IMU gap of " + message_number(gap_s) +
                " s before t = " + std::to_string(samples[i].t_ns) + " ns";
       }
     }

@@ -29,7 +29,7 @@ void check(const PoseGraphConfig& c, const std::function<std::string(const std::
                              {"flat_window_m", c.flat_window_m},
                              {"max_ground_slope", c.max_ground_slope}}) {
     if (!(v > 0.0) || !std::isfinite(v)) {
-      throw ConfigError(where(k) + ": must be > 0 and finite (got " + std::to_string(v) + ")");
+      throw ConfigError(where(k) + ": must be > 0 and finite (got " + message_number(v) + ")");
     }
   }
   if (c.max_iterations < 1) throw ConfigError(where("max_iterations") + ": must be ≥ 1");

@@ -95,7 +95,7 @@ RpePairsFrom parse_rpe_pairs(std::string_view name) {
 std::vector<std::pair<std::size_t, std::size_t>> rpe_pairs(const PoseTrajectory& trajectory,
                                                            const RpeOptions& options) {
   if (!(options.delta > 0.0)) {
-    throw ConfigError("RPE delta must be positive, got " + std::to_string(options.delta));
+    throw ConfigError("RPE delta must be positive, got " + message_number(options.delta));
   }
   IdPairs pairs;
   if (options.unit == RpeUnit::kFrames) {

@@ -152,9 +152,9 @@ void check_interval(const ImuPreintegration& pim) {
                      " ns, " + std::to_string(pim.samples().size()) + " samples)");
   }
   if (T > pim.params().max_interval_s) {
-    throw InputError("IMU factor: interval " + std::to_string(T) + " s from " +
+    throw InputError("IMU factor: interval " + message_number(T) + " s from " +
                      std::to_string(pim.t_i_ns()) + " to " + std::to_string(pim.t_j_ns()) +
-                     " ns exceeds max_interval_s = " + std::to_string(pim.params().max_interval_s));
+                     " ns exceeds max_interval_s = " + message_number(pim.params().max_interval_s));
   }
 }
 

@@ -104,7 +104,7 @@ std::vector<GroundTruthSample> read_ground_truth(const fs::path& file) {
     s.p_w_b = Eigen::Vector3d(t.number(r, 1), t.number(r, 2), t.number(r, 3));
     Eigen::Quaterniond q(t.number(r, 4), t.number(r, 5), t.number(r, 6), t.number(r, 7));
     if (std::abs(q.norm() - 1.0) > 1e-2) {
-      throw InputError(t.where(r) + ": quaternion norm " + std::to_string(q.norm()) + " is not 1");
+      throw InputError(t.where(r) + ": quaternion norm " + message_number(q.norm()) + " is not 1");
     }
     s.q_w_b = q.normalized();
     out[r].has_velocity_biases = t.cols() == 17;

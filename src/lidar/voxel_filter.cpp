@@ -30,7 +30,7 @@ VoxelIndex voxel_index(const Eigen::Vector3f& p, float inv_leaf) {
     const float i = std::floor(v * inv_leaf);
     // Beyond ±2⁶² voxels the cast would be undefined (and NaN has no voxel at all).
     if (!(std::abs(i) < 4.6e18f)) {
-      throw InputError("voxel_downsample: point coordinate " + std::to_string(v) +
+      throw InputError("voxel_downsample: point coordinate " + message_number(v) +
                        " m has no voxel (non-finite or beyond range)");
     }
     return static_cast<std::int64_t>(i);
