@@ -1,0 +1,95 @@
+// place_after_outage (src/backend/outage_placement.hpp): the first scan after an IMU outage is
+// placed in the map from a guess that knows nothing of the turn made during the outage.
+#include "outage_placement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "../lidar/ray_caster.hpp"
+#include "lpvimo/core/so3.hpp"
+
+namespace lpvimo {
+namespace {
+
+constexpr TimeNs kBeforeNs = 1'000'000'000;  // the last good state
+constexpr TimeNs kScanNs = 3'000'000'000;    // the first scan after a 2 s outage
+
+LidarFrontendConfig vlp16_frontend() {
+  LidarFrontendConfig c;
+  const test::BeamPattern beams = test::vlp16();
+  c.preprocess.num_rings = beams.rings;
+  c.preprocess.min_elevation_deg = beams.min_elevation_deg;
+  c.preprocess.max_elevation_deg = beams.max_elevation_deg;
+  return c;
+}
+
+// A scan of the room from T_w_b, without per-point times (no deskew: the scan is static).
+LidarScan room_scan(const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
+  LidarScan scan =
+      test::simulate_scan(
+          test::room_scene(), test::vlp16(), [&](double) { return T_w_b; }, t_ns, 0.01, seed)
+          .scan;
+  scan.has_time = false;
+  return scan;
+}
+
+struct Fixture {
+  LidarFrontend lidar{vlp16_frontend(), SE3(), PropagationParams()};
+  NavState before;
+
+  Fixture() {
+    before.t_ns = kBeforeNs;
+    before.q_w_b = Eigen::Quaterniond(rotation_from_rpy(0.0, 0.0, 0.2));
+    before.p_w_b = Eigen::Vector3d(0.0, 0.0, 0.0);
+    before.v_w = Eigen::Vector3d(0.5, 0.0, 0.0);
+    LidarHealth health;
+    ScanTiming timing;
+    const LidarStep first = lidar.process(room_scan(before.T_w_b(), kBeforeNs, 3), 0.1, before,
+                                          nullptr, {}, health, timing);
+    lidar.add_keyframe(before.T_w_b(), first.features);
+  }
+
+  // The constant-velocity guess at the scan: the old heading, 0.5 m/s along x for 2 s.
+  NavState guess() const {
+    NavState g = before;
+    g.t_ns = kScanNs;
+    g.p_w_b += g.v_w * 2.0;
+    return g;
+  }
+};
+
+// The platform turned by 90° during the outage and drove 1.2 m along x and 0.8 m along y,
+// not the guess's 1 m along x.
+TEST(OutagePlacement, FindsAPoseTurnedBy90DegreesDuringTheOutage) {
+  Fixture f;
+  const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2 + M_PI / 2), Eigen::Vector3d(1.2, 0.8, 0.0));
+  LidarHealth health;
+  const std::optional<OutagePlacement> placed = place_after_outage(
+      f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0, health);
+  ASSERT_TRUE(placed.has_value());
+  EXPECT_LT((placed->state.p_w_b - truth.translation()).norm(), 0.03);
+  EXPECT_LT(so3_log(truth.rotation().transpose() * placed->state.R_w_b()).norm(), 0.005);
+  // Constant acceleration through the outage: v_end = 2·Δp/Δt − v_before.
+  const Eigen::Vector3d v_expected =
+      2.0 * (placed->state.p_w_b - f.before.p_w_b) / 2.0 - f.before.v_w;
+  EXPECT_LT((placed->state.v_w - v_expected).norm(), 1e-12);
+  EXPECT_EQ(placed->state.t_ns, kScanNs);
+  EXPECT_TRUE(placed->reg.ok());
+}
+
+TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {
+  Fixture f;
+  const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(1.0, 0.0, 0.0));
+  LidarHealth health;
+  const LidarScan scan = room_scan(truth, kScanNs, 5);
+  // 1 m in 2 s is a mean speed of 0.5 m/s: beyond a bound of 0.1 m/s.
+  EXPECT_FALSE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 0.1, health));
+  const LidarFrontend empty(vlp16_frontend(), SE3(), PropagationParams());
+  EXPECT_FALSE(place_after_outage(empty, scan, 0.1, {}, f.guess(), f.before, 30.0, health));
+  EXPECT_TRUE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 30.0, health));
+}
+
+}  // namespace
+}  // namespace lpvimo
