@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <limits>
 #include <map>
@@ -687,8 +688,10 @@ class Estimator::Impl {
   }
 
   // Gauge and initial uncertainty: position and yaw tight (they define the world frame), tilt,
-  // velocity and biases as configured. The rotation prior is expressed in the body tangent:
-  // δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt², 1/σ_yaw²)·R_w_b.
+  // velocity and biases as configured; `o` replaces some of them (a restart), or drops the
+  // pose prior where a LiDAR factor places the state in the map's frame. The rotation prior is
+  // expressed in the body tangent: δθ_w = R_w_b·δθ_b, so Λ_θ,b = R_w_bᵀ·diag(1/σ_tilt², 1/σ_tilt²,
+  // 1/σ_yaw²)·R_w_b.
   void add_state_priors(WindowState& w, const NavState& s, double inflation,
                         const PriorOverrides& o = {}) {
     const InitialPriorConfig& p = cfg_.initial_prior;
@@ -902,10 +905,12 @@ class Estimator::Impl {
   // checks), keeping the local map, with priors inflated by initial_prior.reinit_inflation:
   // - after a gap of at most 1 s without an IMU outage, carried to t_ns through the IMU;
   // - across an IMU outage, where the motion is unknown, placed by `scan` registered against
-  //   the map from a constant-velocity guess, or, when it does not register, at that guess with
-  //   σs as large as the velocity and the distance it covers;
+  //   the map (outage_placement.hpp: no pose prior then, the scan's LiDAR factor instead), or,
+  //   when it is not placed, at a constant-velocity guess with σs as large as the velocity and
+  //   the distance it covers; the biases keep un-inflated σs across an outage;
   // - otherwise held in place and at rest.
-  // True when `scan` placed the restart state (the scan is then used, not skipped).
+  // True when `scan` placed the restart state: the scan is then used, not skipped, though no
+  // update is reported for it (a restart state never is).
   bool reinitialize(TimeNs t_ns, const std::string& why, const LidarScan* scan = nullptr) {
     ++health_.reinitializations;
     health_.estimator = SubsystemStatus::kReinit;
@@ -923,6 +928,8 @@ class Estimator::Impl {
       health_.initialized = false;
       return false;
     }
+    const bool biases_reset = good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2 ||
+                              good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps;
     if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) good.b_a.setZero();
     if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) good.b_g.setZero();
     const InitialPriorConfig& p = cfg_.initial_prior;
@@ -948,8 +955,9 @@ class Estimator::Impl {
         // LiDAR's displacement by an accelerometer bias, restart after restart.
         const double dt_s = ns_to_s(t_ns - good.t_ns);
         const NavState before = good;
-        // An outage does not change the biases the last good window estimated.
-        priors.bias_inflation = 1.0;
+        // An outage does not change the biases the last good window estimated (unless they
+        // were reset above): their prior keeps the un-inflated σs.
+        if (!biases_reset) priors.bias_inflation = 1.0;
         good.p_w_b += good.v_w * dt_s;
         good.t_ns = t_ns;
         if (scan && lidar_) {
@@ -963,7 +971,9 @@ class Estimator::Impl {
           }
         }
         if (placed) {
-          // The map places the body; the velocity's σ is as large as the change it implies.
+          // The map places the body (its LiDAR factor replaces the pose prior). The velocity is
+          // the mean through the outage, with a σ as large as its change from v_before: a
+          // constant acceleration would end 1 σ beyond the mean.
           good = placed->state;
           priors.velocity_sigma_mps =
               std::max(p.reinit_inflation * p.velocity_sigma_mps, (good.v_w - before.v_w).norm());

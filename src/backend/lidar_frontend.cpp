@@ -54,6 +54,11 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   return step;
 }
 
+RegistrationResult LidarFrontend::register_from(const ScanFeatures& features,
+                                                const SE3& T_w_b) const {
+  return register_scan(features, map_, T_w_b * T_b_l_, config_.registration);
+}
+
 bool LidarFrontend::wants_keyframe(const SE3& T_w_b) const {
   return map_.is_new_keyframe(T_w_b * T_b_l_);
 }

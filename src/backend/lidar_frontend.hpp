@@ -36,6 +36,10 @@ class LidarFrontend {
                     const Matrix6d* P_pose_b, const std::vector<ImuSample>& sweep_imu,
                     LidarHealth& health, ScanTiming& timing) const;
 
+  /// Registers features of `process` again against the map alone, from the body pose `T_w_b`
+  /// (the LiDAR pose T_w_b·T_b_l): another starting point for the same scan.
+  RegistrationResult register_from(const ScanFeatures& features, const SE3& T_w_b) const;
+
   /// Whether the optimized pose calls for a keyframe (distance / angle since the last one).
   bool wants_keyframe(const SE3& T_w_b) const;
   /// Inserts the scan's features into the local map at the optimized body pose.

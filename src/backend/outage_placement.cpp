@@ -1,14 +1,15 @@
 #include "outage_placement.hpp"
 
 #include <cmath>
-#include <cstdlib>
 
+#include "lpvimo/core/error.hpp"
 #include "lpvimo/core/so3.hpp"
 
 namespace lpvimo {
 namespace {
 
 constexpr int kYawSteps = 24;  // 15° apart: within the registration's basin at ~10 m ranges
+constexpr double kDistinctDistanceM = 0.3, kDistinctAngleRad = 5.0 * M_PI / 180.0;
 
 // Yaw offsets nearest first: 0, +15°, −15°, +30°, …, 180°.
 std::vector<double> yaw_offsets_rad() {
@@ -21,18 +22,25 @@ std::vector<double> yaw_offsets_rad() {
   return offsets;
 }
 
-// The registered body pose, with the velocity a constant acceleration since `before` implies.
-NavState placed_state(const NavState& from, const RegistrationResult& reg, const SE3& T_b_l,
-                      const NavState& before) {
-  NavState s = from;
-  const SE3 T_w_b = reg.T_m_l * T_b_l.inverse();
-  s.q_w_b = T_w_b.quaternion();
-  s.p_w_b = T_w_b.translation();
-  s.v_w = 2.0 * (s.p_w_b - before.p_w_b) / ns_to_s(s.t_ns - before.t_ns) - before.v_w;
-  return s;
+// Not `converged`: a hypothesis that starts metres from the answer may still be moving when the
+// iterations end (a 4 s outage from rest: the right pose, 2.3 m from the guess, after 30).
+bool counts(const RegistrationResult& r) { return r.ok() && !r.degenerate(); }
+
+SE3 body_pose(const RegistrationResult& r, const SE3& T_b_l) { return r.T_m_l * T_b_l.inverse(); }
+
+bool distinct(const SE3& a, const SE3& b) {
+  return (a.translation() - b.translation()).norm() > kDistinctDistanceM ||
+         so3_log(a.rotation().transpose() * b.rotation()).norm() > kDistinctAngleRad;
 }
 
-bool usable(const LidarStep& step) { return step.reg && step.reg->ok() && !step.reg->degenerate(); }
+// The registered body pose, with the mean velocity since `before`.
+NavState placed_state(const NavState& from, const SE3& T_w_b, const NavState& before) {
+  NavState s = from;
+  s.q_w_b = T_w_b.quaternion();
+  s.p_w_b = T_w_b.translation();
+  s.v_w = (s.p_w_b - before.p_w_b) / ns_to_s(s.t_ns - before.t_ns);
+  return s;
+}
 
 }  // namespace
 
@@ -43,28 +51,50 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
                                                   double max_speed_mps, LidarHealth& health) {
   if (lidar.map_empty() || guess.t_ns <= before.t_ns) return std::nullopt;
   ScanTiming timing;  // a restart is not reported
-  // 1. The heading hypotheses, deskewed at the guess.
-  std::optional<NavState> best;
-  std::size_t best_inliers = 0;
-  for (const double offset : yaw_offsets_rad()) {
-    NavState hypothesis = guess;
-    hypothesis.q_w_b = Eigen::Quaterniond(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) *
-                                          guess.q_w_b.toRotationMatrix());
+  try {
+    // 1. The heading hypotheses, on the features deskewed at the guess.
     LidarHealth scratch;
-    const LidarStep step =
-        lidar.process(scan, sweep_s, hypothesis, nullptr, sweep_imu, scratch, timing);
-    if (usable(step) && step.reg->inliers > best_inliers) {
-      best_inliers = step.reg->inliers;
-      best = placed_state(hypothesis, *step.reg, lidar.T_b_l(), before);
+    const LidarStep at_guess =
+        lidar.process(scan, sweep_s, guess, nullptr, sweep_imu, scratch, timing);
+    std::vector<RegistrationResult> results;
+    for (const double offset : yaw_offsets_rad()) {
+      if (offset == 0.0) {
+        if (at_guess.reg) results.push_back(*at_guess.reg);
+        continue;
+      }
+      const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
+      results.push_back(lidar.register_from(at_guess.features, T_w_b));
     }
+    const RegistrationResult* best = nullptr;
+    for (const RegistrationResult& r : results) {
+      if (counts(r) && (!best || r.inliers > best->inliers)) best = &r;
+    }
+    if (!best) return std::nullopt;
+    // 2. No distinct pose nearly as good.
+    const SE3 T_best = body_pose(*best, lidar.T_b_l());
+    for (const RegistrationResult& r : results) {
+      if (counts(r) && distinct(body_pose(r, lidar.T_b_l()), T_best) &&
+          r.inliers >= kAmbiguousInlierRatio * best->inliers) {
+        return std::nullopt;
+      }
+    }
+    // 3. The mean velocity through the outage.
+    const NavState kept = placed_state(guess, T_best, before);
+    if (!kept.is_valid() || kept.v_w.norm() > max_speed_mps) return std::nullopt;
+    // 4. Once more, deskewed at the kept hypothesis's pose and velocity.
+    LidarHealth final_pass;
+    const LidarStep step =
+        lidar.process(scan, sweep_s, kept, nullptr, sweep_imu, final_pass, timing);
+    if (!step.reg || !counts(*step.reg)) return std::nullopt;
+    OutagePlacement placed{*step.reg,
+                           placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before)};
+    if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;
+    health.points_dropped += final_pass.points_dropped;
+    health.scans_without_time += final_pass.scans_without_time;
+    return placed;
+  } catch (const InputError&) {
+    return std::nullopt;  // e.g. an IMU gap inside the sweep: the fallback restart takes over
   }
-  if (!best) return std::nullopt;
-  // 3. Once more, deskewed at the kept hypothesis's pose and velocity.
-  const LidarStep step = lidar.process(scan, sweep_s, *best, nullptr, sweep_imu, health, timing);
-  if (!usable(step)) return std::nullopt;
-  OutagePlacement placed{*step.reg, placed_state(*best, *step.reg, lidar.T_b_l(), before)};
-  if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;
-  return placed;
 }
 
 }  // namespace lpvimo

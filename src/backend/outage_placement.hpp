@@ -4,14 +4,27 @@
 // is missing. The first scan after it is registered against the local map alone (the
 // prediction is a starting point, not a prior):
 // 1. Heading: a ground vehicle turns by tens of degrees in a second or two, beyond a scan
-//    registration's basin, so the guess is tried at yaw offsets every 15° around the full
-//    circle, nearest first; the hypothesis whose registration has the most inliers (the
-//    nearest of equal ones) is kept.
-// 2. Velocity: under a constant acceleration through the outage, v_end = 2·Δp/Δt − v_before,
-//    with Δp from the last good state to the registered position.
-// 3. Deskew: the kept hypothesis is registered once more with the sweep deskewed at that pose
+//    registration's basin, so the constant-velocity guess is tried at yaw offsets every 15°
+//    around the full circle (the features extracted once, deskewed at the guess). A hypothesis
+//    counts when its registration succeeds without a degenerate direction; the one with the
+//    most inliers is kept. From a single starting point the registration converged
+//    1.7 m and 90° off a turned pose and still reported success (tests/backend/
+//    outage_placement_test.cpp). The right pose had 1.4–1.9× the inliers of any other in the
+//    three cases looked at (that test, and on scene a a 2 s outage in a 90° turn and a 4 s one
+//    from rest).
+// 2. Ambiguity: when a distinct pose (more than 0.3 m or 5° away) reaches kAmbiguousInlierRatio
+//    of the best's inliers, the place is symmetric enough to confuse them, and nothing is
+//    placed.
+// 3. Velocity: the mean velocity through the outage, Δp/Δt from the last good state to the
+//    registered position. It lies among the speeds driven, where a constant-acceleration
+//    extrapolation 2·Δp/Δt − v_before overshoots: backwards for a stop inside the outage. Its
+//    σ (set by the caller) is |Δp/Δt − v_before|, so the constant-acceleration end velocity
+//    lies at 1 σ.
+// 4. Deskew: the kept hypothesis is registered once more with the sweep deskewed at that pose
 //    and velocity. A sweep deskewed at a cart's old rest, 0.6 m/s too slow, put the scan 3 cm
 //    short, and the window then took half the speed.
+// Its reach: a position within about the registration's coarse neighbour distance (1 m by
+// default) of the constant-velocity guess, any heading.
 #pragma once
 
 #include <optional>
@@ -25,17 +38,20 @@
 
 namespace lpvimo {
 
+/// A distinct pose with this share of the best's inliers makes the placement ambiguous.
+constexpr double kAmbiguousInlierRatio = 0.8;
+
 /// A state placed by a scan registration after an IMU outage.
 struct OutagePlacement {
   RegistrationResult reg;  ///< of the final pass (its measurement is the state's LiDAR factor)
-  NavState state;          ///< registered pose, velocity from the outage's Δp, biases of `guess`
+  NavState state;          ///< registered pose, mean velocity through the outage, biases of `guess`
 };
 
 /// Registers `scan` (stamp guess.t_ns, sweep `sweep_s`, `sweep_imu` the samples across it) as
 /// above, from `guess` (pose, velocity and biases at the scan stamp) after the last good state
-/// `before`. Nothing when the map is empty, when no hypothesis registers without a degenerate
-/// direction, or when the velocity it implies exceeds `max_speed_mps`. Only the final pass is
-/// counted into `health`.
+/// `before`. Nothing when the map is empty, when no hypothesis counts, when the placement is
+/// ambiguous, when the mean speed through the outage exceeds `max_speed_mps`, or when the scan
+/// cannot be processed (an InputError). Only a placed scan is counted into `health`.
 std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, const LidarScan& scan,
                                                   double sweep_s,
                                                   const std::vector<ImuSample>& sweep_imu,

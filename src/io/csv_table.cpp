@@ -125,7 +125,10 @@ void CsvTable::require_increasing_stamps() const {
 
 std::optional<double> parse_decimal(std::string_view text) {
   // std::from_chars takes no '+' and, unlike strtod, no hex, leading blanks or locale.
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && (text.front() == '-' || text.front() == '+')) return std::nullopt;
+  }
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 #include <utility>
 
 #include "estimator_harness.hpp"
@@ -65,7 +66,12 @@ INSTANTIATE_TEST_SUITE_P(Outages, ImuOutageUnderTheLidar,
                                            std::make_pair(3.0, 4.0),  // from rest to 1 m/s
                                            std::make_pair(8.0, 2.0),  // at 1 m/s
                                            std::make_pair(20.0, 2.0)  // a 90° turn inside it
-                                           ));
+                                           ),
+                         [](const ::testing::TestParamInfo<std::pair<double, double>>& info) {
+                           return "At" + std::to_string(static_cast<int>(info.param.first)) +
+                                  "sFor" + std::to_string(static_cast<int>(info.param.second)) +
+                                  "s";
+                         });
 
 }  // namespace
 }  // namespace lpvimo

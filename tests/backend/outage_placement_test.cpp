@@ -71,12 +71,24 @@ TEST(OutagePlacement, FindsAPoseTurnedBy90DegreesDuringTheOutage) {
   ASSERT_TRUE(placed.has_value());
   EXPECT_LT((placed->state.p_w_b - truth.translation()).norm(), 0.03);
   EXPECT_LT(so3_log(truth.rotation().transpose() * placed->state.R_w_b()).norm(), 0.005);
-  // Constant acceleration through the outage: v_end = 2·Δp/Δt − v_before.
-  const Eigen::Vector3d v_expected =
-      2.0 * (placed->state.p_w_b - f.before.p_w_b) / 2.0 - f.before.v_w;
-  EXPECT_LT((placed->state.v_w - v_expected).norm(), 1e-12);
+  // The mean velocity through the 2 s outage.
+  EXPECT_LT((placed->state.v_w - (placed->state.p_w_b - f.before.p_w_b) / 2.0).norm(), 1e-12);
   EXPECT_EQ(placed->state.t_ns, kScanNs);
   EXPECT_TRUE(placed->reg.ok());
+}
+
+// A stop inside the outage: 0.5 m/s before it, 0.2 m covered in its 2 s. The velocity is the
+// mean, 0.1 m/s forward; a constant-acceleration extrapolation 2·Δp/Δt − v_before would have
+// said 0.3 m/s backwards.
+TEST(OutagePlacement, AStopInsideTheOutageGivesAForwardVelocity) {
+  Fixture f;
+  const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(0.2, 0.0, 0.0));
+  LidarHealth health;
+  const std::optional<OutagePlacement> placed = place_after_outage(
+      f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0, health);
+  ASSERT_TRUE(placed.has_value());
+  EXPECT_NEAR(placed->state.v_w.x(), 0.1, 0.02);
+  EXPECT_NEAR(placed->state.v_w.y(), 0.0, 0.02);
 }
 
 TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {

@@ -446,6 +446,9 @@ TEST(CsvTable, NumbersAreDecimal) {
   EXPECT_FALSE(parse_finite_decimal(" 1"));
   EXPECT_FALSE(parse_finite_decimal("inf"));
   EXPECT_FALSE(parse_finite_decimal("1.5abc"));
+  EXPECT_FALSE(parse_finite_decimal("+-5"));
+  EXPECT_FALSE(parse_decimal("+-nan"));
+  EXPECT_EQ(parse_decimal("+2"), 2.0);
   EXPECT_EQ(parse_finite_decimal("-1.5"), -1.5);
 }
 
