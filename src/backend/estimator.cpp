@@ -965,6 +965,14 @@ class Estimator::Impl {
           placed = place_after_outage(*lidar_, *scan, sweep_s,
                                       imu_between(t_ns, t_ns + s_to_ns(sweep_s)), good, before,
                                       cfg_.divergence.max_speed_mps, health_.lidar_frontend);
+          if (placed && placed->runner_up_ratio >= kAmbiguousInlierRatio) {
+            health_.last_event +=
+                "; not placed by the first scan after it: ambiguous (a distinct "
+                "pose had " +
+                message_number(std::round(100.0 * placed->runner_up_ratio)) +
+                " % of the best one's inliers)";
+            placed.reset();
+          }
           if (placed) {
             StateUpdate unreported;  // counts the registration into the LiDAR's health
             record_registration(placed->reg, &unreported);
@@ -972,11 +980,12 @@ class Estimator::Impl {
         }
         if (placed) {
           // The map places the body (its LiDAR factor replaces the pose prior). The velocity is
-          // the mean through the outage, with a σ as large as its change from v_before: a
-          // constant acceleration would end 1 σ beyond the mean.
+          // the mean through the outage; the end velocity may lie anywhere from rest to twice
+          // the mean, and a constant acceleration would end |mean − v_before| beyond it: σ as
+          // large as the larger of the two. The next scans then fix it.
           good = placed->state;
-          priors.velocity_sigma_mps =
-              std::max(p.reinit_inflation * p.velocity_sigma_mps, (good.v_w - before.v_w).norm());
+          priors.velocity_sigma_mps = std::max({p.reinit_inflation * p.velocity_sigma_mps,
+                                                good.v_w.norm(), (good.v_w - before.v_w).norm()});
           priors.pose = false;
         } else {
           // Constant velocity, with σs as large as the velocity and the distance it covers.

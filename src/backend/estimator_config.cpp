@@ -106,6 +106,11 @@ LidarFrontendConfig LidarFrontendConfig::load(const ConfigReader& r) {
   r.get("sweep_duration_s", c.sweep_duration_s);
   r.get("global_map_voxel_m", c.global_map_voxel_m);
   r.get("use_prediction_prior", c.use_prediction_prior);
+  r.get("outage_search_radius_m", c.outage_search_radius_m);
+  require_positive(r, "outage_search_radius_m", c.outage_search_radius_m);
+  if (c.outage_search_radius_m > 100.0) {
+    throw ConfigError(r.where("outage_search_radius_m") + " must be ≤ 100 m");
+  }
   if (c.deskew_knots < 2) throw ConfigError(r.where("deskew_knots") + " must be ≥ 2");
   require_positive(r, "sweep_duration_s", c.sweep_duration_s);
   require_positive(r, "global_map_voxel_m", c.global_map_voxel_m);

@@ -54,9 +54,9 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   return step;
 }
 
-RegistrationResult LidarFrontend::register_from(const ScanFeatures& features,
-                                                const SE3& T_w_b) const {
-  return register_scan(features, map_, T_w_b * T_b_l_, config_.registration);
+RegistrationResult LidarFrontend::register_from(const ScanFeatures& features, const SE3& T_w_b,
+                                                const RegistrationConfig* config) const {
+  return register_scan(features, map_, T_w_b * T_b_l_, config ? *config : config_.registration);
 }
 
 bool LidarFrontend::wants_keyframe(const SE3& T_w_b) const {

@@ -37,8 +37,11 @@ class LidarFrontend {
                     LidarHealth& health, ScanTiming& timing) const;
 
   /// Registers features of `process` again against the map alone, from the body pose `T_w_b`
-  /// (the LiDAR pose T_w_b·T_b_l): another starting point for the same scan.
-  RegistrationResult register_from(const ScanFeatures& features, const SE3& T_w_b) const;
+  /// (the LiDAR pose T_w_b·T_b_l): another starting point for the same scan; with `config`
+  /// instead of the frontend's own registration settings when given.
+  RegistrationResult register_from(const ScanFeatures& features, const SE3& T_w_b,
+                                   const RegistrationConfig* config = nullptr) const;
+  const LidarFrontendConfig& config() const { return config_; }
 
   /// Whether the optimized pose calls for a keyframe (distance / angle since the last one).
   bool wants_keyframe(const SE3& T_w_b) const;

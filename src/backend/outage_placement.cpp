@@ -1,5 +1,6 @@
 #include "outage_placement.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lpvimo/core/error.hpp"
@@ -56,26 +57,29 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     LidarHealth scratch;
     const LidarStep at_guess =
         lidar.process(scan, sweep_s, guess, nullptr, sweep_imu, scratch, timing);
+    // A gate as wide as the guess's uncertainty, and the iterations to travel it (0.5 m per
+    // step at the default clamp) and refine. With the default 1 m gate, 4 of the 6 worst runs of
+    // a fuzz of 140 outages (3–6 s on scenes b and d) were placed 0.8–4 m off.
+    RegistrationConfig wide = lidar.config().registration;
+    wide.coarse_neighbor_distance_m =
+        std::max(wide.coarse_neighbor_distance_m, lidar.config().outage_search_radius_m);
+    wide.max_iterations += 20;
     std::vector<RegistrationResult> results;
     for (const double offset : yaw_offsets_rad()) {
-      if (offset == 0.0) {
-        if (at_guess.reg) results.push_back(*at_guess.reg);
-        continue;
-      }
       const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
-      results.push_back(lidar.register_from(at_guess.features, T_w_b));
+      results.push_back(lidar.register_from(at_guess.features, T_w_b, &wide));
     }
     const RegistrationResult* best = nullptr;
     for (const RegistrationResult& r : results) {
       if (counts(r) && (!best || r.inliers > best->inliers)) best = &r;
     }
     if (!best) return std::nullopt;
-    // 2. No distinct pose nearly as good.
+    // 2. The best distinct pose's share of the best's inliers.
     const SE3 T_best = body_pose(*best, lidar.T_b_l());
+    double runner_up = 0.0;
     for (const RegistrationResult& r : results) {
-      if (counts(r) && distinct(body_pose(r, lidar.T_b_l()), T_best) &&
-          r.inliers >= kAmbiguousInlierRatio * best->inliers) {
-        return std::nullopt;
+      if (counts(r) && distinct(body_pose(r, lidar.T_b_l()), T_best)) {
+        runner_up = std::max(runner_up, static_cast<double>(r.inliers) / best->inliers);
       }
     }
     // 3. The mean velocity through the outage.
@@ -86,8 +90,8 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     const LidarStep step =
         lidar.process(scan, sweep_s, kept, nullptr, sweep_imu, final_pass, timing);
     if (!step.reg || !counts(*step.reg)) return std::nullopt;
-    OutagePlacement placed{*step.reg,
-                           placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before)};
+    OutagePlacement placed{
+        *step.reg, placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before), runner_up};
     if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;
     health.points_dropped += final_pass.points_dropped;
     health.scans_without_time += final_pass.scans_without_time;

@@ -10,11 +10,14 @@
 //    most inliers is kept. From a single starting point the registration converged
 //    1.7 m and 90° off a turned pose and still reported success (tests/backend/
 //    outage_placement_test.cpp). The right pose had 1.4–1.9× the inliers of any other in the
-//    three cases looked at (that test, and on scene a a 2 s outage in a 90° turn and a 4 s one
-//    from rest).
-// 2. Ambiguity: when a distinct pose (more than 0.3 m or 5° away) reaches kAmbiguousInlierRatio
-//    of the best's inliers, the place is symmetric enough to confuse them, and nothing is
-//    placed.
+//    three cases looked at with a 1 m gate (that test, and on scene a a 2 s outage in a 90°
+//    turn and a 4 s one from rest).
+// 2. Ambiguity: the best distinct pose (more than 0.3 m or 5° away) and its share of the
+//    best's inliers are returned; at kAmbiguousInlierRatio or more the place may be symmetric
+//    enough to confuse them, and the estimator does not use the placement (it says so in
+//    Health::last_event). Placing the best instead was measured worse on the outages of 3 s
+//    or less: a fuzz of 140 outages on scenes a–d had no run off by more than 0.11 m with
+//    this rule, and one 9.9 m off without it (scene c, a 1.9 s outage on the court).
 // 3. Velocity: the mean velocity through the outage, Δp/Δt from the last good state to the
 //    registered position. It lies among the speeds driven, where a constant-acceleration
 //    extrapolation 2·Δp/Δt − v_before overshoots: backwards for a stop inside the outage. Its
@@ -23,8 +26,9 @@
 // 4. Deskew: the kept hypothesis is registered once more with the sweep deskewed at that pose
 //    and velocity. A sweep deskewed at a cart's old rest, 0.6 m/s too slow, put the scan 3 cm
 //    short, and the window then took half the speed.
-// Its reach: a position within about the registration's coarse neighbour distance (1 m by
-// default) of the constant-velocity guess, any heading.
+// Its reach: any heading, and a position within about lidar.outage_search_radius_m of the
+// constant-velocity guess; the registrations start with that neighbour gate (3 m by default:
+// the guess is off by ½·a·Δt²) and take 20 more iterations than a scan's.
 #pragma once
 
 #include <optional>
@@ -38,20 +42,22 @@
 
 namespace lpvimo {
 
-/// A distinct pose with this share of the best's inliers makes the placement ambiguous.
+/// A distinct pose with this share of the best's inliers makes the placement ambiguous: the
+/// estimator then restarts without it (reported in Health::last_event).
 constexpr double kAmbiguousInlierRatio = 0.8;
 
 /// A state placed by a scan registration after an IMU outage.
 struct OutagePlacement {
   RegistrationResult reg;  ///< of the final pass (its measurement is the state's LiDAR factor)
   NavState state;          ///< registered pose, mean velocity through the outage, biases of `guess`
+  double runner_up_ratio = 0.0;  ///< best distinct pose's inliers / the placed one's (0: none)
 };
 
 /// Registers `scan` (stamp guess.t_ns, sweep `sweep_s`, `sweep_imu` the samples across it) as
 /// above, from `guess` (pose, velocity and biases at the scan stamp) after the last good state
-/// `before`. Nothing when the map is empty, when no hypothesis counts, when the placement is
-/// ambiguous, when the mean speed through the outage exceeds `max_speed_mps`, or when the scan
-/// cannot be processed (an InputError). Only a placed scan is counted into `health`.
+/// `before`. Nothing when the map is empty, when no hypothesis counts, when the mean speed
+/// through the outage exceeds `max_speed_mps`, or when the scan cannot be processed (an
+/// InputError). Only a placed scan is counted into `health`.
 std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, const LidarScan& scan,
                                                   double sweep_s,
                                                   const std::vector<ImuSample>& sweep_imu,

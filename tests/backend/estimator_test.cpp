@@ -578,6 +578,8 @@ TEST(EstimatorConfig, ValuesFarBeyondAnyUseAreConfigErrors) {
       {"state_rate_hz=1e6", "'state_rate_hz'"},
       {"static_window_s=1e308", "'static_window_s'"},
       {"imu_noise_scale=1e308", "'imu_noise_scale'"},
+      {"lidar.outage_search_radius_m=1e4", "'lidar.outage_search_radius_m'"},
+      {"lidar.outage_search_radius_m=0", "'lidar.outage_search_radius_m'"},
   };
   for (const auto& [assignment, named] : cases) {
     try {

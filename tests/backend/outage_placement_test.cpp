@@ -25,28 +25,37 @@ LidarFrontendConfig vlp16_frontend() {
   return c;
 }
 
-// A scan of the room from T_w_b, without per-point times (no deskew: the scan is static).
-LidarScan room_scan(const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
-  LidarScan scan =
-      test::simulate_scan(
-          test::room_scene(), test::vlp16(), [&](double) { return T_w_b; }, t_ns, 0.01, seed)
-          .scan;
+// A scan of `scene` from T_w_b, without per-point times (no deskew: the scan is static).
+LidarScan scan_of(const test::SimScene& scene, const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
+  LidarScan scan = test::simulate_scan(
+                       scene, test::vlp16(), [&](double) { return T_w_b; }, t_ns, 0.01, seed)
+                       .scan;
   scan.has_time = false;
   return scan;
+}
+LidarScan room_scan(const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
+  return scan_of(test::room_scene(), T_w_b, t_ns, seed);
+}
+
+// A bare 20 m × 12 m hall: seen from near its centre, turned by 180° it looks the same.
+test::SimScene symmetric_hall() {
+  test::SimScene s;
+  s.boxes.push_back({{-10, -6, -1.5}, {10, 6, 4.5}});
+  return s;
 }
 
 struct Fixture {
   LidarFrontend lidar{vlp16_frontend(), SE3(), PropagationParams()};
   NavState before;
 
-  Fixture() {
+  explicit Fixture(const test::SimScene& scene = test::room_scene()) {
     before.t_ns = kBeforeNs;
     before.q_w_b = Eigen::Quaterniond(rotation_from_rpy(0.0, 0.0, 0.2));
     before.p_w_b = Eigen::Vector3d(0.0, 0.0, 0.0);
     before.v_w = Eigen::Vector3d(0.5, 0.0, 0.0);
     LidarHealth health;
     ScanTiming timing;
-    const LidarStep first = lidar.process(room_scan(before.T_w_b(), kBeforeNs, 3), 0.1, before,
+    const LidarStep first = lidar.process(scan_of(scene, before.T_w_b(), kBeforeNs, 3), 0.1, before,
                                           nullptr, {}, health, timing);
     lidar.add_keyframe(before.T_w_b(), first.features);
   }
@@ -89,6 +98,25 @@ TEST(OutagePlacement, AStopInsideTheOutageGivesAForwardVelocity) {
   ASSERT_TRUE(placed.has_value());
   EXPECT_NEAR(placed->state.v_w.x(), 0.1, 0.02);
   EXPECT_NEAR(placed->state.v_w.y(), 0.0, 0.02);
+}
+
+// In a place that looks the same turned by 180° both poses register equally well: the placement
+// says so (runner_up_ratio, reported in Health::last_event). In the room the turned pose stands
+// out.
+TEST(OutagePlacement, ReportsAnAmbiguousPlace) {
+  Fixture hall(symmetric_hall());
+  const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(1.0, 0.0, 0.0));
+  LidarHealth health;
+  const std::optional<OutagePlacement> in_hall =
+      place_after_outage(hall.lidar, scan_of(symmetric_hall(), truth, kScanNs, 5), 0.1, {},
+                         hall.guess(), hall.before, 30.0, health);
+  ASSERT_TRUE(in_hall.has_value());
+  EXPECT_GE(in_hall->runner_up_ratio, kAmbiguousInlierRatio);
+  Fixture room;
+  const std::optional<OutagePlacement> in_room = place_after_outage(
+      room.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, room.guess(), room.before, 30.0, health);
+  ASSERT_TRUE(in_room.has_value());
+  EXPECT_LT(in_room->runner_up_ratio, kAmbiguousInlierRatio);
 }
 
 TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {

@@ -74,6 +74,10 @@ struct LidarFrontendConfig {
   /// directions left to the prior) instead of LiDAR-only with solution remapping. Off: measured
   /// worse on the simulated scenes (docs/results.md).
   bool use_prediction_prior = false;
+  /// After an IMU outage the first scan is registered from a constant-velocity guess that is
+  /// off by ½·a·Δt² (3 m for 0.5 m/s² over 3.5 s): its registrations start with a neighbour
+  /// gate this wide, and take registration.max_iterations + 20 iterations (docs/backend.md) [m].
+  double outage_search_radius_m = 3.0;
   static LidarFrontendConfig load(const ConfigReader& reader);
 };
 
