@@ -87,4 +87,28 @@ inline std::uint64_t accounted(const SensorHealth& h) {
          h.rejected_order + h.rejected_late + h.ignored + h.gated;
 }
 
+/// The harness with no IMU sample in [start_s, end_s): an IMU outage.
+class ImuOutage : public Harness {
+ public:
+  ImuOutage(Estimator& est, const DatasetCalib& calib, double start_s, double end_s)
+      : Harness(est, calib), start_ns_(s_to_ns(start_s)), end_ns_(s_to_ns(end_s)) {}
+  void on_imu(const ImuSample& s) override {
+    if (s.t_ns < start_ns_ || s.t_ns >= end_ns_) Harness::on_imu(s);
+  }
+
+ private:
+  TimeNs start_ns_, end_ns_;
+};
+
+/// One IMU outage cost one restart, every scan is accounted for, and the run ends within
+/// 0.1 m/s of the true velocity.
+inline void expect_one_restart_for_the_outage(const Health& h, const Harness& feed) {
+  EXPECT_EQ(h.imu_gaps, 1u);
+  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
+  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
+  ASSERT_FALSE(feed.results.empty());
+  const StateUpdate& last = feed.results.back();
+  EXPECT_LT((last.state.v_w - feed.truth_at(last.t_ns).v_w).norm(), 0.1);
+}
+
 }  // namespace lpvimo::test

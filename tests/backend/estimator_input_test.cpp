@@ -151,22 +151,10 @@ TEST(EstimatorInput, AnImuOutageUnderTheLidarRestartsOnce) {
   sim.duration_s = 8.0;
   SceneSimulator simulator(make_scene('a'), sim);
   Estimator est(EstimatorConfig::load_file("configs/lio.yaml"), simulator.calib());
-  class Outage : public test::Harness {
-   public:
-    using Harness::Harness;
-    void on_imu(const ImuSample& s) override {
-      if (s.t_ns < s_to_ns(3.0) || s.t_ns >= s_to_ns(3.5)) Harness::on_imu(s);
-    }
-  } feed(est, simulator.calib());
+  test::ImuOutage feed(est, simulator.calib(), 3.0, 3.5);
   simulator.run(feed);
   est.flush();
-  const Health& h = est.health();
-  EXPECT_EQ(h.imu_gaps, 1u);
-  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
-  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
-  ASSERT_FALSE(feed.results.empty());
-  const StateUpdate& last = feed.results.back();
-  EXPECT_LT((last.state.v_w - feed.truth_at(last.t_ns).v_w).norm(), 0.1);
+  test::expect_one_restart_for_the_outage(est.health(), feed);
 }
 
 // A real outage (the stream goes on after the gap): reported once, one restart at its end,

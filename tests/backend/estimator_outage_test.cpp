@@ -16,21 +16,6 @@
 namespace lpvimo {
 namespace {
 
-using test::accounted;
-
-// The IMU stream with no sample in [start, end).
-class ImuOutage : public test::Harness {
- public:
-  ImuOutage(Estimator& est, const DatasetCalib& calib, double start_s, double end_s)
-      : Harness(est, calib), start_ns_(s_to_ns(start_s)), end_ns_(s_to_ns(end_s)) {}
-  void on_imu(const ImuSample& s) override {
-    if (s.t_ns < start_ns_ || s.t_ns >= end_ns_) Harness::on_imu(s);
-  }
-
- private:
-  TimeNs start_ns_, end_ns_;
-};
-
 // (outage start [s], outage length [s])
 class ImuOutageUnderTheLidar : public ::testing::TestWithParam<std::pair<double, double>> {};
 
@@ -40,13 +25,10 @@ TEST_P(ImuOutageUnderTheLidar, RestartsOnceFromTheFirstScanAfterIt) {
   sim.duration_s = start_s + length_s + 3.0;
   SceneSimulator simulator(make_scene('a'), sim);
   Estimator est(EstimatorConfig::load_file("configs/lio.yaml"), simulator.calib());
-  ImuOutage feed(est, simulator.calib(), start_s, start_s + length_s);
+  test::ImuOutage feed(est, simulator.calib(), start_s, start_s + length_s);
   simulator.run(feed);
   est.flush();
-  const Health& h = est.health();
-  EXPECT_EQ(h.imu_gaps, 1u);
-  EXPECT_EQ(h.reinitializations, 1u) << h.last_event;
-  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
+  test::expect_one_restart_for_the_outage(est.health(), feed);
   ASSERT_FALSE(feed.results.empty());
   // The first scan after the outage places the restart state (not reported); the next one is.
   const TimeNs end_ns = s_to_ns(start_s + length_s);
@@ -55,8 +37,6 @@ TEST_P(ImuOutageUnderTheLidar, RestartsOnceFromTheFirstScanAfterIt) {
   ASSERT_NE(after, feed.results.end());
   const double scan_period_s = 0.1;
   EXPECT_LE(ns_to_s(after->t_ns - end_ns), 2.0 * scan_period_s + 1e-6);
-  const StateUpdate& last = feed.results.back();
-  EXPECT_LT((last.state.v_w - feed.truth_at(last.t_ns).v_w).norm(), 0.1);
   EXPECT_LT(feed.first_pose_aligned_rmse(), 0.05);
   EXPECT_LT(feed.first_pose_aligned_rotation_rmse_rad(), 0.01);
 }
