@@ -964,7 +964,7 @@ class Estimator::Impl {
           const double sweep_s = sweep_duration(*scan);
           placed = place_after_outage(*lidar_, *scan, sweep_s,
                                       imu_between(t_ns, t_ns + s_to_ns(sweep_s)), good, before,
-                                      cfg_.divergence.max_speed_mps, health_.lidar_frontend);
+                                      cfg_.divergence.max_speed_mps);
           if (placed && placed->runner_up_ratio >= kAmbiguousInlierRatio) {
             health_.last_event +=
                 "; not placed by the first scan after it: ambiguous (a distinct "
@@ -976,6 +976,8 @@ class Estimator::Impl {
           if (placed) {
             StateUpdate unreported;  // counts the registration into the LiDAR's health
             record_registration(placed->reg, &unreported);
+            health_.lidar_frontend.points_dropped += placed->counts.points_dropped;
+            health_.lidar_frontend.scans_without_time += placed->counts.scans_without_time;
           }
         }
         if (placed) {

@@ -24,7 +24,7 @@ std::vector<double> yaw_offsets_rad() {
 }
 
 // Not `converged`: a hypothesis that starts metres from the answer may still be moving when the
-// iterations end (a 4 s outage from rest: the right pose, 2.3 m from the guess, after 30).
+// iterations end (a 4 s outage from rest: the right pose, 2.3 m from the guess, was after 30).
 bool counts(const RegistrationResult& r) { return r.ok() && !r.degenerate(); }
 
 SE3 body_pose(const RegistrationResult& r, const SE3& T_b_l) { return r.T_m_l * T_b_l.inverse(); }
@@ -49,7 +49,7 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
                                                   double sweep_s,
                                                   const std::vector<ImuSample>& sweep_imu,
                                                   const NavState& guess, const NavState& before,
-                                                  double max_speed_mps, LidarHealth& health) {
+                                                  double max_speed_mps) {
   if (lidar.map_empty() || guess.t_ns <= before.t_ns) return std::nullopt;
   ScanTiming timing;  // a restart is not reported
   try {
@@ -58,8 +58,8 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     const LidarStep at_guess =
         lidar.process(scan, sweep_s, guess, nullptr, sweep_imu, scratch, timing);
     // A gate as wide as the guess's uncertainty, and the iterations to travel it (0.5 m per
-    // step at the default clamp) and refine. With the default 1 m gate, 4 of the 6 worst runs of
-    // a fuzz of 140 outages (3–6 s on scenes b and d) were placed 0.8–4 m off.
+    // step at the default clamp) and refine. With a scan's 1 m gate, 12 of a fuzz's 140 outage
+    // runs ended more than 0.1 m off; with 3 m, 6 (docs/backend.md).
     RegistrationConfig wide = lidar.config().registration;
     wide.coarse_neighbor_distance_m =
         std::max(wide.coarse_neighbor_distance_m, lidar.config().outage_search_radius_m);
@@ -90,11 +90,10 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     const LidarStep step =
         lidar.process(scan, sweep_s, kept, nullptr, sweep_imu, final_pass, timing);
     if (!step.reg || !counts(*step.reg)) return std::nullopt;
-    OutagePlacement placed{
-        *step.reg, placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before), runner_up};
+    OutagePlacement placed{*step.reg,
+                           placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before),
+                           runner_up, final_pass};
     if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;
-    health.points_dropped += final_pass.points_dropped;
-    health.scans_without_time += final_pass.scans_without_time;
     return placed;
   } catch (const InputError&) {
     return std::nullopt;  // e.g. an IMU gap inside the sweep: the fallback restart takes over

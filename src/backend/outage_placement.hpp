@@ -16,13 +16,12 @@
 //    best's inliers are returned; at kAmbiguousInlierRatio or more the place may be symmetric
 //    enough to confuse them, and the estimator does not use the placement (it says so in
 //    Health::last_event). Placing the best instead was measured worse on the outages of 3 s
-//    or less: a fuzz of 140 outages on scenes a–d had no run off by more than 0.11 m with
-//    this rule, and one 9.9 m off without it (scene c, a 1.9 s outage on the court).
+//    or less: in a fuzz of 140 outage runs on scenes a–d no such run ended more than 0.12 m
+//    off with this rule, and one 9.9 m off without it (scene c, a 1.9 s outage on the court).
 // 3. Velocity: the mean velocity through the outage, Δp/Δt from the last good state to the
 //    registered position. It lies among the speeds driven, where a constant-acceleration
 //    extrapolation 2·Δp/Δt − v_before overshoots: backwards for a stop inside the outage. Its
-//    σ (set by the caller) is |Δp/Δt − v_before|, so the constant-acceleration end velocity
-//    lies at 1 σ.
+//    σ (set by the caller) covers both rest and twice the mean, and that extrapolation.
 // 4. Deskew: the kept hypothesis is registered once more with the sweep deskewed at that pose
 //    and velocity. A sweep deskewed at a cart's old rest, 0.6 m/s too slow, put the scan 3 cm
 //    short, and the window then took half the speed.
@@ -51,17 +50,19 @@ struct OutagePlacement {
   RegistrationResult reg;  ///< of the final pass (its measurement is the state's LiDAR factor)
   NavState state;          ///< registered pose, mean velocity through the outage, biases of `guess`
   double runner_up_ratio = 0.0;  ///< best distinct pose's inliers / the placed one's (0: none)
+  LidarHealth counts;  ///< the final pass's points dropped and scans without time, to count
+                       ///< into Health::lidar_frontend when the placement is used
 };
 
 /// Registers `scan` (stamp guess.t_ns, sweep `sweep_s`, `sweep_imu` the samples across it) as
 /// above, from `guess` (pose, velocity and biases at the scan stamp) after the last good state
 /// `before`. Nothing when the map is empty, when no hypothesis counts, when the mean speed
 /// through the outage exceeds `max_speed_mps`, or when the scan cannot be processed (an
-/// InputError). Only a placed scan is counted into `health`.
+/// InputError).
 std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, const LidarScan& scan,
                                                   double sweep_s,
                                                   const std::vector<ImuSample>& sweep_imu,
                                                   const NavState& guess, const NavState& before,
-                                                  double max_speed_mps, LidarHealth& health);
+                                                  double max_speed_mps);
 
 }  // namespace lpvimo

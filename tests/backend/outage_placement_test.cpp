@@ -74,9 +74,8 @@ struct Fixture {
 TEST(OutagePlacement, FindsAPoseTurnedBy90DegreesDuringTheOutage) {
   Fixture f;
   const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2 + M_PI / 2), Eigen::Vector3d(1.2, 0.8, 0.0));
-  LidarHealth health;
-  const std::optional<OutagePlacement> placed = place_after_outage(
-      f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0, health);
+  const std::optional<OutagePlacement> placed =
+      place_after_outage(f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0);
   ASSERT_TRUE(placed.has_value());
   EXPECT_LT((placed->state.p_w_b - truth.translation()).norm(), 0.03);
   EXPECT_LT(so3_log(truth.rotation().transpose() * placed->state.R_w_b()).norm(), 0.005);
@@ -92,9 +91,8 @@ TEST(OutagePlacement, FindsAPoseTurnedBy90DegreesDuringTheOutage) {
 TEST(OutagePlacement, AStopInsideTheOutageGivesAForwardVelocity) {
   Fixture f;
   const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(0.2, 0.0, 0.0));
-  LidarHealth health;
-  const std::optional<OutagePlacement> placed = place_after_outage(
-      f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0, health);
+  const std::optional<OutagePlacement> placed =
+      place_after_outage(f.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, f.guess(), f.before, 30.0);
   ASSERT_TRUE(placed.has_value());
   EXPECT_NEAR(placed->state.v_w.x(), 0.1, 0.02);
   EXPECT_NEAR(placed->state.v_w.y(), 0.0, 0.02);
@@ -106,15 +104,14 @@ TEST(OutagePlacement, AStopInsideTheOutageGivesAForwardVelocity) {
 TEST(OutagePlacement, ReportsAnAmbiguousPlace) {
   Fixture hall(symmetric_hall());
   const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(1.0, 0.0, 0.0));
-  LidarHealth health;
   const std::optional<OutagePlacement> in_hall =
       place_after_outage(hall.lidar, scan_of(symmetric_hall(), truth, kScanNs, 5), 0.1, {},
-                         hall.guess(), hall.before, 30.0, health);
+                         hall.guess(), hall.before, 30.0);
   ASSERT_TRUE(in_hall.has_value());
   EXPECT_GE(in_hall->runner_up_ratio, kAmbiguousInlierRatio);
   Fixture room;
   const std::optional<OutagePlacement> in_room = place_after_outage(
-      room.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, room.guess(), room.before, 30.0, health);
+      room.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, room.guess(), room.before, 30.0);
   ASSERT_TRUE(in_room.has_value());
   EXPECT_LT(in_room->runner_up_ratio, kAmbiguousInlierRatio);
 }
@@ -122,13 +119,12 @@ TEST(OutagePlacement, ReportsAnAmbiguousPlace) {
 TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {
   Fixture f;
   const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2), Eigen::Vector3d(1.0, 0.0, 0.0));
-  LidarHealth health;
   const LidarScan scan = room_scan(truth, kScanNs, 5);
   // 1 m in 2 s is a mean speed of 0.5 m/s: beyond a bound of 0.1 m/s.
-  EXPECT_FALSE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 0.1, health));
+  EXPECT_FALSE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 0.1));
   const LidarFrontend empty(vlp16_frontend(), SE3(), PropagationParams());
-  EXPECT_FALSE(place_after_outage(empty, scan, 0.1, {}, f.guess(), f.before, 30.0, health));
-  EXPECT_TRUE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 30.0, health));
+  EXPECT_FALSE(place_after_outage(empty, scan, 0.1, {}, f.guess(), f.before, 30.0));
+  EXPECT_TRUE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 30.0));
 }
 
 }  // namespace
