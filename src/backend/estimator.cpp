@@ -60,6 +60,12 @@ Factor normal_prior(double* block, const Eigen::Vector3d& mean, double sigma) {
   return normal_prior(block, mean, Eigen::Vector3d::Constant(sigma));
 }
 
+// "IMU gap of … s before t = … ns" between the samples at `before_ns` and `after_ns`.
+std::string imu_gap_message(TimeNs before_ns, TimeNs after_ns) {
+  return "IMU gap of " + message_number(ns_to_s(after_ns - before_ns)) +
+         " s before t = " + std::to_string(after_ns) + " ns";
+}
+
 // What a window state's priors take from elsewhere than initial_prior × inflation.
 struct PriorOverrides {
   std::optional<double> yaw_sigma_rad;
@@ -163,8 +169,7 @@ class Estimator::Impl {
       --h.pending;
       ++health_.imu_gaps;
       h.status = SubsystemStatus::kDegraded;
-      h.last_error = "IMU gap of " + message_number(ns_to_s(sample.t_ns - imu_.back().t_ns)) +
-                     " s before t = " + std::to_string(sample.t_ns) + " ns";
+      h.last_error = imu_gap_message(imu_.back().t_ns, sample.t_ns);
     } else {
       h.status = SubsystemStatus::kOk;
     }
@@ -489,14 +494,12 @@ class Estimator::Impl {
     return std::vector<ImuSample>(first, last);
   }
 
-  // "IMU gap of … s before t = … ns" for the first gap longer than imu.max_sample_gap_s
-  // between consecutive samples; empty when there is none.
+  // imu_gap_message for the first gap longer than imu.max_sample_gap_s between consecutive
+  // samples; empty when there is none.
   std::string imu_gap_report(const std::vector<ImuSample>& samples) const {
     for (std::size_t i = 1; i < samples.size(); ++i) {
-      const double gap_s = ns_to_s(samples[i].t_ns - samples[i - 1].t_ns);
-      if (gap_s > cfg_.imu.max_sample_gap_s) {
-        return "IMU gap of " + message_number(gap_s) +
-               " s before t = " + std::to_string(samples[i].t_ns) + " ns";
+      if (ns_to_s(samples[i].t_ns - samples[i - 1].t_ns) > cfg_.imu.max_sample_gap_s) {
+        return imu_gap_message(samples[i - 1].t_ns, samples[i].t_ns);
       }
     }
     return {};
@@ -755,8 +758,7 @@ class Estimator::Impl {
     std::optional<LidarStep> lidar;
     if (scan) {
       const double sweep_s = sweep_duration(*scan);
-      const Matrix6d P_pose = P_predicted.topLeftCorner<6, 6>();
-      lidar = lidar_->process(*scan, sweep_s, predicted, &P_pose,
+      lidar = lidar_->process(*scan, sweep_s, predicted, P_predicted.topLeftCorner<6, 6>(),
                               imu_between(t_ns, t_ns + s_to_ns(sweep_s)), health_.lidar_frontend,
                               timing);
     }
@@ -928,10 +930,15 @@ class Estimator::Impl {
       health_.initialized = false;
       return false;
     }
-    const bool biases_reset = good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2 ||
-                              good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps;
-    if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) good.b_a.setZero();
-    if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) good.b_g.setZero();
+    bool biases_reset = false;
+    if (good.b_a.norm() > cfg_.divergence.max_acc_bias_mps2) {
+      good.b_a.setZero();
+      biases_reset = true;
+    }
+    if (good.b_g.norm() > cfg_.divergence.max_gyro_bias_radps) {
+      good.b_g.setZero();
+      biases_reset = true;
+    }
     const InitialPriorConfig& p = cfg_.initial_prior;
     PriorOverrides priors;
     std::optional<OutagePlacement> placed;

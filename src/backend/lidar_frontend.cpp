@@ -12,9 +12,10 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
                              const PropagationParams& propagation)
     : config_(config), T_b_l_(T_b_l), propagation_(propagation), map_(config.map) {}
 
-LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
-                                 const Matrix6d* P_pose_b, const std::vector<ImuSample>& sweep_imu,
-                                 LidarHealth& health, ScanTiming& timing) const {
+ScanFeatures LidarFrontend::features(const LidarScan& scan, double sweep_s,
+                                     const NavState& predicted,
+                                     const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
+                                     ScanTiming& timing) const {
   auto t = StageClock::now();
   ScanHealth scan_health;
   LidarScan clean = preprocess_scan(scan, config_.preprocess, &scan_health);
@@ -31,19 +32,26 @@ LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const Na
   timing.deskew_ms = ms_since(t);
 
   t = StageClock::now();
-  LidarStep step;
-  step.features = extract_features(clean, config_.preprocess.num_rings, config_.features);
+  ScanFeatures f = extract_features(clean, config_.preprocess.num_rings, config_.features);
   timing.features_ms = ms_since(t);
+  return f;
+}
+
+LidarStep LidarFrontend::process(const LidarScan& scan, double sweep_s, const NavState& predicted,
+                                 const Matrix6d& P_pose_b, const std::vector<ImuSample>& sweep_imu,
+                                 LidarHealth& health, ScanTiming& timing) const {
+  LidarStep step;
+  step.features = features(scan, sweep_s, predicted, sweep_imu, health, timing);
 
   // The map frame is the world frame: register from the IMU-predicted LiDAR pose. Its covariance
   // in the LiDAR tangent is A·P_b·Aᵀ with A = ∂δ_l/∂δ_b (lidar_measurement.hpp).
-  t = StageClock::now();
+  const auto t = StageClock::now();
   if (!map_empty()) {
     const SE3 T_w_l = predicted.T_w_b() * T_b_l_;
     std::optional<RegistrationPrior> prior;
-    if (config_.use_prediction_prior && P_pose_b) {
+    if (config_.use_prediction_prior) {
       const Matrix6d A = lidar_from_body_tangent(T_w_l, T_b_l_);
-      Matrix6d P_l = A * *P_pose_b * A.transpose();
+      Matrix6d P_l = A * P_pose_b * A.transpose();
       P_l = 0.5 * (P_l + P_l.transpose());
       prior = RegistrationPrior{T_w_l, P_l.ldlt().solve(Matrix6d::Identity())};
     }

@@ -27,18 +27,22 @@ class LidarFrontend {
   LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l,
                 const PropagationParams& propagation);
 
-  /// Deskews `scan` with the IMU from the predicted state at its stamp and registers it against
-  /// the local map (no registration while the map is empty), with the prediction and its body
-  /// pose covariance `P_pose_b` ([δp, δθ], docs/conventions.md) as the registration prior when
-  /// `use_prediction_prior` is set and `P_pose_b` is given (null: the map alone places the scan,
-  /// as after an IMU outage, where the prediction is only a starting point). Counts into `health`.
+  /// Preprocesses `scan`, deskews it with the IMU from the predicted state at its stamp and
+  /// extracts its features (frame l at the scan stamp). Counts into `health`.
+  ScanFeatures features(const LidarScan& scan, double sweep_s, const NavState& predicted,
+                        const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
+                        ScanTiming& timing) const;
+
+  /// features(), then registration against the local map (none while the map is empty), with
+  /// the prediction and its body pose covariance `P_pose_b` ([δp, δθ], docs/conventions.md) as
+  /// the registration prior when `use_prediction_prior` is set.
   LidarStep process(const LidarScan& scan, double sweep_s, const NavState& predicted,
-                    const Matrix6d* P_pose_b, const std::vector<ImuSample>& sweep_imu,
+                    const Matrix6d& P_pose_b, const std::vector<ImuSample>& sweep_imu,
                     LidarHealth& health, ScanTiming& timing) const;
 
-  /// Registers features of `process` again against the map alone, from the body pose `T_w_b`
-  /// (the LiDAR pose T_w_b·T_b_l): another starting point for the same scan; with `config`
-  /// instead of the frontend's own registration settings when given.
+  /// Registers features against the map alone (no prior), from the body pose `T_w_b` (the
+  /// LiDAR pose T_w_b·T_b_l); with `config` instead of the frontend's own registration settings
+  /// when given.
   RegistrationResult register_from(const ScanFeatures& features, const SE3& T_w_b,
                                    const RegistrationConfig* config = nullptr) const;
   const LidarFrontendConfig& config() const { return config_; }

@@ -55,8 +55,7 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
   try {
     // 1. The heading hypotheses, on the features deskewed at the guess.
     LidarHealth scratch;
-    const LidarStep at_guess =
-        lidar.process(scan, sweep_s, guess, nullptr, sweep_imu, scratch, timing);
+    const ScanFeatures at_guess = lidar.features(scan, sweep_s, guess, sweep_imu, scratch, timing);
     // A gate as wide as the guess's uncertainty, and the iterations to travel it (0.5 m per
     // step at the default clamp) and refine. With a scan's 1 m gate, 12 of a fuzz's 140 outage
     // runs ended more than 0.1 m off; with 3 m, 6 (docs/backend.md).
@@ -67,7 +66,7 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     std::vector<RegistrationResult> results;
     for (const double offset : yaw_offsets_rad()) {
       const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
-      results.push_back(lidar.register_from(at_guess.features, T_w_b, &wide));
+      results.push_back(lidar.register_from(at_guess, T_w_b, &wide));
     }
     const RegistrationResult* best = nullptr;
     for (const RegistrationResult& r : results) {
@@ -87,11 +86,10 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     if (!kept.is_valid() || kept.v_w.norm() > max_speed_mps) return std::nullopt;
     // 4. Once more, deskewed at the kept hypothesis's pose and velocity.
     LidarHealth final_pass;
-    const LidarStep step =
-        lidar.process(scan, sweep_s, kept, nullptr, sweep_imu, final_pass, timing);
-    if (!step.reg || !counts(*step.reg)) return std::nullopt;
-    OutagePlacement placed{*step.reg,
-                           placed_state(kept, body_pose(*step.reg, lidar.T_b_l()), before),
+    const RegistrationResult reg = lidar.register_from(
+        lidar.features(scan, sweep_s, kept, sweep_imu, final_pass, timing), kept.T_w_b());
+    if (!counts(reg)) return std::nullopt;
+    OutagePlacement placed{reg, placed_state(kept, body_pose(reg, lidar.T_b_l()), before),
                            runner_up, final_pass};
     if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;
     return placed;

@@ -55,9 +55,9 @@ struct Fixture {
     before.v_w = Eigen::Vector3d(0.5, 0.0, 0.0);
     LidarHealth health;
     ScanTiming timing;
-    const LidarStep first = lidar.process(scan_of(scene, before.T_w_b(), kBeforeNs, 3), 0.1, before,
-                                          nullptr, {}, health, timing);
-    lidar.add_keyframe(before.T_w_b(), first.features);
+    const ScanFeatures first = lidar.features(scan_of(scene, before.T_w_b(), kBeforeNs, 3), 0.1,
+                                              before, {}, health, timing);
+    lidar.add_keyframe(before.T_w_b(), first);
   }
 
   // The constant-velocity guess at the scan: the old heading, 0.5 m/s along x for 2 s.
