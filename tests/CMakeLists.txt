@@ -47,6 +47,11 @@ if(TARGET lpvimo_register AND EXISTS ${LPVIMO_LIDAR_DATA}/source.ply)
   list(APPEND runner_cases
     "register_nan_init|$<TARGET_FILE:lpvimo_register>,${LPVIMO_LIDAR_DATA}/source.ply,${LPVIMO_LIDAR_DATA}/target.ply,--init,0,0,0,0,0,nan|lpvimo_register: --init: every value must be finite")
 endif()
+if(TARGET lpvimo_outages)
+  list(APPEND runner_cases
+    "outages_window|$<TARGET_FILE:lpvimo_outages>,--config,${PROJECT_SOURCE_DIR}/configs/lio.yaml,--imu,4|--imu: '4' is not START.LENGTH"
+    "outages_seeds|$<TARGET_FILE:lpvimo_outages>,--config,${PROJECT_SOURCE_DIR}/configs/lio.yaml,--seeds,9-3|--seeds: '9-3' is not N or FIRST-LAST")
+endif()
 set(LPVIMO_MOSAIC ${PROJECT_SOURCE_DIR}/../shared/data/polarization/polarizer_IMX250MZR.png)
 if(TARGET lpvimo_polarize AND EXISTS ${LPVIMO_MOSAIC})
   list(APPEND runner_cases
@@ -62,6 +67,17 @@ foreach(case IN LISTS runner_cases)
   set_tests_properties(runner_bad_input_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${message}"
                        LABELS unit)
 endforeach()
+
+# lpvimo_outages through one IMU outage: its summary of one run (the estimator's own outage
+# tests are tests/backend/estimator_outage_test.cpp).
+if(TARGET lpvimo_outages)
+  add_test(NAME runner_outages_one_run
+    COMMAND lpvimo_outages --scene a --config ${PROJECT_SOURCE_DIR}/configs/lio.yaml --seeds 101
+            --duration 8 --imu 4,1 --lidar 4.5,0.3)
+  set_tests_properties(runner_outages_one_run PROPERTIES LABELS "integration" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION
+      "1 runs. failed [(]exception, non-finite state, message unaccounted[)]: 0\none restart per IMU outage: 1 of 1\n")
+endif()
 
 # Installs lpvimo into a temporary prefix and builds + runs tests/downstream against it with
 # find_package(lpvimo CONFIG REQUIRED): the minimal example users copy.

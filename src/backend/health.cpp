@@ -18,4 +18,9 @@ const char* to_string(SubsystemStatus status) {
   return "unknown";
 }
 
+std::uint64_t SensorHealth::accounted() const {
+  return used + superseded + skipped + pending + unprocessed + rejected_invalid + rejected_order +
+         rejected_late + ignored + gated;
+}
+
 }  // namespace lpvimo

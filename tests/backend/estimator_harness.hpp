@@ -82,10 +82,7 @@ class Harness : public DatasetConsumer {
 inline EstimatorConfig lio_config() { return EstimatorConfig::load_file("configs/lio.yaml"); }
 
 /// The sum of a sensor's counters: every message received ends in exactly one of them.
-inline std::uint64_t accounted(const SensorHealth& h) {
-  return h.used + h.superseded + h.skipped + h.pending + h.unprocessed + h.rejected_invalid +
-         h.rejected_order + h.rejected_late + h.ignored + h.gated;
-}
+inline std::uint64_t accounted(const SensorHealth& h) { return h.accounted(); }
 
 /// The harness with no IMU sample in [start_s, end_s): an IMU outage.
 class ImuOutage : public Harness {

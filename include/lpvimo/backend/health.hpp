@@ -39,6 +39,9 @@ struct SensorHealth {
   std::uint64_t ignored = 0;     ///< not fused: the sensor is off (in the config, or for this run)
   std::uint64_t superseded = 0;  ///< not fused: a reading nearer the state stood for it
   std::string last_error;        ///< why the last message was rejected
+
+  /// The sum of the counters after `received`: equal to it when every message is accounted for.
+  std::uint64_t accounted() const;
 };
 
 /// LiDAR front-end statistics.
