@@ -14,6 +14,8 @@
 #include <string>
 #include <utility>
 
+#include <cstdio>
+#include <cstdlib>
 #include "aiding_fusion.hpp"
 #include "lidar_frontend.hpp"
 #include "lpvimo/backend/lidar_measurement.hpp"
@@ -28,6 +30,7 @@
 #include "lpvimo/imu/static_init.hpp"
 #include "lpvimo/lidar/voxel_filter.hpp"
 #include "outage_placement.hpp"
+#include "outage_track.hpp"
 #include "stage_clock.hpp"
 #include "visual_fusion.hpp"
 
@@ -202,7 +205,7 @@ class Estimator::Impl {
         })) {
       return reject(h, MessageStatus::kRejectedInvalid, "scan without a finite return", scan.t_ns);
     }
-    if (!imu_ahead_ok(scan.t_ns)) {
+    if (!imu_ahead_ok(scan.t_ns) && !continues_through_imu_outage(scan.t_ns)) {
       return reject(h, MessageStatus::kRejectedInvalid, "scan " + lead_report(scan.t_ns),
                     scan.t_ns);
     }
@@ -468,6 +471,17 @@ class Estimator::Impl {
   bool imu_ahead_ok(TimeNs t_ns) const {
     return imu_.empty() || ns_to_s(t_ns - imu_.back().t_ns) <= cfg_.max_stamp_lead_s;
   }
+  // A scan further ahead of the IMU than max_stamp_lead_s is kept when the LiDAR stream went on
+  // through an IMU outage: the scan before it was already further ahead of the last IMU sample
+  // than imu.max_sample_gap_s (a stray stamp in a running stream has no such predecessor), and
+  // it lies at most lidar.outage_track_max_s after that sample. The outage track registers it.
+  bool continues_through_imu_outage(TimeNs t_ns) const {
+    if (!initialized_ || !lidar_ || imu_.empty()) return false;
+    const TimeNs newest = scans_.empty() ? last_scan_ns_ : scans_.back().t_ns;
+    return newest != std::numeric_limits<TimeNs>::min() && t_ns > newest &&
+           ns_to_s(newest - imu_.back().t_ns) > cfg_.imu.max_sample_gap_s &&
+           ns_to_s(t_ns - imu_.back().t_ns) <= cfg_.lidar.outage_track_max_s;
+  }
   std::string lead_report(TimeNs t_ns) const {
     return "stamped " + std::to_string(ns_to_s(t_ns - imu_.back().t_ns)) +
            " s ahead of the newest IMU sample (max_stamp_lead_s = " +
@@ -545,18 +559,45 @@ class Estimator::Impl {
         continue;
       }
       // A sweep inside an IMU outage has no motion to deskew or predict with; each such scan
-      // used to restart the window. Skipped: the first scan after the outage restarts it once.
+      // used to restart the window. It extends the outage track instead (outage_track.hpp),
+      // and the first scan after the outage restarts the window once, placed by the track.
       if (initialized_) {
         if (const std::string gap = imu_gap_report(imu_between(current.t_ns, t_end));
             !gap.empty()) {
-          ++health_.lidar.skipped;
-          health_.lidar.last_error = "scan inside an IMU outage (" + gap + ")";
+          track_through_outage(current, gap);
           continue;
         }
       }
       handle_update(current.t_ns, &current);
       trim_imu();
     }
+  }
+
+  // A scan inside an IMU outage: one step of the outage track (started at the last good state
+  // for a new outage), `used` when it registers, else `skipped`.
+  void track_through_outage(const LidarScan& scan, const std::string& gap) {
+    if (!outage_track_.started_at(last_good_.t_ns)) outage_track_.start(last_good_);
+    const bool was_lost = outage_track_.lost();
+    const std::optional<OutagePlacement> placed =
+        outage_track_.step(*lidar_, scan, sweep_duration(scan), {}, cfg_.divergence.max_speed_mps);
+    if (!placed) {
+      ++health_.lidar.skipped;
+      health_.lidar.last_error = "scan inside an IMU outage (" + gap + ")";
+      if (!was_lost && outage_track_.lost()) {
+        health_.lidar.last_error += ", not tracked: " + outage_track_.lost_reason();
+      }
+      return;
+    }
+    ++health_.lidar.used;
+    count_placement(*placed);
+  }
+
+  // An outage registration (a track step or the restart's placement) into the LiDAR's health.
+  void count_placement(const OutagePlacement& placed) {
+    StateUpdate unreported;
+    record_registration(placed.reg, &unreported);
+    health_.lidar_frontend.points_dropped += placed.counts.points_dropped;
+    health_.lidar_frontend.scans_without_time += placed.counts.scans_without_time;
   }
 
   // Without LiDAR: the first tick is static_window_s after the first IMU sample (enough history
@@ -959,19 +1000,41 @@ class Estimator::Impl {
       }
       if (!carried && across_outage) {
         // The old pose at the usual inflated σs made a moving platform's window explain the
-        // LiDAR's displacement by an accelerometer bias, restart after restart.
-        const double dt_s = ns_to_s(t_ns - good.t_ns);
-        const NavState before = good;
+        // LiDAR's displacement by an accelerometer bias, restart after restart. The guess
+        // starts from the outage track's newest pose: the last good state when no scan inside
+        // the outage was tracked.
+        NavState before = good;
+        const bool tracked = outage_track_.started_at(last_good_.t_ns) && outage_track_.has_poses();
+        if (tracked) {
+          const NavState& n = outage_track_.newest();  // its biases are the unreset ones
+          before.t_ns = n.t_ns;
+          before.q_w_b = n.q_w_b;
+          before.p_w_b = n.p_w_b;
+          before.v_w = n.v_w;
+          health_.last_event +=
+              "; tracked through it by " + std::to_string(outage_track_.steps()) + " scans";
+        }
+        const double dt_s = ns_to_s(t_ns - before.t_ns);
         // An outage does not change the biases the last good window estimated (unless they
         // were reset above): their prior keeps the un-inflated σs.
         if (!biases_reset) priors.bias_inflation = 1.0;
-        good.p_w_b += good.v_w * dt_s;
+        good = before;
+        good.p_w_b += before.v_w * dt_s;
         good.t_ns = t_ns;
+        bool stepped = false;  // placed by one more step of the track
         if (scan && lidar_) {
           const double sweep_s = sweep_duration(*scan);
-          placed = place_after_outage(*lidar_, *scan, sweep_s,
-                                      imu_between(t_ns, t_ns + s_to_ns(sweep_s)), good, before,
-                                      cfg_.divergence.max_speed_mps);
+          const std::vector<ImuSample> sweep_imu = imu_between(t_ns, t_ns + s_to_ns(sweep_s));
+          if (tracked && outage_track_.can_step_to(t_ns)) {
+            placed = outage_track_.step(*lidar_, *scan, sweep_s, sweep_imu,
+                                        cfg_.divergence.max_speed_mps);
+            stepped = placed.has_value();
+            if (!stepped) health_.last_event += "; its next step " + outage_track_.lost_reason();
+          }
+          if (!placed) {
+            placed = place_after_outage(*lidar_, *scan, sweep_s, sweep_imu, good, before,
+                                        cfg_.divergence.max_speed_mps);
+          }
           if (placed && placed->runner_up_ratio >= kAmbiguousInlierRatio) {
             health_.last_event +=
                 "; not placed by the first scan after it: ambiguous (a distinct "
@@ -980,21 +1043,23 @@ class Estimator::Impl {
                 " % of the best one's inliers)";
             placed.reset();
           }
-          if (placed) {
-            StateUpdate unreported;  // counts the registration into the LiDAR's health
-            record_registration(placed->reg, &unreported);
-            health_.lidar_frontend.points_dropped += placed->counts.points_dropped;
-            health_.lidar_frontend.scans_without_time += placed->counts.scans_without_time;
-          }
+          if (placed) count_placement(*placed);
         }
         if (placed) {
-          // The map places the body (its LiDAR factor replaces the pose prior). The velocity is
-          // the mean through the outage; the end velocity may lie anywhere from rest to twice
-          // the mean, and a constant acceleration would end |mean − v_before| beyond it: σ as
-          // large as the larger of the two. The next scans then fix it.
+          // The map places the body (its LiDAR factor replaces the pose prior). After a search
+          // the velocity is the mean since `before`; the end velocity may lie anywhere from
+          // rest to twice the mean, and a constant acceleration would end |mean − v_before|
+          // beyond it: σ as large as the larger of the two. After a step it is the track's
+          // mean over its last 0.5 s, within a·0.25 s of the end velocity: the inflated σ. The
+          // next scans then fix it.
+          const Eigen::Vector3d b_a = good.b_a, b_g = good.b_g;
           good = placed->state;
-          priors.velocity_sigma_mps = std::max({p.reinit_inflation * p.velocity_sigma_mps,
-                                                good.v_w.norm(), (good.v_w - before.v_w).norm()});
+          good.b_a = b_a;
+          good.b_g = b_g;
+          priors.velocity_sigma_mps =
+              stepped ? p.reinit_inflation * p.velocity_sigma_mps
+                      : std::max({p.reinit_inflation * p.velocity_sigma_mps, good.v_w.norm(),
+                                  (good.v_w - before.v_w).norm()});
           priors.pose = false;
         } else {
           // Constant velocity, with σs as large as the velocity and the distance it covers.
@@ -1015,6 +1080,7 @@ class Estimator::Impl {
     aiding_.add_first_state_factors(window_, w);
     newest_covariance_ = window_.newest_covariance();
     last_good_ = good;
+    outage_track_.clear();
     return placed.has_value();
   }
 
@@ -1058,6 +1124,7 @@ class Estimator::Impl {
   std::deque<RangeSample> range_;
   std::map<std::string, TimeNs> last_aiding_ns_;  // newest stamp taken per aiding stream
   TimeNs last_scan_ns_ = std::numeric_limits<TimeNs>::min();
+  OutageTrack outage_track_;  // the body through an IMU outage, from its scans
   TimeNs last_state_ns_ = std::numeric_limits<TimeNs>::min();  // state clock without LiDAR
   bool initialized_ = false;
   NavState last_good_;

@@ -15,7 +15,8 @@ LidarFrontend::LidarFrontend(const LidarFrontendConfig& config, const SE3& T_b_l
 ScanFeatures LidarFrontend::features(const LidarScan& scan, double sweep_s,
                                      const NavState& predicted,
                                      const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
-                                     ScanTiming& timing) const {
+                                     ScanTiming& timing,
+                                     const Eigen::Vector3d& omega_b_without_imu) const {
   auto t = StageClock::now();
   ScanHealth scan_health;
   LidarScan clean = preprocess_scan(scan, config_.preprocess, &scan_health);
@@ -23,7 +24,13 @@ ScanFeatures LidarFrontend::features(const LidarScan& scan, double sweep_s,
   timing.preprocess_ms = ms_since(t);
 
   t = StageClock::now();
-  if (clean.has_time) {
+  if (clean.has_time && sweep_imu.empty()) {
+    // Inside an IMU outage: the predicted velocity and the given rate, held constant.
+    deskew_scan(
+        clean,
+        ConstantTwistMotion(omega_b_without_imu, predicted.R_w_b().transpose() * predicted.v_w),
+        T_b_l_);
+  } else if (clean.has_time) {
     const ImuScanMotion motion(predicted, sweep_imu, sweep_s, config_.deskew_knots, propagation_);
     deskew_scan(clean, motion, T_b_l_);
   } else {

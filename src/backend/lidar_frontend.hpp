@@ -28,10 +28,13 @@ class LidarFrontend {
                 const PropagationParams& propagation);
 
   /// Preprocesses `scan`, deskews it with the IMU from the predicted state at its stamp and
-  /// extracts its features (frame l at the scan stamp). Counts into `health`.
+  /// extracts its features (frame l at the scan stamp). Counts into `health`. Without samples
+  /// (a sweep inside an IMU outage) the deskew holds the predicted velocity and the body rate
+  /// `omega_b_without_imu` [rad/s] constant.
   ScanFeatures features(const LidarScan& scan, double sweep_s, const NavState& predicted,
                         const std::vector<ImuSample>& sweep_imu, LidarHealth& health,
-                        ScanTiming& timing) const;
+                        ScanTiming& timing,
+                        const Eigen::Vector3d& omega_b_without_imu = Eigen::Vector3d::Zero()) const;
 
   /// features(), then registration against the local map (none while the map is empty), with
   /// the prediction and its body pose covariance `P_pose_b` ([δp, δθ], docs/conventions.md) as

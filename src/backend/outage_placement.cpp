@@ -23,12 +23,6 @@ std::vector<double> yaw_offsets_rad() {
   return offsets;
 }
 
-// Not `converged`: a hypothesis that starts metres from the answer may still be moving when the
-// iterations end (a 4 s outage from rest: the right pose, 2.3 m from the guess, was after 30).
-bool counts(const RegistrationResult& r) { return r.ok() && !r.degenerate(); }
-
-SE3 body_pose(const RegistrationResult& r, const SE3& T_b_l) { return r.T_m_l * T_b_l.inverse(); }
-
 bool distinct(const SE3& a, const SE3& b) {
   return (a.translation() - b.translation()).norm() > kDistinctDistanceM ||
          so3_log(a.rotation().transpose() * b.rotation()).norm() > kDistinctAngleRad;
@@ -44,6 +38,12 @@ NavState placed_state(const NavState& from, const SE3& T_w_b, const NavState& be
 }
 
 }  // namespace
+
+// Not `converged`: a hypothesis that starts metres from the answer may still be moving when the
+// iterations end (a 4 s outage from rest: the right pose, 2.3 m from the guess, was after 30).
+bool can_place(const RegistrationResult& r) { return r.ok() && !r.degenerate(); }
+
+SE3 body_pose(const RegistrationResult& r, const SE3& T_b_l) { return r.T_m_l * T_b_l.inverse(); }
 
 std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, const LidarScan& scan,
                                                   double sweep_s,
@@ -70,14 +70,14 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     }
     const RegistrationResult* best = nullptr;
     for (const RegistrationResult& r : results) {
-      if (counts(r) && (!best || r.inliers > best->inliers)) best = &r;
+      if (can_place(r) && (!best || r.inliers > best->inliers)) best = &r;
     }
     if (!best) return std::nullopt;
     // 2. The best distinct pose's share of the best's inliers.
     const SE3 T_best = body_pose(*best, lidar.T_b_l());
     double runner_up = 0.0;
     for (const RegistrationResult& r : results) {
-      if (counts(r) && distinct(body_pose(r, lidar.T_b_l()), T_best)) {
+      if (can_place(r) && distinct(body_pose(r, lidar.T_b_l()), T_best)) {
         runner_up = std::max(runner_up, static_cast<double>(r.inliers) / best->inliers);
       }
     }
@@ -88,7 +88,7 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     LidarHealth final_pass;
     const RegistrationResult reg = lidar.register_from(
         lidar.features(scan, sweep_s, kept, sweep_imu, final_pass, timing), kept.T_w_b());
-    if (!counts(reg)) return std::nullopt;
+    if (!can_place(reg)) return std::nullopt;
     OutagePlacement placed{reg, placed_state(kept, body_pose(reg, lidar.T_b_l()), before),
                            runner_up, final_pass};
     if (!placed.state.is_valid() || placed.state.v_w.norm() > max_speed_mps) return std::nullopt;

@@ -1,4 +1,5 @@
-// Where the body is after an IMU outage, from the first LiDAR scan after it.
+// Where the body is after an IMU outage, from one LiDAR scan: the search that starts the
+// outage track (outage_track.hpp) and places the restart when no track reaches its scan.
 //
 // Through an outage the motion is unknown: the IMU that would carry the pose across it is what
 // is missing. The first scan after it is registered against the local map alone (the
@@ -53,6 +54,11 @@ struct OutagePlacement {
   LidarHealth counts;  ///< the final pass's points dropped and scans without time, to count
                        ///< into Health::lidar_frontend when the placement is used
 };
+
+/// A registration that can place a state: it succeeded without a degenerate direction.
+bool can_place(const RegistrationResult& r);
+/// The body pose a registration gives (its T_m_l, the map frame being the world frame).
+SE3 body_pose(const RegistrationResult& r, const SE3& T_b_l);
 
 /// Registers `scan` (stamp guess.t_ns, sweep `sweep_s`, `sweep_imu` the samples across it) as
 /// above, from `guess` (pose, velocity and biases at the scan stamp) after the last good state

@@ -3,7 +3,7 @@ lpvimo_add_test(lpvimo_backend_test SOURCES marginalization_test.cpp pose_prior_
                 sliding_window_test.cpp sliding_window_landmark_test.cpp lidar_measurement_test.cpp
                 state_propagation_covariance_test.cpp)
 lpvimo_add_test(lpvimo_estimator_test SOURCES estimator_test.cpp estimator_input_test.cpp
-                outage_placement_test.cpp)
+                outage_placement_test.cpp outage_track_test.cpp)
 target_include_directories(lpvimo_estimator_test PRIVATE ${PROJECT_SOURCE_DIR}/src/backend)
 lpvimo_add_test(lpvimo_estimator_visual_test SOURCES estimator_visual_test.cpp)
 # 14 s of camera simulation run twice (about 20 s in Release): the release run only.

@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "estimator_harness.hpp"
@@ -155,6 +156,38 @@ TEST(EstimatorInput, AnImuOutageUnderTheLidarRestartsOnce) {
   simulator.run(feed);
   est.flush();
   test::expect_one_restart_for_the_outage(est.health(), feed);
+}
+
+// A scan stamped 5 s ahead while the IMU runs is a stray: it is rejected, though an outage
+// would keep scans that far ahead (lidar.outage_track_max_s), and the stream goes on.
+TEST(EstimatorInput, AStrayScanFarAheadOfARunningImuIsRejected) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 6.0;
+  SceneSimulator simulator(make_scene('a'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/lio.yaml"), simulator.calib());
+  struct StrayScan : test::Harness {
+    using Harness::Harness;
+    Estimator* est = nullptr;
+    std::optional<MessageStatus> stray;
+    void on_lidar(const LidarScan& s) override {
+      if (!stray && s.t_ns >= s_to_ns(4.0)) {
+        LidarScan ahead = s;
+        ahead.t_ns += s_to_ns(5.0);
+        stray = est->add_lidar_scan(ahead);
+      }
+      Harness::on_lidar(s);
+    }
+  } feed(est, simulator.calib());
+  feed.est = &est;
+  simulator.run(feed);
+  est.flush();
+  const Health& h = est.health();
+  ASSERT_TRUE(feed.stray.has_value());
+  EXPECT_EQ(*feed.stray, MessageStatus::kRejectedInvalid);
+  EXPECT_EQ(h.lidar.rejected_invalid, 1u);
+  EXPECT_EQ(h.reinitializations, 0u) << h.last_event;
+  EXPECT_EQ(h.lidar.received, accounted(h.lidar));
+  EXPECT_GE(feed.results.size(), 50u);  // 10 Hz from the first state at 0.5 s
 }
 
 // A real outage (the stream goes on after the gap): reported once, one restart at its end,

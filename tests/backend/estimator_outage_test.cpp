@@ -1,6 +1,6 @@
-// IMU outages under a moving LiDAR platform: the first scan after the outage places the restart
-// state (docs/backend.md §"Message flow"). Scene a's cart starts from rest at 3.3 s, drives at
-// 1 m/s and turns by 90° at about 20–22 s.
+// IMU outages under a moving LiDAR platform: the scans inside the outage track the body, and
+// the first scan after it places the restart state (docs/backend.md §"Message flow"). Scene a's
+// cart starts from rest at 3.3 s, drives at 1 m/s and turns by 90° at about 20–22 s.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,6 +29,9 @@ TEST_P(ImuOutageUnderTheLidar, RestartsOnceFromTheFirstScanAfterIt) {
   simulator.run(feed);
   est.flush();
   test::expect_one_restart_for_the_outage(est.health(), feed);
+  // The scans inside the outage were registered (outage_track.hpp), and the restart reports it.
+  EXPECT_NE(est.health().last_event.find("tracked through it by"), std::string::npos)
+      << est.health().last_event;
   ASSERT_FALSE(feed.results.empty());
   // The first scan after the outage places the restart state (not reported); the next one is.
   const TimeNs end_ns = s_to_ns(start_s + length_s);
@@ -42,10 +45,11 @@ TEST_P(ImuOutageUnderTheLidar, RestartsOnceFromTheFirstScanAfterIt) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Outages, ImuOutageUnderTheLidar,
-                         ::testing::Values(std::make_pair(3.0, 1.0),  // the cart starts inside it
-                                           std::make_pair(3.0, 4.0),  // from rest to 1 m/s
-                                           std::make_pair(8.0, 2.0),  // at 1 m/s
-                                           std::make_pair(20.0, 2.0)  // a 90° turn inside it
+                         ::testing::Values(std::make_pair(3.0, 1.0),   // the cart starts inside it
+                                           std::make_pair(3.0, 4.0),   // from rest to 1 m/s
+                                           std::make_pair(8.0, 2.0),   // at 1 m/s
+                                           std::make_pair(20.0, 2.0),  // a 90° turn inside it
+                                           std::make_pair(18.0, 6.0)   // 6 m and the turn
                                            ),
                          [](const ::testing::TestParamInfo<std::pair<double, double>>& info) {
                            return "At" + std::to_string(static_cast<int>(info.param.first)) +

@@ -580,6 +580,8 @@ TEST(EstimatorConfig, ValuesFarBeyondAnyUseAreConfigErrors) {
       {"imu_noise_scale=1e308", "'imu_noise_scale'"},
       {"lidar.outage_search_radius_m=1e4", "'lidar.outage_search_radius_m'"},
       {"lidar.outage_search_radius_m=0", "'lidar.outage_search_radius_m'"},
+      {"lidar.outage_track_max_s=-1", "'lidar.outage_track_max_s'"},
+      {"lidar.outage_track_max_s=61", "'lidar.outage_track_max_s'"},
   };
   for (const auto& [assignment, named] : cases) {
     try {

@@ -7,58 +7,18 @@
 #include <cmath>
 #include <optional>
 
-#include "../lidar/ray_caster.hpp"
-#include "lpvimo/core/so3.hpp"
+#include "outage_test_scenes.hpp"
 
 namespace lpvimo {
 namespace {
 
-constexpr TimeNs kBeforeNs = 1'000'000'000;  // the last good state
-constexpr TimeNs kScanNs = 3'000'000'000;    // the first scan after a 2 s outage
+constexpr TimeNs kScanNs = 3'000'000'000;  // the first scan after a 2 s outage
+using test::room_scan;
+using test::scan_of;
+using test::symmetric_hall;
 
-LidarFrontendConfig vlp16_frontend() {
-  LidarFrontendConfig c;
-  const test::BeamPattern beams = test::vlp16();
-  c.preprocess.num_rings = beams.rings;
-  c.preprocess.min_elevation_deg = beams.min_elevation_deg;
-  c.preprocess.max_elevation_deg = beams.max_elevation_deg;
-  return c;
-}
-
-// A scan of `scene` from T_w_b, without per-point times (no deskew: the scan is static).
-LidarScan scan_of(const test::SimScene& scene, const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
-  LidarScan scan = test::simulate_scan(
-                       scene, test::vlp16(), [&](double) { return T_w_b; }, t_ns, 0.01, seed)
-                       .scan;
-  scan.has_time = false;
-  return scan;
-}
-LidarScan room_scan(const SE3& T_w_b, TimeNs t_ns, unsigned seed) {
-  return scan_of(test::room_scene(), T_w_b, t_ns, seed);
-}
-
-// A bare 20 m × 12 m hall: seen from near its centre, turned by 180° it looks the same.
-test::SimScene symmetric_hall() {
-  test::SimScene s;
-  s.boxes.push_back({{-10, -6, -1.5}, {10, 6, 4.5}});
-  return s;
-}
-
-struct Fixture {
-  LidarFrontend lidar{vlp16_frontend(), SE3(), PropagationParams()};
-  NavState before;
-
-  explicit Fixture(const test::SimScene& scene = test::room_scene()) {
-    before.t_ns = kBeforeNs;
-    before.q_w_b = Eigen::Quaterniond(rotation_from_rpy(0.0, 0.0, 0.2));
-    before.p_w_b = Eigen::Vector3d(0.0, 0.0, 0.0);
-    before.v_w = Eigen::Vector3d(0.5, 0.0, 0.0);
-    LidarHealth health;
-    ScanTiming timing;
-    const ScanFeatures first = lidar.features(scan_of(scene, before.T_w_b(), kBeforeNs, 3), 0.1,
-                                              before, {}, health, timing);
-    lidar.add_keyframe(before.T_w_b(), first);
-  }
+struct Fixture : test::MappedFrontend {
+  using MappedFrontend::MappedFrontend;
 
   // The constant-velocity guess at the scan: the old heading, 0.5 m/s along x for 2 s.
   NavState guess() const {
@@ -122,7 +82,7 @@ TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {
   const LidarScan scan = room_scan(truth, kScanNs, 5);
   // 1 m in 2 s is a mean speed of 0.5 m/s: beyond a bound of 0.1 m/s.
   EXPECT_FALSE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 0.1));
-  const LidarFrontend empty(vlp16_frontend(), SE3(), PropagationParams());
+  const LidarFrontend empty(test::vlp16_frontend(), SE3(), PropagationParams());
   EXPECT_FALSE(place_after_outage(empty, scan, 0.1, {}, f.guess(), f.before, 30.0));
   EXPECT_TRUE(place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 30.0));
 }
