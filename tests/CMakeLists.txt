@@ -76,7 +76,7 @@ if(TARGET lpvimo_outages)
             --duration 8 --imu 4,1 --lidar 4.5,0.3)
   set_tests_properties(runner_outages_one_run PROPERTIES LABELS "integration" TIMEOUT 300
     PASS_REGULAR_EXPRESSION
-      "1 runs. failed [(]exception, non-finite state, message unaccounted[)]: 0\none restart per IMU outage: 1 of 1\n")
+      "1 runs. failed [(]exception, no state, non-finite state, message unaccounted[)]: 0\none restart per IMU outage: 1 of 1\n")
 endif()
 
 # Installs lpvimo into a temporary prefix and builds + runs tests/downstream against it with

@@ -16,7 +16,6 @@
 #include <exception>
 #include <fstream>
 #include <iterator>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -101,11 +100,15 @@ struct RunResult {
     for (const TimeWindow& w : imu_outages) longest = std::max(longest, w.length_s);
     return longest;
   }
-  bool failed() const { return !error.empty() || nonfinite_states > 0 || !unaccounted.empty(); }
+  /// Threw, left no state, produced a non-finite one, or lost track of a message.
+  bool failed() const {
+    return !error.empty() || states == 0 || nonfinite_states > 0 || !unaccounted.empty();
+  }
 };
 
-// Two IMU windows closer than one sample period at 200 Hz leave no sample between them.
-constexpr double kImuWindowMergeGapS = 0.011;
+// IMU windows less than a sweep and a scan period apart (10 Hz) leave no complete sweep between
+// them to restart at: the estimator restarts once, after the second.
+constexpr double kImuWindowMergeGapS = 0.2;
 // An outage this close to the end may not have been followed by a restart yet.
 constexpr double kRestartMarginS = 0.5;
 
@@ -156,8 +159,10 @@ RunResult run_one(char scene, const lpvimo::EstimatorConfig& config, std::uint64
         {"imu", &h.imu},   {"lidar", &h.lidar}, {"mag", &h.mag},
         {"flow", &h.flow}, {"range", &h.range}, {"camera", &h.camera}};
     for (const auto& [name, s] : sensors) {
-      if (s->accounted() != s->received)
+      // After flush() nothing may still be pending.
+      if (s->accounted() != s->received || s->pending != 0) {
         r.unaccounted += std::string(r.unaccounted.empty() ? "" : " ") + name;
+      }
     }
     compare_with_truth(feed, r);
   } catch (const std::exception& e) {  // a finding of the run, not a reason to stop the others
@@ -203,8 +208,9 @@ void print_summary(const std::vector<RunResult>& runs, double rmse_limit_m) {
               std::to_string(r.expected_restarts) + ")";
     }
   }
-  std::printf("%zu runs; failed (exception, non-finite state, message unaccounted): %zu\n",
-              runs.size(), failed);
+  std::printf(
+      "%zu runs; failed (exception, no state, non-finite state, message unaccounted): %zu\n",
+      runs.size(), failed);
   std::printf("one restart per IMU outage: %zu of %zu%s%s\n", as_expected, runs.size(),
               more.empty() ? "" : "; otherwise seeds", more.c_str());
   std::printf("longest IMU outage   runs   position RMSE > %.2f m   worst RMSE [m]\n",
@@ -234,25 +240,25 @@ void print_summary(const std::vector<RunResult>& runs, double rmse_limit_m) {
   }
 }
 
-// "A" or "A-B" → the seeds A..B.
+// "A" or "A-B" (decimal, A ≤ B, at most 100 000 seeds) → the seeds A..B.
 std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const auto decimal = [](const std::string& s) {
+    return !s.empty() && s.size() <= 18 &&
+           std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
   const std::size_t dash = text.find('-');
-  try {
-    std::size_t used = 0;
-    const std::uint64_t first = std::stoull(text.substr(0, dash), &used);
-    if (used != text.substr(0, dash).size()) throw std::invalid_argument(text);
-    std::uint64_t last = first;
-    if (dash != std::string::npos) {
-      last = std::stoull(text.substr(dash + 1), &used);
-      if (used != text.size() - dash - 1) throw std::invalid_argument(text);
+  const std::string first_text = text.substr(0, dash);
+  const std::string last_text = dash == std::string::npos ? first_text : text.substr(dash + 1);
+  if (decimal(first_text) && decimal(last_text)) {
+    const std::uint64_t first = std::stoull(first_text), last = std::stoull(last_text);
+    if (first <= last && last - first < 100000) {
+      std::vector<std::uint64_t> seeds;
+      for (std::uint64_t s = first; s <= last; ++s) seeds.push_back(s);
+      return seeds;
     }
-    if (last < first || last - first >= 100000) throw std::invalid_argument(text);
-    std::vector<std::uint64_t> seeds;
-    for (std::uint64_t s = first; s <= last; ++s) seeds.push_back(s);
-    return seeds;
-  } catch (const std::logic_error&) {
-    throw lpvimo::InputError("--seeds: '" + text + "' is not N or FIRST-LAST (FIRST ≤ LAST)");
   }
+  throw lpvimo::InputError("--seeds: '" + text +
+                           "' is not N or FIRST-LAST (decimal, FIRST ≤ LAST, ≤ 100000 seeds)");
 }
 
 }  // namespace
@@ -283,6 +289,7 @@ int main(int argc, char** argv) {
       if (app.count("--imu")) plan.imu = lpvimo::outages::parse_windows(imu_text, "--imu");
       if (app.count("--lidar")) plan.lidar = lpvimo::outages::parse_windows(lidar_text, "--lidar");
       if (duration_s > 0.0) plan.duration_s = duration_s;
+      plan = lpvimo::outages::clipped(std::move(plan));
       runs.push_back(run_one(scene[0], config, seed, std::move(plan)));
       const RunResult& r = runs.back();
       std::printf(

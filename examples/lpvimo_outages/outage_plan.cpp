@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/io/csv_table.hpp"
@@ -47,6 +48,18 @@ std::vector<TimeWindow> merged(std::vector<TimeWindow> windows, double min_gap_s
     }
   }
   return out;
+}
+
+OutagePlan clipped(OutagePlan plan) {
+  for (std::vector<TimeWindow>* windows : {&plan.imu, &plan.lidar}) {
+    std::vector<TimeWindow> kept;
+    for (const TimeWindow& w : *windows) {
+      const double end_s = std::min(w.end_s(), plan.duration_s);
+      if (w.start_s < end_s) kept.push_back({w.start_s, end_s - w.start_s});
+    }
+    *windows = std::move(kept);
+  }
+  return plan;
 }
 
 std::vector<TimeWindow> parse_windows(const std::string& text, const std::string& option) {

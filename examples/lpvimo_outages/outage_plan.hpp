@@ -32,6 +32,9 @@ OutagePlan draw_outage_plan(std::uint64_t seed);
 /// than `min_gap_s` (too short for the stream to resume) merged into one.
 std::vector<TimeWindow> merged(std::vector<TimeWindow> windows, double min_gap_s);
 
+/// The plan with its windows cut to [0, duration_s] and the empty ones dropped.
+OutagePlan clipped(OutagePlan plan);
+
 /// "S,L;S,L" (start and length [s]) → windows. Throws InputError for anything else: a missing
 /// number, a negative start, a length that is not positive.
 std::vector<TimeWindow> parse_windows(const std::string& text, const std::string& option);

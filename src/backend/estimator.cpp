@@ -14,8 +14,6 @@
 #include <string>
 #include <utility>
 
-#include <cstdio>
-#include <cstdlib>
 #include "aiding_fusion.hpp"
 #include "lidar_frontend.hpp"
 #include "lpvimo/backend/lidar_measurement.hpp"
@@ -205,8 +203,11 @@ class Estimator::Impl {
         })) {
       return reject(h, MessageStatus::kRejectedInvalid, "scan without a finite return", scan.t_ns);
     }
-    if (!imu_ahead_ok(scan.t_ns) && !continues_through_imu_outage(scan.t_ns)) {
-      return reject(h, MessageStatus::kRejectedInvalid, "scan " + lead_report(scan.t_ns),
+    const bool far_ahead = !imu_ahead_ok(scan.t_ns);
+    if (far_ahead && !may_lead_through_outage(scan.t_ns)) {
+      return reject(h, MessageStatus::kRejectedInvalid,
+                    "scan " + lead_report(scan.t_ns) + " and beyond lidar.outage_track_max_s = " +
+                        message_number(cfg_.lidar.outage_track_max_s) + " s",
                     scan.t_ns);
     }
     if (scan.has_time) {
@@ -217,6 +218,7 @@ class Estimator::Impl {
         }
       }
     }
+    if (scan_held_) release_held_scan(scan.t_ns);
     const TimeNs newest = scans_.empty() ? last_scan_ns_ : scans_.back().t_ns;
     if (scan.t_ns <= newest) {
       if (scan.t_ns <= last_scan_ns_) {
@@ -227,10 +229,32 @@ class Estimator::Impl {
                     scan.t_ns == newest ? "duplicate scan stamp" : "scan stamp going back",
                     scan.t_ns);
     }
-    scans_.push_back(std::move(scan));
     ++h.pending;
+    if (far_ahead) {
+      scan_held_ = std::move(scan);
+      return MessageStatus::kAccepted;
+    }
+    scans_.push_back(std::move(scan));
     process(false);
     return MessageStatus::kAccepted;
+  }
+
+  // The scan held for being far ahead of the IMU, when the next scan comes at `next_ns`: if
+  // that one follows it, the LiDAR went on through an IMU outage and the held scan is kept;
+  // if not, the held stamp was a stray.
+  void release_held_scan(TimeNs next_ns) {
+    LidarScan held = std::move(*scan_held_);
+    scan_held_.reset();
+    if (next_ns > held.t_ns) {
+      scans_.push_back(std::move(held));
+      process(false);
+      return;
+    }
+    --health_.lidar.pending;
+    reject(health_.lidar, MessageStatus::kRejectedInvalid,
+           "scan stamp " + std::to_string(held.t_ns) +
+               " ns far ahead of the IMU, and the next scan did not follow it",
+           held.t_ns);
   }
 
   MessageStatus add_magnetometer(const MagSample& m) {
@@ -300,6 +324,7 @@ class Estimator::Impl {
   void flush() {
     // The last sample after a gap: nothing came to contradict it.
     if (imu_held_) accept_imu(*std::exchange(imu_held_, std::nullopt), true);
+    if (scan_held_) scans_.push_back(std::move(*std::exchange(scan_held_, std::nullopt)));
     process(true);
     health_.camera.unprocessed += cam_.size();
     health_.camera.pending -= cam_.size();
@@ -471,15 +496,12 @@ class Estimator::Impl {
   bool imu_ahead_ok(TimeNs t_ns) const {
     return imu_.empty() || ns_to_s(t_ns - imu_.back().t_ns) <= cfg_.max_stamp_lead_s;
   }
-  // A scan further ahead of the IMU than max_stamp_lead_s is kept when the LiDAR stream went on
-  // through an IMU outage: the scan before it was already further ahead of the last IMU sample
-  // than imu.max_sample_gap_s (a stray stamp in a running stream has no such predecessor), and
-  // it lies at most lidar.outage_track_max_s after that sample. The outage track registers it.
-  bool continues_through_imu_outage(TimeNs t_ns) const {
-    if (!initialized_ || !lidar_ || imu_.empty()) return false;
-    const TimeNs newest = scans_.empty() ? last_scan_ns_ : scans_.back().t_ns;
-    return newest != std::numeric_limits<TimeNs>::min() && t_ns > newest &&
-           ns_to_s(newest - imu_.back().t_ns) > cfg_.imu.max_sample_gap_s &&
+  // A scan further ahead of the IMU than max_stamp_lead_s may be an IMU outage under a LiDAR
+  // that goes on (the outage track registers its scans), up to lidar.outage_track_max_s after
+  // the last IMU sample. It is held until the next scan tells (release_held_scan), as add_imu
+  // holds a sample after a gap.
+  bool may_lead_through_outage(TimeNs t_ns) const {
+    return initialized_ && lidar_ && !imu_.empty() &&
            ns_to_s(t_ns - imu_.back().t_ns) <= cfg_.lidar.outage_track_max_s;
   }
   std::string lead_report(TimeNs t_ns) const {
@@ -577,13 +599,12 @@ class Estimator::Impl {
   // for a new outage), `used` when it registers, else `skipped`.
   void track_through_outage(const LidarScan& scan, const std::string& gap) {
     if (!outage_track_.started_at(last_good_.t_ns)) outage_track_.start(last_good_);
-    const bool was_lost = outage_track_.lost();
     const std::optional<OutagePlacement> placed =
         outage_track_.step(*lidar_, scan, sweep_duration(scan), {}, cfg_.divergence.max_speed_mps);
     if (!placed) {
       ++health_.lidar.skipped;
       health_.lidar.last_error = "scan inside an IMU outage (" + gap + ")";
-      if (!was_lost && outage_track_.lost()) {
+      if (outage_track_.lost()) {
         health_.lidar.last_error += ", not tracked: " + outage_track_.lost_reason();
       }
       return;
@@ -1025,13 +1046,18 @@ class Estimator::Impl {
         if (scan && lidar_) {
           const double sweep_s = sweep_duration(*scan);
           const std::vector<ImuSample> sweep_imu = imu_between(t_ns, t_ns + s_to_ns(sweep_s));
+          bool searched = false;  // by the track's step, which need not be repeated
           if (tracked && outage_track_.can_step_to(t_ns)) {
             placed = outage_track_.step(*lidar_, *scan, sweep_s, sweep_imu,
                                         cfg_.divergence.max_speed_mps);
             stepped = placed.has_value();
-            if (!stepped) health_.last_event += "; its next step " + outage_track_.lost_reason();
+            searched = outage_track_.last_step_searched();
+            if (!stepped) {
+              health_.last_event +=
+                  "; the track lost the first scan after it: " + outage_track_.lost_reason();
+            }
           }
-          if (!placed) {
+          if (!placed && !searched) {
             placed = place_after_outage(*lidar_, *scan, sweep_s, sweep_imu, good, before,
                                         cfg_.divergence.max_speed_mps);
           }
@@ -1056,10 +1082,12 @@ class Estimator::Impl {
           good = placed->state;
           good.b_a = b_a;
           good.b_g = b_g;
+          const double baseline_s = outage_track_.newest_velocity_baseline_s();
+          const bool half_second_mean = stepped && baseline_s >= 0.4 && baseline_s <= 0.6;
           priors.velocity_sigma_mps =
-              stepped ? p.reinit_inflation * p.velocity_sigma_mps
-                      : std::max({p.reinit_inflation * p.velocity_sigma_mps, good.v_w.norm(),
-                                  (good.v_w - before.v_w).norm()});
+              half_second_mean ? p.reinit_inflation * p.velocity_sigma_mps
+                               : std::max({p.reinit_inflation * p.velocity_sigma_mps,
+                                           good.v_w.norm(), (good.v_w - before.v_w).norm()});
           priors.pose = false;
         } else {
           // Constant velocity, with σs as large as the velocity and the distance it covers.
@@ -1124,7 +1152,8 @@ class Estimator::Impl {
   std::deque<RangeSample> range_;
   std::map<std::string, TimeNs> last_aiding_ns_;  // newest stamp taken per aiding stream
   TimeNs last_scan_ns_ = std::numeric_limits<TimeNs>::min();
-  OutageTrack outage_track_;  // the body through an IMU outage, from its scans
+  std::optional<LidarScan> scan_held_;  // far ahead of the IMU, until the next scan follows it
+  OutageTrack outage_track_;            // the body through an IMU outage, from its scans
   TimeNs last_state_ns_ = std::numeric_limits<TimeNs>::min();  // state clock without LiDAR
   bool initialized_ = false;
   NavState last_good_;

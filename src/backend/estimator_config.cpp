@@ -112,8 +112,8 @@ LidarFrontendConfig LidarFrontendConfig::load(const ConfigReader& r) {
     throw ConfigError(r.where("outage_search_radius_m") + " must be ≤ 100 m");
   }
   r.get("outage_track_max_s", c.outage_track_max_s);
-  if (!(c.outage_track_max_s >= 0.0 && c.outage_track_max_s <= 60.0)) {
-    throw ConfigError(r.where("outage_track_max_s") + " must be in [0, 60] s");
+  if (!(c.outage_track_max_s >= 0.0 && c.outage_track_max_s <= 20.0)) {
+    throw ConfigError(r.where("outage_track_max_s") + " must be in [0, 20] s");
   }
   if (c.deskew_knots < 2) throw ConfigError(r.where("deskew_knots") + " must be ≥ 2");
   require_positive(r, "sweep_duration_s", c.sweep_duration_s);

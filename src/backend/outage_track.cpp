@@ -39,6 +39,7 @@ std::optional<OutagePlacement> OutageTrack::step(const LidarFrontend& lidar, con
                                                  double sweep_s,
                                                  const std::vector<ImuSample>& sweep_imu,
                                                  double max_speed_mps) {
+  last_step_searched_ = false;
   if (!started_ || lost_ || scan.t_ns <= newest().t_ns) return std::nullopt;
   const NavState from = newest();
   const double dt_s = ns_to_s(scan.t_ns - from.t_ns);
@@ -61,8 +62,10 @@ std::optional<OutagePlacement> OutageTrack::step(const LidarFrontend& lidar, con
     }
   }
   if (!placed) {  // the first scan, one after a LiDAR gap, or a step that lost its hold
+    last_step_searched_ = true;
     placed = place_after_outage(lidar, scan, sweep_s, sweep_imu, guess, from, max_speed_mps);
-    if (!placed) return lose("no heading hypothesis placed a scan");
+    if (!placed)
+      return lose("the search placed no pose (none registered, or beyond the speed bound)");
     if (placed->runner_up_ratio >= kAmbiguousInlierRatio) {
       return lose("ambiguous (a distinct pose had " +
                   message_number(std::round(100.0 * placed->runner_up_ratio)) +
@@ -75,7 +78,8 @@ std::optional<OutagePlacement> OutageTrack::step(const LidarFrontend& lidar, con
   s.q_w_b = T_w_b.quaternion();
   s.p_w_b = T_w_b.translation();
   const NavState& ref = reference(s.t_ns, kVelocityBaselineS);
-  s.v_w = (s.p_w_b - ref.p_w_b) / ns_to_s(s.t_ns - ref.t_ns);
+  velocity_baseline_s_ = ns_to_s(s.t_ns - ref.t_ns);
+  s.v_w = (s.p_w_b - ref.p_w_b) / velocity_baseline_s_;
   if (!s.is_valid() || s.v_w.norm() > max_speed_mps) {
     return lose("the tracked speed " + message_number(s.v_w.norm()) + " m/s exceeds the bound");
   }

@@ -6,15 +6,18 @@
 // wrong one of a repeating structure or not at all (docs/backend.md). The scans keep coming
 // through the outage, so each is registered against the map as it is processed:
 // - the first one, and any after a LiDAR gap of more than kMaxStepGapS, by place_after_outage's
-//   search (any heading, a wide gate) from the constant-velocity guess; an ambiguous place or a
-//   failed search ends the track for this outage;
-// - the others by one registration from the guess of the track's last pose and velocity, 0.1 s
-//   away at 10 Hz, well inside the registration's basin. A failed one ends the track.
-// The sweeps are deskewed at the track's velocity without rotation (no gyro; LidarFrontend).
-// Each pose's velocity is the mean over the last kVelocityBaselineS of the track (a 10 Hz
-// difference of registered positions would carry their ±2 cm jitter as ±0.3 m/s). The first
-// scan after the outage is then one more step, deskewed with the IMU again, and places the
-// restart state (Estimator::reinitialize).
+//   search (any heading, a wide gate) from the constant-velocity guess;
+// - the others by one registration (a step) from the track's last pose, velocity and body rate,
+//   0.1 s ahead at 10 Hz, well inside the registration's basin, the sweep deskewed at that
+//   velocity and rate (there is no gyro; LidarFrontend::features). A step that fails, or keeps
+//   fewer than kMinInlierShare of the last scan's inliers, is searched for instead;
+// - an ambiguous or failed search, a scan that cannot be processed, or a speed beyond the bound
+//   ends the track for this outage (lost_reason()).
+// Each pose's velocity is the mean over the last kVelocityBaselineS of the track, its rate over
+// kRateBaselineS: differences over one 0.1 s step carried the registrations' jitter into the
+// next deskew, and after a turn the yaw alternated by ±0.4° and the velocity by ±0.14 m/s from
+// scan to scan. The first scan after the outage is then one more step, deskewed with the IMU
+// again, and places the restart state (Estimator::reinitialize).
 #pragma once
 
 #include <deque>
@@ -57,6 +60,11 @@ class OutageTrack {
   bool lost() const { return lost_; }
   /// Why the track was lost ("" while it is not).
   const std::string& lost_reason() const { return lost_reason_; }
+  /// Whether the last step() ran a search (successful or not).
+  bool last_step_searched() const { return last_step_searched_; }
+  /// The time the newest pose's velocity is the mean over [s]: kVelocityBaselineS along the
+  /// track, shorter at its start and longer across a LiDAR gap.
+  double newest_velocity_baseline_s() const { return velocity_baseline_s_; }
 
   /// Registers `scan` (sweep `sweep_s`, `sweep_imu` the samples across it, empty inside the
   /// outage) as above and appends its pose. The placement's state has the track's mean
@@ -70,11 +78,12 @@ class OutageTrack {
   const NavState& reference(TimeNs t_ns, double baseline_s) const;
   std::optional<OutagePlacement> lose(std::string why);
 
-  bool started_ = false, lost_ = false;
+  bool started_ = false, lost_ = false, last_step_searched_ = false;
   std::string lost_reason_;
   std::size_t steps_ = 0, searches_ = 0;
-  double last_inliers_ = 0.0;                          ///< of the last placed scan
-  Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();  ///< body rate over the last step [rad/s]
+  double last_inliers_ = 0.0;  ///< of the last placed scan
+  double velocity_baseline_s_ = 0.0;
+  Eigen::Vector3d omega_b_ = Eigen::Vector3d::Zero();  ///< mean body rate [rad/s]
   NavState anchor_;                                    ///< the last good state before the outage
   std::deque<NavState> poses_;  ///< tracked states, oldest first (≥ kVelocityBaselineS kept)
 };

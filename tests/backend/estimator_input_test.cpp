@@ -158,8 +158,9 @@ TEST(EstimatorInput, AnImuOutageUnderTheLidarRestartsOnce) {
   test::expect_one_restart_for_the_outage(est.health(), feed);
 }
 
-// A scan stamped 5 s ahead while the IMU runs is a stray: it is rejected, though an outage
-// would keep scans that far ahead (lidar.outage_track_max_s), and the stream goes on.
+// A scan stamped 5 s ahead while the IMU runs is a stray: it is held (an outage would keep scans
+// that far ahead, lidar.outage_track_max_s), rejected when the next scan does not follow it,
+// and the stream goes on. Accepted, it would have blocked the real scans for 5 s.
 TEST(EstimatorInput, AStrayScanFarAheadOfARunningImuIsRejected) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 6.0;
@@ -183,8 +184,11 @@ TEST(EstimatorInput, AStrayScanFarAheadOfARunningImuIsRejected) {
   est.flush();
   const Health& h = est.health();
   ASSERT_TRUE(feed.stray.has_value());
-  EXPECT_EQ(*feed.stray, MessageStatus::kRejectedInvalid);
+  EXPECT_EQ(*feed.stray, MessageStatus::kAccepted);  // held
   EXPECT_EQ(h.lidar.rejected_invalid, 1u);
+  EXPECT_NE(h.lidar.last_error.find("the next scan did not follow it"), std::string::npos)
+      << h.lidar.last_error;
+  EXPECT_EQ(h.lidar.rejected_order, 0u);
   EXPECT_EQ(h.reinitializations, 0u) << h.last_event;
   EXPECT_EQ(h.lidar.received, accounted(h.lidar));
   EXPECT_GE(feed.results.size(), 50u);  // 10 Hz from the first state at 0.5 s

@@ -581,7 +581,7 @@ TEST(EstimatorConfig, ValuesFarBeyondAnyUseAreConfigErrors) {
       {"lidar.outage_search_radius_m=1e4", "'lidar.outage_search_radius_m'"},
       {"lidar.outage_search_radius_m=0", "'lidar.outage_search_radius_m'"},
       {"lidar.outage_track_max_s=-1", "'lidar.outage_track_max_s'"},
-      {"lidar.outage_track_max_s=61", "'lidar.outage_track_max_s'"},
+      {"lidar.outage_track_max_s=21", "'lidar.outage_track_max_s'"},
   };
   for (const auto& [assignment, named] : cases) {
     try {

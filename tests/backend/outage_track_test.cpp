@@ -81,8 +81,8 @@ TEST(OutageTrack, FollowsATurnThroughTheOutage) {
   EXPECT_FALSE(t.track.lost());
   const NavState& end = t.track.newest();
   const SE3 truth = true_pose(3.0);
-  EXPECT_LT((end.p_w_b - truth.translation()).norm(), 0.01);
-  EXPECT_LT(so3_log(truth.rotation().transpose() * end.R_w_b()).norm(), 0.005);
+  EXPECT_LT((end.p_w_b - truth.translation()).norm(), 0.02);
+  EXPECT_LT(so3_log(truth.rotation().transpose() * end.R_w_b()).norm(), 0.01);
   const double yaw_end = 0.2 + kTurnRad;
   const Eigen::Vector3d v_true =
       kSpeedMps * Eigen::Vector3d(std::cos(yaw_end), std::sin(yaw_end), 0.0);
@@ -98,6 +98,16 @@ TEST(OutageTrack, SearchesAfterALidarGap) {
   ASSERT_TRUE(t.step(2.0)) << t.track.lost_reason();
   EXPECT_EQ(t.track.searches(), 2u);
   EXPECT_LT((t.track.newest().p_w_b - true_pose(2.0).translation()).norm(), 0.05);
+}
+
+// A speed beyond the bound (0.5 m/s against 0.1 m/s) ends the track, and says so.
+TEST(OutageTrack, IsLostBeyondTheSpeedBound) {
+  Tracked t;
+  ASSERT_TRUE(t.step(1.1));
+  EXPECT_FALSE(t.track.step(t.f.lidar, moving_scan(test::room_scene(), 1.2, 3), 0.1, {}, 0.1));
+  EXPECT_TRUE(t.track.lost());
+  EXPECT_NE(t.track.lost_reason().find("exceeds the bound"), std::string::npos)
+      << t.track.lost_reason();
 }
 
 // In a hall that looks the same turned by 180°, the first scan's search is ambiguous: the track

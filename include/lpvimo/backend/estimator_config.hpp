@@ -79,9 +79,10 @@ struct LidarFrontendConfig {
   /// gate this wide, and take registration.max_iterations + 20 iterations (docs/backend.md) [m].
   double outage_search_radius_m = 3.0;
   /// Scans are kept through an IMU outage for up to this long after the last IMU sample (while
-  /// the LiDAR stream goes on), to track the body through it with the LiDAR alone; beyond it
-  /// they are rejected as stamped too far ahead (max_stamp_lead_s, which alone bounds the track
-  /// at 0). 10 s of 10 Hz scans of 30 000 points hold about 70 MB [s].
+  /// the LiDAR stream goes on: each is held until the next one follows it), to track the body
+  /// through it with the LiDAR alone; beyond it they are rejected as stamped too far ahead
+  /// (max_stamp_lead_s, which alone bounds the track at 0). 10 s of 10 Hz scans of 30 000
+  /// points hold about 70 MB; at most 20 [s].
   double outage_track_max_s = 10.0;
   static LidarFrontendConfig load(const ConfigReader& reader);
 };
