@@ -1101,6 +1101,12 @@ class Estimator::Impl {
       }
       good.t_ns = t_ns;
     }
+    // Aiding messages up to the restart state predate it, as at the initialization: left in
+    // the buffers, the next state took them, and after an IMU outage those were the flow
+    // readings of the outage's first second, 4 s old: LIO + flow restarted 91 times on b/209.
+    health_.mag.skipped += take_until(mag_, good.t_ns, health_.mag, "magnetometer").size();
+    health_.flow.skipped += take_until(flow_, good.t_ns, health_.flow, "flow").size();
+    health_.range.skipped += take_until(range_, good.t_ns, health_.range, "range").size();
     WindowState& w = window_.push(good);
     restart_state_ns_ = w.t_ns;
     add_state_priors(w, good, p.reinit_inflation, priors);

@@ -144,9 +144,9 @@ TEST(EstimatorInput, MessagesWaitingAtAnOutageRestartAreAccountedFor) {
 }
 
 // An IMU outage under a moving LiDAR platform: each scan inside it used to restart the window
-// (31 restarts for 0.5 s on scene a, the run ending at 1.66 m/s against the true 1.0). The
-// scans inside are skipped and the first one after it restarts the window once, from the last
-// velocity (found by fuzzing the API; a 1 s outage still cascades, see the closing note).
+// (31 restarts for 0.5 s on scene a, the run ending at 1.66 m/s against the true 1.0; found by
+// fuzzing the API). The scans inside extend the outage track and the first one after it
+// restarts the window once (the longer outages: estimator_outage_test.cpp).
 TEST(EstimatorInput, AnImuOutageUnderTheLidarRestartsOnce) {
   SimulationConfig sim = SimulationConfig::defaults();
   sim.duration_s = 8.0;

@@ -57,5 +57,26 @@ INSTANTIATE_TEST_SUITE_P(Outages, ImuOutageUnderTheLidar,
                                   "s";
                          });
 
+// With the flow fused: the flow readings of an outage's first second (kept, within
+// max_stamp_lead_s of the last IMU sample) used to wait in the buffer and join the first state
+// after the restart, seconds old. On scene b, through this 4.6 s outage, LIO + flow then
+// restarted 19 times (91 over the fuzz's 28.7 s, seed 209). They now end `skipped`.
+TEST(Outages, TheFlowReadingsOfAnOutageDoNotJoinTheStateAfterIt) {
+  SimulationConfig sim = SimulationConfig::defaults();
+  sim.duration_s = 21.0;
+  SceneSimulator simulator(make_scene('b'), sim);
+  Estimator est(EstimatorConfig::load_file("configs/liomo.yaml",
+                                           {"use_range=false", "use_magnetometer=false"}),
+                simulator.calib());
+  test::ImuOutage feed(est, simulator.calib(), 13.675, 18.312);
+  simulator.run(feed);
+  est.flush();
+  const Health& h = est.health();
+  test::expect_one_restart_for_the_outage(h, feed);
+  EXPECT_EQ(h.flow.received, h.flow.accounted());
+  EXPECT_GT(h.flow.skipped, 0u);
+  EXPECT_LT(feed.first_pose_aligned_rmse(), 0.05);
+}
+
 }  // namespace
 }  // namespace lpvimo
