@@ -677,6 +677,17 @@ class Estimator::Impl {
     if (update_callback_) update_callback_(update);
   }
 
+  // Takes the magnetometer, flow and range messages stamped up to t_ns out of their buffers
+  // as skipped: they predate the first (or restart) state. Returns the magnetometer's, from
+  // which the initialization takes its heading.
+  std::vector<MagSample> skip_aiding_until(TimeNs t_ns) {
+    std::vector<MagSample> mag = take_until(mag_, t_ns, health_.mag, "magnetometer");
+    health_.mag.skipped += mag.size();
+    health_.flow.skipped += take_until(flow_, t_ns, health_.flow, "flow").size();
+    health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
+    return mag;
+  }
+
   bool try_initialize(TimeNs t_ns) {
     ++health_.init_attempts;
     const TimeNs window_start = t_ns - s_to_ns(cfg_.static_window_s);
@@ -730,13 +741,10 @@ class Estimator::Impl {
     // the rest predate the estimate.
     std::vector<MagSample> mag_window;
     const TimeNs mag_window_start = t_ns - s_to_ns(cfg_.magnetometer.static_window_s);
-    for (const auto& m : take_until(mag_, t_ns, health_.mag, "magnetometer")) {
+    for (const auto& m : skip_aiding_until(t_ns)) {
       if (m.t_ns >= mag_window_start) mag_window.push_back(m);
-      ++health_.mag.skipped;
     }
-    health_.flow.skipped += take_until(flow_, t_ns, health_.flow, "flow").size();
     health_.camera.skipped += take_until(cam_, t_ns, health_.camera, "camera").size();
-    health_.range.skipped += take_until(range_, t_ns, health_.range, "range").size();
     const std::optional<double> yaw_sigma = aiding_.initialize(s0, mag_window);
     WindowState& w = window_.push(s0);
     PriorOverrides priors;
@@ -1027,7 +1035,8 @@ class Estimator::Impl {
         NavState before = good;
         const bool tracked = outage_track_.started_at(last_good_.t_ns) && outage_track_.has_poses();
         if (tracked) {
-          const NavState& n = outage_track_.newest();  // its biases are the unreset ones
+          if (biases_reset) outage_track_.set_biases(good.b_a, good.b_g);
+          const NavState& n = outage_track_.newest();
           before.t_ns = n.t_ns;
           before.q_w_b = n.q_w_b;
           before.p_w_b = n.p_w_b;
@@ -1104,9 +1113,7 @@ class Estimator::Impl {
     // Aiding messages up to the restart state predate it, as at the initialization: left in
     // the buffers, the next state took them, and after an IMU outage those were the flow
     // readings of the outage's first second, 4 s old: LIO + flow restarted 91 times on b/209.
-    health_.mag.skipped += take_until(mag_, good.t_ns, health_.mag, "magnetometer").size();
-    health_.flow.skipped += take_until(flow_, good.t_ns, health_.flow, "flow").size();
-    health_.range.skipped += take_until(range_, good.t_ns, health_.range, "range").size();
+    skip_aiding_until(good.t_ns);
     WindowState& w = window_.push(good);
     restart_state_ns_ = w.t_ns;
     add_state_priors(w, good, p.reinit_inflation, priors);

@@ -14,6 +14,15 @@ void OutageTrack::start(const NavState& last_good) {
   anchor_ = last_good;
 }
 
+void OutageTrack::set_biases(const Eigen::Vector3d& b_a, const Eigen::Vector3d& b_g) {
+  anchor_.b_a = b_a;
+  anchor_.b_g = b_g;
+  for (NavState& s : poses_) {
+    s.b_a = b_a;
+    s.b_g = b_g;
+  }
+}
+
 bool OutageTrack::can_step_to(TimeNs t_ns) const {
   return started_ && !lost_ && !poses_.empty() && t_ns > poses_.back().t_ns &&
          ns_to_s(t_ns - poses_.back().t_ns) <= kMaxStepGapS;

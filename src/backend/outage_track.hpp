@@ -48,6 +48,9 @@ class OutageTrack {
   /// Whether the track began at this last good state (a new outage needs start()).
   bool started_at(TimeNs last_good_ns) const { return started_ && anchor_.t_ns == last_good_ns; }
   void clear() { *this = OutageTrack(); }
+  /// Replaces the biases the track carries (a restart reset a diverged one): the step that
+  /// places the first scan after the outage deskews its sweep with the IMU and these biases.
+  void set_biases(const Eigen::Vector3d& b_a, const Eigen::Vector3d& b_g);
 
   /// The pose the next step starts from: the newest tracked one, or the last good state.
   const NavState& newest() const { return poses_.empty() ? anchor_ : poses_.back(); }

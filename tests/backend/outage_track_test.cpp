@@ -121,5 +121,28 @@ TEST(OutageTrack, IsLostInAnAmbiguousPlace) {
   EXPECT_FALSE(t.track.has_poses());
 }
 
+// A restart that reset a diverged bias hands the track the reset biases: the track's poses and
+// its anchor carry them, so the next step (the first scan after the outage, deskewed with the
+// IMU) uses them, and the track still counts as started at its last good state.
+TEST(OutageTrack, TakesTheBiasesARestartReset) {
+  Tracked t;
+  t.f.before.b_a = Eigen::Vector3d(5.0, 0.0, 0.0);
+  t.f.before.b_g = Eigen::Vector3d(0.0, 0.0, 1.0);
+  t.track.start(t.f.before);
+  ASSERT_TRUE(t.step(1.1));
+  ASSERT_TRUE(t.step(1.2));
+  EXPECT_EQ(t.track.newest().b_a, t.f.before.b_a);
+  const Eigen::Vector3d b_a(0.01, 0.02, 0.03), b_g(0.001, 0.002, 0.003);
+  t.track.set_biases(b_a, b_g);
+  EXPECT_TRUE(t.track.started_at(t.f.before.t_ns));
+  EXPECT_EQ(t.track.newest().b_a, b_a);
+  EXPECT_EQ(t.track.newest().b_g, b_g);
+  const std::optional<OutagePlacement> placed = t.step(1.3);
+  ASSERT_TRUE(placed) << t.track.lost_reason();
+  EXPECT_EQ(placed->state.b_a, b_a);
+  EXPECT_EQ(placed->state.b_g, b_g);
+  EXPECT_LT((placed->state.p_w_b - true_pose(1.3).translation()).norm(), 0.05);
+}
+
 }  // namespace
 }  // namespace lpvimo
