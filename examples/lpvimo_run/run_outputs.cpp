@@ -128,6 +128,9 @@ std::string health_summary(const Health& h) {
   const GroundLevelCounts& g = h.ground;
   s << "  height: fused " << g.fused << ", held " << g.held << ", discarded " << g.discarded
     << ", ground-level changes " << g.reanchors << ", fused after a long hold " << g.forced << '\n';
+  if (h.non_holonomic_constraints > 0) {
+    s << "  non-holonomic constraints: " << h.non_holonomic_constraints << '\n';
+  }
   sensor("camera", h.camera);
   const VisionHealth& v = h.vision;
   s << "  vision: frames tracked " << v.frames_tracked << ", unattached " << v.frames_unattached

@@ -16,6 +16,7 @@
 
 #include "aiding_fusion.hpp"
 #include "lidar_frontend.hpp"
+#include "lpvimo/aiding/non_holonomic_factor.hpp"
 #include "lpvimo/backend/lidar_measurement.hpp"
 #include "lpvimo/backend/pose_prior_factor.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
@@ -520,6 +521,17 @@ class Estimator::Impl {
 
   // Samples covering [t0, t1]: everything inside plus the neighbours just outside, so that the
   // ends can be interpolated.
+  // The sample of a non-empty, time-ordered run nearest to t_ns.
+  static const ImuSample& nearest_sample(const std::vector<ImuSample>& samples, TimeNs t_ns) {
+    const auto after = std::lower_bound(samples.begin(), samples.end(), t_ns,
+                                        [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
+    if (after == samples.begin()) return samples.front();
+    if (after == samples.end() || t_ns - (after - 1)->t_ns < after->t_ns - t_ns) {
+      return *(after - 1);
+    }
+    return *after;
+  }
+
   std::vector<ImuSample> imu_between(TimeNs t0, TimeNs t1) const {
     auto first = std::upper_bound(imu_.begin(), imu_.end(), t0,
                                   [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
@@ -792,6 +804,18 @@ class Estimator::Impl {
     window_.add_factor(normal_prior(w.b_g.data(), s.b_g, bias_inflation * gyro_bias_sigma));
   }
 
+  // The non-holonomic constraint of a wheeled vehicle on a state (docs/factors.md §12). One per
+  // state: the constraint is a model whose error (slip) is correlated over a turn, so more
+  // would overstate it.
+  void add_non_holonomic(WindowState& state, const Eigen::Vector3d& omega_meas_radps) {
+    const NonHolonomicConfig& c = cfg_.non_holonomic;
+    window_.add_factor({make_non_holonomic_factor(c.R_b_v(), c.reference_point_m, omega_meas_radps,
+                                                  c.lateral_sigma_mps, c.vertical_sigma_mps),
+                        std::make_shared<ceres::HuberLoss>(c.huber_scale),
+                        {state.pose.data(), state.v_w.data(), state.b_g.data()}});
+    ++health_.non_holonomic_constraints;
+  }
+
   // The LiDAR factor of a registered scan on a window state's pose.
   void add_lidar_factor(WindowState& state, const RegistrationResult& reg) {
     const BodyPoseMeasurement m =
@@ -813,8 +837,10 @@ class Estimator::Impl {
     NavState predicted = prev;
     Matrix15d P_predicted = newest_covariance_;
     std::optional<ImuPreintegration> pim;
+    Eigen::Vector3d omega_at_state = Eigen::Vector3d::Zero();  // the gyro reading nearest t_ns
     if (!first) {
       const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
+      omega_at_state = nearest_sample(samples, t_ns).gyro_radps;
       // Interpolating across an IMU outage would invent the motion: restart instead.
       if (const std::string gap = imu_gap_report(samples); !gap.empty()) throw InputError(gap);
       // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
@@ -851,6 +877,7 @@ class Estimator::Impl {
                            state->b_a.data(), state->b_g.data()}});
       if (lidar && lidar->reg) record_registration(*lidar->reg, update);
       add_aiding(prev_state, *state, predicted, P_predicted.block<3, 3>(6, 6));
+      if (cfg_.non_holonomic.enabled) add_non_holonomic(*state, omega_at_state);
       update->magnetometer = aiding_.take_mag_decision();
       if (visual_) {
         // Every state, with or without frames: the gyro's rotation between frames and the

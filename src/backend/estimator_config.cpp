@@ -23,6 +23,7 @@ void check_structure(const EstimatorConfig& c,
     throw ConfigError(where(key) + " must be " + rule + " (got " + message_number(value) + ")");
   };
   if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
+  c.non_holonomic.validate();
   if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
   // The upper bounds keep the state clock's ns arithmetic in range and its work finite (a 1 MHz
   // state clock, or a window of 1e308 s, ran for hours).
@@ -162,6 +163,9 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
     c.acc_fault = AccFaultConfig::load(root.section("accelerometer_fault"));
   }
   if (root.has("pose_graph")) c.pose_graph = PoseGraphConfig::load(root.section("pose_graph"));
+  if (root.has("non_holonomic")) {
+    c.non_holonomic = NonHolonomicConfig::load(root.section("non_holonomic"));
+  }
   root.get("reorder_tolerance_s", c.reorder_tolerance_s);
   root.get("imu_buffer_s", c.imu_buffer_s);
   root.get("max_stamp_lead_s", c.max_stamp_lead_s);

@@ -3,6 +3,7 @@ lpvimo_add_test(lpvimo_aiding_test SOURCES magnetometer_test.cpp ellipsoid_fit_t
                 flow_factor_test.cpp range_height_test.cpp
                 aiding_config_test.cpp crazyflie_flow_test.cpp acc_fault_monitor_test.cpp
                 flow_dropped_frames_test.cpp frame_period_check_test.cpp range_at_stamp_test.cpp
+                non_holonomic_factor_test.cpp
                 LIBS Ceres::ceres)
 
 # The Crazyflie flight runner, dead-reckoning baseline and ATE (shared by the fusion test and

@@ -7,6 +7,7 @@
 
 #include "lpvimo/aiding/acc_fault_monitor.hpp"
 #include "lpvimo/aiding/aiding_config.hpp"
+#include "lpvimo/aiding/non_holonomic_factor.hpp"
 #include "lpvimo/backend/pose_graph.hpp"
 #include "lpvimo/backend/sliding_window.hpp"
 #include "lpvimo/backend/visual_config.hpp"
@@ -124,6 +125,9 @@ struct EstimatorConfig {
   /// The global pose graph over all window states (section `pose_graph`,
   /// backend/pose_graph.hpp): Estimator::smoothed_trajectory().
   PoseGraphConfig pose_graph;
+  /// The non-holonomic constraint of a wheeled vehicle (section `non_holonomic`,
+  /// aiding/non_holonomic_factor.hpp): off unless enabled.
+  NonHolonomicConfig non_holonomic;
   /// Messages of different sensors may arrive out of order by up to this much [s].
   double reorder_tolerance_s = 0.05;
   /// A LiDAR, camera or aiding message stamped more than this ahead of the newest IMU sample

@@ -112,6 +112,8 @@ struct Health {
   AccFaultCounts acc_fault;                  ///< IMU-vs-flow consistency test (accelerometer fault)
   bool acc_fault_active = false;             ///< the accelerometer fault is declared now
   double acc_fault_statistic = 0.0;  ///< the test's T at the newest tested state (χ²(2) under H0)
+  /// Non-holonomic constraints added (one per window state when `non_holonomic.enabled`).
+  std::uint64_t non_holonomic_constraints = 0;
 };
 
 }  // namespace lpvimo
