@@ -840,12 +840,12 @@ class Estimator::Impl {
     Eigen::Vector3d omega_at_state = Eigen::Vector3d::Zero();  // the gyro reading nearest t_ns
     if (!first) {
       const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
-      omega_at_state = nearest_sample(samples, t_ns).gyro_radps;
       // Interpolating across an IMU outage would invent the motion: restart instead.
       if (const std::string gap = imu_gap_report(samples); !gap.empty()) throw InputError(gap);
       // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
       pim.emplace(aiding_.imu_params(cfg_.imu), prev.b_a, prev.b_g);
       pim->add_range(samples, prev.t_ns, t_ns);
+      if (!samples.empty()) omega_at_state = nearest_sample(samples, t_ns).gyro_radps;
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
       P_predicted = propagate_covariance(prev, newest_covariance_, *pim);
