@@ -521,17 +521,6 @@ class Estimator::Impl {
 
   // Samples covering [t0, t1]: everything inside plus the neighbours just outside, so that the
   // ends can be interpolated.
-  // The sample of a non-empty, time-ordered run nearest to t_ns.
-  static const ImuSample& nearest_sample(const std::vector<ImuSample>& samples, TimeNs t_ns) {
-    const auto after = std::lower_bound(samples.begin(), samples.end(), t_ns,
-                                        [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
-    if (after == samples.begin()) return samples.front();
-    if (after == samples.end() || t_ns - (after - 1)->t_ns < after->t_ns - t_ns) {
-      return *(after - 1);
-    }
-    return *after;
-  }
-
   std::vector<ImuSample> imu_between(TimeNs t0, TimeNs t1) const {
     auto first = std::upper_bound(imu_.begin(), imu_.end(), t0,
                                   [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
@@ -804,9 +793,9 @@ class Estimator::Impl {
     window_.add_factor(normal_prior(w.b_g.data(), s.b_g, bias_inflation * gyro_bias_sigma));
   }
 
-  // The non-holonomic constraint of a wheeled vehicle on a state (docs/factors.md §12). One per
-  // state: the constraint is a model whose error (slip) is correlated over a turn, so more
-  // would overstate it.
+  // The non-holonomic constraint of a wheeled vehicle on a new state (docs/factors.md §12),
+  // every state after the first or a restart one. One per state: the constraint is a model
+  // whose error (slip) is correlated over a turn, so more would overstate it.
   void add_non_holonomic(WindowState& state, const Eigen::Vector3d& omega_meas_radps) {
     const NonHolonomicConfig& c = cfg_.non_holonomic;
     window_.add_factor({make_non_holonomic_factor(c.R_b_v(), c.reference_point_m, omega_meas_radps,
@@ -837,7 +826,7 @@ class Estimator::Impl {
     NavState predicted = prev;
     Matrix15d P_predicted = newest_covariance_;
     std::optional<ImuPreintegration> pim;
-    Eigen::Vector3d omega_at_state = Eigen::Vector3d::Zero();  // the gyro reading nearest t_ns
+    Eigen::Vector3d omega_at_state = Eigen::Vector3d::Zero();  // the gyro interpolated at t_ns
     if (!first) {
       const std::vector<ImuSample> samples = imu_between(prev.t_ns, t_ns);
       // Interpolating across an IMU outage would invent the motion: restart instead.
@@ -845,7 +834,7 @@ class Estimator::Impl {
       // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
       pim.emplace(aiding_.imu_params(cfg_.imu), prev.b_a, prev.b_g);
       pim->add_range(samples, prev.t_ns, t_ns);
-      if (!samples.empty()) omega_at_state = nearest_sample(samples, t_ns).gyro_radps;
+      omega_at_state = sample_at(samples, t_ns).gyro_radps;  // add_range checked the cover
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
       P_predicted = propagate_covariance(prev, newest_covariance_, *pim);

@@ -23,7 +23,6 @@ void check_structure(const EstimatorConfig& c,
     throw ConfigError(where(key) + " must be " + rule + " (got " + message_number(value) + ")");
   };
   if (c.window.size < 2) fail("window.size", "≥ 2", c.window.size);
-  c.non_holonomic.validate();
   if (c.window.max_iterations < 1) fail("window.max_iterations", "≥ 1", c.window.max_iterations);
   // The upper bounds keep the state clock's ns arithmetic in range and its work finite (a 1 MHz
   // state clock, or a window of 1e308 s, ran for hours).
@@ -177,6 +176,7 @@ EstimatorConfig EstimatorConfig::load(const ConfigReader& root) {
 void EstimatorConfig::validate() const {
   check_structure(*this,
                   [](const std::string& key) { return "EstimatorConfig: key '" + key + "'"; });
+  non_holonomic.validate();  // load() checked a loaded section already
 }
 
 EstimatorConfig EstimatorConfig::load_file(const std::string& path,

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "../support/cost_check.hpp"
+#include "cost_check.hpp"
 #include "lpvimo/core/error.hpp"
 #include "lpvimo/core/pose_manifold.hpp"
 #include "lpvimo/core/so3.hpp"

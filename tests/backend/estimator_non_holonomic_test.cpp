@@ -27,7 +27,8 @@ TEST(EstimatorNonHolonomic, HoldsTheSidewaysDriftOfTheImuAloneOnACart) {
               free.path_m, free.rmse_m, held.rmse_m,
               static_cast<unsigned long long>(held.health.non_holonomic_constraints));
   EXPECT_EQ(free.health.non_holonomic_constraints, 0u);
-  EXPECT_GT(held.health.non_holonomic_constraints, 90u);  // a state every 0.2 s after the rest
+  // A state every 0.2 s from the end of the 1 s static window, all but the first constrained.
+  EXPECT_GT(held.health.non_holonomic_constraints, 80u);
   EXPECT_EQ(held.health.reinitializations, 0u);
   // Measured (seed 1, configs/vio.yaml without the camera): 1.080 m alone, 0.086 m with it.
   EXPECT_LT(held.rmse_m, 0.25 * free.rmse_m);

@@ -27,7 +27,7 @@ class ConfigReader;
 
 /// Section `non_holonomic` of the estimator config (docs/configuration.md).
 struct NonHolonomicConfig {
-  bool enabled = false;              ///< one constraint per window state
+  bool enabled = false;  ///< one constraint per window state after the first (or a restart)
   double lateral_sigma_mps = 0.05;   ///< σ of the sideways velocity [m/s]
   double vertical_sigma_mps = 0.05;  ///< σ of the upward velocity [m/s]
   /// Huber scale on the whitened residual [σ]: a slipping turn is down-weighted, not fused.
@@ -46,7 +46,7 @@ struct NonHolonomicConfig {
 };
 
 /// 2 residuals on (pose: 7 doubles, PoseManifold; v_w: 3; b_g: 3). `omega_meas_radps` is the raw
-/// gyro reading nearest the state (bias-corrected inside with b_g). Throws InputError for a
+/// gyro rate at the state's stamp (bias-corrected inside with b_g). Throws InputError for a
 /// non-finite rate or frame, or σ ≤ 0.
 std::shared_ptr<ceres::CostFunction> make_non_holonomic_factor(
     const Eigen::Matrix3d& R_b_v, const Eigen::Vector3d& p_b_v_m,

@@ -112,7 +112,8 @@ struct Health {
   AccFaultCounts acc_fault;                  ///< IMU-vs-flow consistency test (accelerometer fault)
   bool acc_fault_active = false;             ///< the accelerometer fault is declared now
   double acc_fault_statistic = 0.0;  ///< the test's T at the newest tested state (χ²(2) under H0)
-  /// Non-holonomic constraints added (one per window state when `non_holonomic.enabled`).
+  /// Non-holonomic constraints added (when `non_holonomic.enabled`: one per window state after
+  /// the first or a restart one).
   std::uint64_t non_holonomic_constraints = 0;
 };
 
