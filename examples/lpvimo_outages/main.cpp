@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -53,15 +54,23 @@ class OutageFeed : public lpvimo::DatasetConsumer {
     });
   }
   void on_imu(const lpvimo::ImuSample& s) override {
-    if (!inside(plan_.imu, s.t_ns)) est_.add_imu(s);
+    if (!inside(plan_.imu, s.t_ns)) timed([&] { est_.add_imu(s); });
   }
   void on_lidar(const lpvimo::LidarScan& s) override {
-    if (!inside(plan_.lidar, s.t_ns)) est_.add_lidar_scan(s);
+    if (!inside(plan_.lidar, s.t_ns)) timed([&] { est_.add_lidar_scan(s); });
   }
-  void on_mag(const lpvimo::MagSample& m) override { est_.add_magnetometer(m); }
-  void on_flow(const lpvimo::FlowSample& f) override { est_.add_optical_flow(f); }
-  void on_range(const lpvimo::RangeSample& r) override { est_.add_range(r); }
-  void on_camera(const lpvimo::CameraFrame& f) override { est_.add_polarization_image(f); }
+  void on_mag(const lpvimo::MagSample& m) override {
+    timed([&] { est_.add_magnetometer(m); });
+  }
+  void on_flow(const lpvimo::FlowSample& f) override {
+    timed([&] { est_.add_optical_flow(f); });
+  }
+  void on_range(const lpvimo::RangeSample& r) override {
+    timed([&] { est_.add_range(r); });
+  }
+  void on_camera(const lpvimo::CameraFrame& f) override {
+    timed([&] { est_.add_polarization_image(f); });
+  }
   void on_ground_truth(const lpvimo::GroundTruthSample& g) override { truth.push_back(g.state); }
 
   // The ground-truth state nearest to t (truth is in time order and not empty).
@@ -79,8 +88,19 @@ class OutageFeed : public lpvimo::DatasetConsumer {
   std::vector<lpvimo::StateUpdate> updates;
   std::vector<lpvimo::NavState> truth;
   std::size_t nonfinite_states = 0;
+  /// The longest single add_* call [ms], wall clock: how long a caller can be held up (the
+  /// outage work runs inside one add_imu). A timing report only; nothing depends on it.
+  double longest_call_ms = 0.0;
 
  private:
+  template <typename Call>
+  void timed(const Call& call) {
+    const auto start = std::chrono::steady_clock::now();
+    call();
+    const std::chrono::duration<double, std::milli> took = std::chrono::steady_clock::now() - start;
+    longest_call_ms = std::max(longest_call_ms, took.count());
+  }
+
   lpvimo::Estimator& est_;
   const lpvimo::outages::OutagePlan& plan_;
 };
@@ -93,6 +113,7 @@ struct RunResult {
   std::uint64_t restarts = 0, imu_gaps = 0, states = 0, nonfinite_states = 0;
   std::string unaccounted;  ///< sensors whose counters do not add up to `received`
   double position_rmse_m = NAN, max_position_error_m = NAN, final_velocity_error_mps = NAN;
+  double longest_call_ms = 0.0;  ///< OutageFeed::longest_call_ms
   std::string status, last_event, error;
 
   double longest_imu_outage_s() const {
@@ -153,6 +174,7 @@ RunResult run_one(char scene, const lpvimo::EstimatorConfig& config, std::uint64
     r.restarts = h.reinitializations;
     r.imu_gaps = h.imu_gaps;
     r.nonfinite_states = feed.nonfinite_states;
+    r.longest_call_ms = feed.longest_call_ms;
     r.status = lpvimo::to_string(h.estimator);
     r.last_event = h.last_event;
     const std::pair<const char*, const lpvimo::SensorHealth*> sensors[] = {
@@ -183,7 +205,7 @@ void write_csv(const std::string& path, char scene, const std::string& config_pa
   if (!out) throw lpvimo::InputError("cannot write " + path);
   out << "scene,config,seed,duration_s,imu_windows,lidar_windows,imu_outages,expected_restarts,"
          "restarts,imu_gaps,states,nonfinite_states,unaccounted,position_rmse_m,"
-         "max_position_error_m,final_velocity_error_mps,status,last_event,error\n";
+         "max_position_error_m,final_velocity_error_mps,status,last_event,error,longest_call_ms\n";
   for (const RunResult& r : runs) {
     out << scene << ',' << csv_quoted(config_path) << ',' << r.seed << ',' << r.plan.duration_s
         << ',' << csv_quoted(lpvimo::outages::format_windows(r.plan.imu)) << ','
@@ -191,7 +213,8 @@ void write_csv(const std::string& path, char scene, const std::string& config_pa
         << ',' << r.expected_restarts << ',' << r.restarts << ',' << r.imu_gaps << ',' << r.states
         << ',' << r.nonfinite_states << ',' << csv_quoted(r.unaccounted) << ',' << r.position_rmse_m
         << ',' << r.max_position_error_m << ',' << r.final_velocity_error_mps << ',' << r.status
-        << ',' << csv_quoted(r.last_event) << ',' << csv_quoted(r.error) << '\n';
+        << ',' << csv_quoted(r.last_event) << ',' << csv_quoted(r.error) << ',' << r.longest_call_ms
+        << '\n';
   }
   if (!out) throw lpvimo::InputError("error while writing " + path);
 }
@@ -213,6 +236,13 @@ void print_summary(const std::vector<RunResult>& runs, double rmse_limit_m) {
       runs.size(), failed);
   std::printf("one restart per IMU outage: %zu of %zu%s%s\n", as_expected, runs.size(),
               more.empty() ? "" : "; otherwise seeds", more.c_str());
+  std::vector<double> calls_ms;
+  for (const RunResult& r : runs) calls_ms.push_back(r.longest_call_ms);
+  std::sort(calls_ms.begin(), calls_ms.end());
+  if (!calls_ms.empty()) {
+    std::printf("longest estimator call per run (wall clock): median %.0f ms, max %.0f ms\n",
+                calls_ms[calls_ms.size() / 2], calls_ms.back());
+  }
   std::printf("longest IMU outage   runs   position RMSE > %.2f m   worst RMSE [m]\n",
               rmse_limit_m);
   const double bins_s[] = {0.0, 1.0, 2.0, 3.0, 4.0, 1e9};
@@ -293,12 +323,13 @@ int main(int argc, char** argv) {
       runs.push_back(run_one(scene[0], config, seed, std::move(plan)));
       const RunResult& r = runs.back();
       std::printf(
-          "seed %llu: %.1f s, IMU out %s, LiDAR out %s: %llu restarts for %d, RMSE %.3f m%s%s\n",
+          "seed %llu: %.1f s, IMU out %s, LiDAR out %s: %llu restarts for %d, RMSE %.3f m, longest "
+          "call %.0f ms%s%s\n",
           static_cast<unsigned long long>(seed), r.plan.duration_s,
           lpvimo::outages::format_windows(r.plan.imu).c_str(),
           lpvimo::outages::format_windows(r.plan.lidar).c_str(),
           static_cast<unsigned long long>(r.restarts), r.expected_restarts, r.position_rmse_m,
-          r.error.empty() ? "" : ", error: ", r.error.c_str());
+          r.longest_call_ms, r.error.empty() ? "" : ", error: ", r.error.c_str());
       std::fflush(stdout);
     }
     if (!out_path.empty()) write_csv(out_path, scene[0], config_path, runs);

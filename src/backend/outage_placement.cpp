@@ -11,6 +11,19 @@ namespace {
 
 constexpr int kYawSteps = 24;  // 15° apart: within the registration's basin at ~10 m ranges
 constexpr double kDistinctDistanceM = 0.3, kDistinctAngleRad = 5.0 * M_PI / 180.0;
+// The hypotheses are first registered on every kCoarseStride-th feature, and only the
+// kRefined best distinct ones on all of them: a hypothesis's basin is the scene's geometry,
+// which a quarter of the features still holds, at a quarter of the cost.
+constexpr std::size_t kCoarseStride = 4;
+constexpr std::size_t kRefined = 3;
+
+// Every stride-th point of each feature cloud.
+ScanFeatures thinned(const ScanFeatures& f, std::size_t stride) {
+  ScanFeatures out;
+  for (std::size_t i = 0; i < f.edges.size(); i += stride) out.edges.push_back(f.edges[i]);
+  for (std::size_t i = 0; i < f.planes.size(); i += stride) out.planes.push_back(f.planes[i]);
+  return out;
+}
 
 // Yaw offsets nearest first: 0, +15°, −15°, +30°, …, 180°.
 std::vector<double> yaw_offsets_rad() {
@@ -63,9 +76,31 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     wide.coarse_neighbor_distance_m =
         std::max(wide.coarse_neighbor_distance_m, lidar.config().outage_search_radius_m);
     wide.max_iterations += 20;
-    std::vector<RegistrationResult> results;
+    // 1a. Every hypothesis on the thinned features, ranked by their inliers.
+    const ScanFeatures coarse = thinned(at_guess, kCoarseStride);
+    std::vector<RegistrationResult> coarse_results;
     for (const double offset : yaw_offsets_rad()) {
       const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
+      coarse_results.push_back(lidar.register_from(coarse, T_w_b, &wide));
+    }
+    std::vector<const RegistrationResult*> ranked;
+    for (const RegistrationResult& r : coarse_results) {
+      if (can_place(r)) ranked.push_back(&r);
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const RegistrationResult* a, const RegistrationResult* b) {
+                       return a->inliers > b->inliers;
+                     });
+    // 1b. The best distinct ones again on all features, from where the thinned pass ended.
+    std::vector<RegistrationResult> results;
+    std::vector<SE3> refined_from;
+    for (const RegistrationResult* r : ranked) {
+      if (results.size() == kRefined) break;
+      const SE3 T_w_b = body_pose(*r, lidar.T_b_l());
+      const bool repeats = std::any_of(refined_from.begin(), refined_from.end(),
+                                       [&](const SE3& T) { return !distinct(T, T_w_b); });
+      if (repeats) continue;
+      refined_from.push_back(T_w_b);
       results.push_back(lidar.register_from(at_guess, T_w_b, &wide));
     }
     const RegistrationResult* best = nullptr;

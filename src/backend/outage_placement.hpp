@@ -6,17 +6,21 @@
 // prediction is a starting point, not a prior):
 // 1. Heading: a ground vehicle turns by tens of degrees in a second or two, beyond a scan
 //    registration's basin, so the constant-velocity guess is tried at yaw offsets every 15°
-//    around the full circle (the features extracted once, deskewed at the guess). A hypothesis
-//    counts when its registration succeeds without a degenerate direction; the one with the
-//    most inliers is kept. From a single starting point the registration converged
-//    1.7 m and 90° off a turned pose and still reported success (tests/backend/
-//    outage_placement_test.cpp). The right pose had 1.4–1.9× the inliers of any other in the
-//    three cases looked at with a 1 m gate (that test, and on scene a a 2 s outage in a 90°
-//    turn and a 4 s one from rest).
-// 2. Ambiguity: the best distinct pose (more than 0.3 m or 5° away) and its share of the
-//    best's inliers are returned; at kAmbiguousInlierRatio or more the place may be symmetric
-//    enough to confuse them, and the estimator does not use the placement (it says so in
-//    Health::last_event). Placing the best instead was measured worse on the outages of 3 s
+//    around the full circle (the features extracted once, deskewed at the guess). Each is
+//    registered on every 4th feature, and the 3 best distinct ones (by those inliers) again
+//    on all features from where they ended: the basin is the scene's geometry, which a
+//    quarter of the features holds, at a quarter of the cost (the longest estimator call of
+//    a fuzz run fell from 1.3 s to 0.46 s at the median, the placements to 0.1 mm the same;
+//    docs/backend.md). A hypothesis counts when its registration succeeds without a
+//    degenerate direction; the one with the most inliers is kept. From a single starting point the
+//    registration converged 1.7 m and 90° off a turned pose and still reported success
+//    (tests/backend/ outage_placement_test.cpp). The right pose had 1.4–1.9× the inliers of any
+//    other in the three cases looked at with a 1 m gate (that test, and on scene a a 2 s outage in
+//    a 90° turn and a 4 s one from rest).
+// 2. Ambiguity: the best distinct pose (more than 0.3 m or 5° away) among the refined ones
+//    and its share of the best's inliers are returned; at kAmbiguousInlierRatio or more the place
+//    may be symmetric enough to confuse them, and the estimator does not use the placement (it says
+//    so in Health::last_event). Placing the best instead was measured worse on the outages of 3 s
 //    or less: in a fuzz of 140 outage runs on scenes a–d no such run ended more than 0.12 m
 //    off with this rule, and one 9.9 m off without it (scene c, a 1.9 s outage on the court).
 // 3. Velocity: the mean velocity through the outage, Δp/Δt from the last good state to the
