@@ -113,7 +113,7 @@ struct RunResult {
   std::uint64_t restarts = 0, imu_gaps = 0, states = 0, nonfinite_states = 0;
   std::string unaccounted;  ///< sensors whose counters do not add up to `received`
   double position_rmse_m = NAN, max_position_error_m = NAN, final_velocity_error_mps = NAN;
-  double longest_call_ms = 0.0;  ///< OutageFeed::longest_call_ms
+  double longest_call_ms = NAN;  ///< OutageFeed::longest_call_ms (NaN when the run threw)
   std::string status, last_event, error;
 
   double longest_imu_outage_s() const {
@@ -237,7 +237,9 @@ void print_summary(const std::vector<RunResult>& runs, double rmse_limit_m) {
   std::printf("one restart per IMU outage: %zu of %zu%s%s\n", as_expected, runs.size(),
               more.empty() ? "" : "; otherwise seeds", more.c_str());
   std::vector<double> calls_ms;
-  for (const RunResult& r : runs) calls_ms.push_back(r.longest_call_ms);
+  for (const RunResult& r : runs) {
+    if (std::isfinite(r.longest_call_ms)) calls_ms.push_back(r.longest_call_ms);
+  }
   std::sort(calls_ms.begin(), calls_ms.end());
   if (!calls_ms.empty()) {
     std::printf("longest estimator call per run (wall clock): median %.0f ms, max %.0f ms\n",

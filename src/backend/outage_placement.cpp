@@ -13,9 +13,12 @@ constexpr int kYawSteps = 24;  // 15° apart: within the registration's basin at
 constexpr double kDistinctDistanceM = 0.3, kDistinctAngleRad = 5.0 * M_PI / 180.0;
 // The hypotheses are first registered on every kCoarseStride-th feature, and only the
 // kRefined best distinct ones on all of them: a hypothesis's basin is the scene's geometry,
-// which a quarter of the features still holds, at a quarter of the cost.
+// which a quarter of the features still holds, and that pass costs a quarter.
 constexpr std::size_t kCoarseStride = 4;
 constexpr std::size_t kRefined = 3;
+// Thinned features per correspondence the registration needs at least: below, a scan is not
+// thinned (the registration fails under min_correspondences at any iteration).
+constexpr std::size_t kThinnedPerCorrespondence = 4;
 
 // Every stride-th point of each feature cloud.
 ScanFeatures thinned(const ScanFeatures& f, std::size_t stride) {
@@ -50,6 +53,43 @@ NavState placed_state(const NavState& from, const SE3& T_w_b, const NavState& be
   return s;
 }
 
+// The thinned registrations ranked by their inliers, each again on all of `features` from
+// where it ended, until kRefined of the refined poses are distinct (or none is left): two
+// hypotheses that end apart on the thinned features may still meet on all of them, and the
+// ambiguity test needs the distinct runner-up among the refined ones.
+std::vector<RegistrationResult> refined_best(const LidarFrontend& lidar,
+                                             const ScanFeatures& features,
+                                             const RegistrationConfig& config,
+                                             const std::vector<RegistrationResult>& thinned) {
+  std::vector<const RegistrationResult*> ranked;
+  for (const RegistrationResult& r : thinned) {
+    if (can_place(r)) ranked.push_back(&r);
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const RegistrationResult* a, const RegistrationResult* b) {
+                     return a->inliers > b->inliers;
+                   });
+  std::vector<RegistrationResult> refined;
+  std::vector<SE3> started_from, distinct_poses;
+  for (const RegistrationResult* r : ranked) {
+    if (distinct_poses.size() == kRefined) break;
+    const SE3 start = body_pose(*r, lidar.T_b_l());
+    if (std::any_of(started_from.begin(), started_from.end(),
+                    [&](const SE3& T) { return !distinct(T, start); })) {
+      continue;  // its thinned pass ended where a refined one started
+    }
+    started_from.push_back(start);
+    refined.push_back(lidar.register_from(features, start, &config));
+    if (!can_place(refined.back())) continue;
+    const SE3 end = body_pose(refined.back(), lidar.T_b_l());
+    if (std::all_of(distinct_poses.begin(), distinct_poses.end(),
+                    [&](const SE3& T) { return distinct(T, end); })) {
+      distinct_poses.push_back(end);
+    }
+  }
+  return refined;
+}
+
 }  // namespace
 
 // Not `converged`: a hypothesis that starts metres from the answer may still be moving when the
@@ -76,32 +116,24 @@ std::optional<OutagePlacement> place_after_outage(const LidarFrontend& lidar, co
     wide.coarse_neighbor_distance_m =
         std::max(wide.coarse_neighbor_distance_m, lidar.config().outage_search_radius_m);
     wide.max_iterations += 20;
-    // 1a. Every hypothesis on the thinned features, ranked by their inliers.
-    const ScanFeatures coarse = thinned(at_guess, kCoarseStride);
-    std::vector<RegistrationResult> coarse_results;
-    for (const double offset : yaw_offsets_rad()) {
-      const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
-      coarse_results.push_back(lidar.register_from(coarse, T_w_b, &wide));
+    const auto register_hypotheses = [&](const ScanFeatures& f) {
+      std::vector<RegistrationResult> out;
+      for (const double offset : yaw_offsets_rad()) {
+        const SE3 T_w_b(so3_exp(Eigen::Vector3d(0.0, 0.0, offset)) * guess.R_w_b(), guess.p_w_b);
+        out.push_back(lidar.register_from(f, T_w_b, &wide));
+      }
+      return out;
+    };
+    std::vector<RegistrationResult> results;  // registered on all features
+    if (at_guess.edges.size() + at_guess.planes.size() >=
+        kCoarseStride * kThinnedPerCorrespondence * wide.min_correspondences) {
+      results = refined_best(lidar, at_guess, wide,
+                             register_hypotheses(thinned(at_guess, kCoarseStride)));
     }
-    std::vector<const RegistrationResult*> ranked;
-    for (const RegistrationResult& r : coarse_results) {
-      if (can_place(r)) ranked.push_back(&r);
-    }
-    std::stable_sort(ranked.begin(), ranked.end(),
-                     [](const RegistrationResult* a, const RegistrationResult* b) {
-                       return a->inliers > b->inliers;
-                     });
-    // 1b. The best distinct ones again on all features, from where the thinned pass ended.
-    std::vector<RegistrationResult> results;
-    std::vector<SE3> refined_from;
-    for (const RegistrationResult* r : ranked) {
-      if (results.size() == kRefined) break;
-      const SE3 T_w_b = body_pose(*r, lidar.T_b_l());
-      const bool repeats = std::any_of(refined_from.begin(), refined_from.end(),
-                                       [&](const SE3& T) { return !distinct(T, T_w_b); });
-      if (repeats) continue;
-      refined_from.push_back(T_w_b);
-      results.push_back(lidar.register_from(at_guess, T_w_b, &wide));
+    // A sparse scan, or one whose thinned registrations all failed: every hypothesis on all
+    // features, as before the thinned pass.
+    if (std::none_of(results.begin(), results.end(), can_place)) {
+      results = register_hypotheses(at_guess);
     }
     const RegistrationResult* best = nullptr;
     for (const RegistrationResult& r : results) {

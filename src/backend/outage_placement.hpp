@@ -7,13 +7,15 @@
 // 1. Heading: a ground vehicle turns by tens of degrees in a second or two, beyond a scan
 //    registration's basin, so the constant-velocity guess is tried at yaw offsets every 15°
 //    around the full circle (the features extracted once, deskewed at the guess). Each is
-//    registered on every 4th feature, and the 3 best distinct ones (by those inliers) again
-//    on all features from where they ended: the basin is the scene's geometry, which a
-//    quarter of the features holds, at a quarter of the cost (the longest estimator call of
-//    a fuzz run fell from 1.3 s to 0.46 s at the median, the placements to 0.1 mm the same;
-//    docs/backend.md). A hypothesis counts when its registration succeeds without a
-//    degenerate direction; the one with the most inliers is kept. From a single starting point the
-//    registration converged 1.7 m and 90° off a turned pose and still reported success
+//    registered on every 4th feature, and the best ones (by those inliers) again on all
+//    features from where they ended, until 3 of them end at distinct poses: the basin is the
+//    scene's geometry, which a quarter of the features holds (the longest estimator call of a
+//    fuzz run fell from 1.3 s to about 0.5 s at the median, the placements within 0.9 mm;
+//    docs/backend.md). A sparse scan (fewer than 800 features at the default 50
+//    correspondences), or one whose thinned registrations all fail, has every hypothesis
+//    registered on all features. A hypothesis counts when its registration succeeds without
+//    a degenerate direction; the one with the most inliers is kept. From a single starting point
+//    the registration converged 1.7 m and 90° off a turned pose and still reported success
 //    (tests/backend/ outage_placement_test.cpp). The right pose had 1.4–1.9× the inliers of any
 //    other in the three cases looked at with a 1 m gate (that test, and on scene a a 2 s outage in
 //    a 90° turn and a 4 s one from rest).

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -74,6 +75,26 @@ TEST(OutagePlacement, ReportsAnAmbiguousPlace) {
       room.lidar, room_scan(truth, kScanNs, 5), 0.1, {}, room.guess(), room.before, 30.0);
   ASSERT_TRUE(in_room.has_value());
   EXPECT_LT(in_room->runner_up_ratio, kAmbiguousInlierRatio);
+}
+
+// A sparse scan (2 of the 16 rings), with fewer features than the thinned first pass needs,
+// has every hypothesis registered on all of its features, and is placed through the turn.
+TEST(OutagePlacement, PlacesASparseScanOnAllItsFeatures) {
+  Fixture f;
+  const SE3 truth(rotation_from_rpy(0.0, 0.0, 0.2 + M_PI / 2), Eigen::Vector3d(1.2, 0.8, 0.0));
+  LidarScan scan = room_scan(truth, kScanNs, 5);
+  scan.points.erase(std::remove_if(scan.points.begin(), scan.points.end(),
+                                   [](const LidarPoint& p) { return p.ring % 8 != 0; }),
+                    scan.points.end());
+  LidarHealth health;
+  ScanTiming timing;
+  const ScanFeatures features = f.lidar.features(scan, 0.1, f.guess(), {}, health, timing);
+  ASSERT_LT(features.edges.size() + features.planes.size(), 800u);  // not thinned
+  const std::optional<OutagePlacement> placed =
+      place_after_outage(f.lidar, scan, 0.1, {}, f.guess(), f.before, 30.0);
+  ASSERT_TRUE(placed.has_value());
+  EXPECT_LT((placed->state.p_w_b - truth.translation()).norm(), 0.05);
+  EXPECT_LT(so3_log(truth.rotation().transpose() * placed->state.R_w_b()).norm(), 0.01);
 }
 
 TEST(OutagePlacement, NothingWithoutAMapOrBeyondTheSpeedBound) {
