@@ -834,7 +834,9 @@ class Estimator::Impl {
       // An accelerometer fault declared by the IMU-vs-flow test loosens the bias random walk.
       pim.emplace(aiding_.imu_params(cfg_.imu), prev.b_a, prev.b_g);
       pim->add_range(samples, prev.t_ns, t_ns);
-      omega_at_state = sample_at(samples, t_ns).gyro_radps;  // add_range checked the cover
+      if (cfg_.non_holonomic.enabled) {
+        omega_at_state = sample_at(samples, t_ns).gyro_radps;  // add_range checked the cover
+      }
       predicted = pim->predict(prev);
       predicted.t_ns = t_ns;
       P_predicted = propagate_covariance(prev, newest_covariance_, *pim);

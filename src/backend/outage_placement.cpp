@@ -11,9 +11,9 @@ namespace {
 
 constexpr int kYawSteps = 24;  // 15° apart: within the registration's basin at ~10 m ranges
 constexpr double kDistinctDistanceM = 0.3, kDistinctAngleRad = 5.0 * M_PI / 180.0;
-// The hypotheses are first registered on every kCoarseStride-th feature, and only the
-// kRefined best distinct ones on all of them: a hypothesis's basin is the scene's geometry,
-// which a quarter of the features still holds, and that pass costs a quarter.
+// The hypotheses are first registered on every kCoarseStride-th feature, and the best of them
+// again on all features until kRefined end at distinct poses: a hypothesis's basin is the
+// scene's geometry, which a quarter of the features still holds, and that pass costs a quarter.
 constexpr std::size_t kCoarseStride = 4;
 constexpr std::size_t kRefined = 3;
 // Thinned features per correspondence the registration needs at least: below, a scan is not
@@ -60,9 +60,9 @@ NavState placed_state(const NavState& from, const SE3& T_w_b, const NavState& be
 std::vector<RegistrationResult> refined_best(const LidarFrontend& lidar,
                                              const ScanFeatures& features,
                                              const RegistrationConfig& config,
-                                             const std::vector<RegistrationResult>& thinned) {
+                                             const std::vector<RegistrationResult>& on_thinned) {
   std::vector<const RegistrationResult*> ranked;
-  for (const RegistrationResult& r : thinned) {
+  for (const RegistrationResult& r : on_thinned) {
     if (can_place(r)) ranked.push_back(&r);
   }
   std::stable_sort(ranked.begin(), ranked.end(),
